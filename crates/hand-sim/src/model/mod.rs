@@ -1,0 +1,7 @@
+//! Robot models from URDF: the kinematic tree, forward kinematics and point Jacobians.
+
+pub mod forward_kinematics;
+pub mod hand_screwdriver;
+pub mod point_jacobian;
+pub mod robot_model;
+pub mod urdf_loader;

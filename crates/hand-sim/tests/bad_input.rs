@@ -1,0 +1,126 @@
+//! Bad URDFs and bad configurations give errors that name what is wrong.
+#![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
+
+use hand_sim::{HandScrewdriverModel, HandSimError, RobotModel};
+use nalgebra::Isometry3;
+
+fn urdf(joints: &str) -> String {
+    format!(r#"<robot name="r"><link name="a"/><link name="b"/><link name="c"/>{joints}</robot>"#)
+}
+
+fn joint(name: &str, kind: &str, parent: &str, child: &str) -> String {
+    format!(
+        r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+           <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+    )
+}
+
+fn error_text(source: &str, text: &str) -> String {
+    match RobotModel::from_urdf_str(source, text) {
+        Ok(_) => panic!("{source} should be rejected"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn missing_file_names_the_path() {
+    let err = RobotModel::from_urdf_file("/nonexistent/robot.urdf").expect_err("missing");
+    assert!(err.to_string().contains("/nonexistent/robot.urdf"), "{err}");
+}
+
+#[test]
+fn malformed_xml_names_the_source() {
+    let text = error_text("broken.urdf", "<robot name=\"r\"><link name=\"a\">");
+    assert!(
+        text.contains("broken.urdf") && text.contains("malformed"),
+        "{text}"
+    );
+}
+
+#[test]
+fn unknown_parent_link_names_the_joint_and_link() {
+    let text = error_text(
+        "unknown.urdf",
+        &urdf(&(joint("j1", "revolute", "ghost", "b") + &joint("j2", "revolute", "b", "c"))),
+    );
+    assert!(
+        text.contains("unknown.urdf") && text.contains("j1") && text.contains("ghost"),
+        "{text}"
+    );
+}
+
+#[test]
+fn cycle_is_rejected() {
+    // a -> b -> c -> b would give b two parents; a pure cycle b -> c -> b leaves a as a lone root
+    // with b, c unreachable.
+    let text = error_text(
+        "cycle.urdf",
+        &urdf(&(joint("j1", "revolute", "b", "c") + &joint("j2", "revolute", "c", "b"))),
+    );
+    assert!(
+        text.contains("cycle.urdf") && text.contains("cycle"),
+        "{text}"
+    );
+    let text = error_text(
+        "two_parents.urdf",
+        &urdf(
+            &(joint("j1", "revolute", "a", "b")
+                + &joint("j2", "revolute", "b", "c")
+                + &joint("j3", "revolute", "c", "b")),
+        ),
+    );
+    assert!(text.contains("j3") && text.contains("parent"), "{text}");
+}
+
+#[test]
+fn unsupported_joint_type_names_the_joint() {
+    let text = error_text(
+        "floating.urdf",
+        &urdf(&(joint("free", "floating", "a", "b") + &joint("j2", "revolute", "b", "c"))),
+    );
+    assert!(
+        text.contains("free") && text.contains("unsupported"),
+        "{text}"
+    );
+}
+
+#[test]
+fn mesh_collision_names_the_link() {
+    let text = error_text(
+        "mesh.urdf",
+        r#"<robot name="r"><link name="body"><collision><geometry><mesh filename="x.stl"/></geometry></collision></link></robot>"#,
+    );
+    assert!(text.contains("body") && text.contains("x.stl"), "{text}");
+}
+
+#[test]
+fn wrong_length_or_nan_q_is_an_error() {
+    let m = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
+    assert!(matches!(
+        m.kinematics(&[0.0; 15]),
+        Err(HandSimError::WrongLength {
+            expected: 16,
+            got: 15,
+            ..
+        })
+    ));
+    let mut q = HandScrewdriverModel::default_task_q();
+    q[3] = f64::NAN;
+    assert!(matches!(
+        m.kinematics(&q),
+        Err(HandSimError::NonFinite { index: 3, .. })
+    ));
+    assert!(m
+        .hand
+        .forward_kinematics(&Isometry3::identity(), &[0.0; 3])
+        .is_err());
+    let mut short = [0.0; 4];
+    assert!(m.hand.clamp_to_limits(&mut short).is_err());
+}
+
+#[test]
+fn unknown_names_are_errors() {
+    let m = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
+    assert!(m.hand.link_index("no_such_link").is_err());
+    assert!(m.hand.dof_index("palm_link").is_err());
+}

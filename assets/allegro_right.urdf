@@ -91,17 +91,17 @@
   </joint>
   <link name="link_3.0">
     <inertial>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
       <mass value="0.0404"/>
-      <inertia ixx="5.993508e-06" ixy="0" ixz="0" iyy="4.740805e-06" iyz="0" izz="3.839380e-06"/>
+      <inertia ixx="3.407908e-06" ixy="0" ixz="0" iyy="2.155205e-06" iyz="0" izz="3.839380e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.0196 0.0275 0.032"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><box size="0.0196 0.0275 0.016"/></geometry>
     </visual>
     <collision name="link_3.0_collision">
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.0196 0.0275 0.032"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><box size="0.0196 0.0275 0.016"/></geometry>
     </collision>
   </link>
   <joint name="index_tip_joint" type="fixed">
@@ -206,17 +206,17 @@
   </joint>
   <link name="link_7.0">
     <inertial>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
       <mass value="0.0404"/>
-      <inertia ixx="5.993508e-06" ixy="0" ixz="0" iyy="4.740805e-06" iyz="0" izz="3.839380e-06"/>
+      <inertia ixx="3.407908e-06" ixy="0" ixz="0" iyy="2.155205e-06" iyz="0" izz="3.839380e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.0196 0.0275 0.032"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><box size="0.0196 0.0275 0.016"/></geometry>
     </visual>
     <collision name="link_7.0_collision">
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.0196 0.0275 0.032"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><box size="0.0196 0.0275 0.016"/></geometry>
     </collision>
   </link>
   <joint name="middle_tip_joint" type="fixed">
@@ -321,17 +321,17 @@
   </joint>
   <link name="link_11.0">
     <inertial>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
       <mass value="0.0404"/>
-      <inertia ixx="5.993508e-06" ixy="0" ixz="0" iyy="4.740805e-06" iyz="0" izz="3.839380e-06"/>
+      <inertia ixx="3.407908e-06" ixy="0" ixz="0" iyy="2.155205e-06" iyz="0" izz="3.839380e-06"/>
     </inertial>
     <visual>
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.0196 0.0275 0.032"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><box size="0.0196 0.0275 0.016"/></geometry>
     </visual>
     <collision name="link_11.0_collision">
-      <origin xyz="0 0 0.016" rpy="0 0 0"/>
-      <geometry><box size="0.0196 0.0275 0.032"/></geometry>
+      <origin xyz="0 0 0.008" rpy="0 0 0"/>
+      <geometry><box size="0.0196 0.0275 0.016"/></geometry>
     </collision>
   </link>
   <joint name="ring_tip_joint" type="fixed">

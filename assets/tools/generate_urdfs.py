@@ -94,7 +94,8 @@ def fingertip(prefix, parent, tip_xyz):
 
 def finger(prefix, first, base_xyz, base_rpy):
     s = ""
-    lengths = [0.0164, FINGER_OFFSETS[1], FINGER_OFFSETS[2], 0.032]
+    # The distal box runs to the tip frame (0.016 m); the fingertip sphere covers the end.
+    lengths = [0.0164, FINGER_OFFSETS[1], FINGER_OFFSETS[2], 0.016]
     parent = "palm_link"
     origins = [(base_xyz, base_rpy), ((0, 0, FINGER_OFFSETS[0]), (0, 0, 0)),
                ((0, 0, FINGER_OFFSETS[1]), (0, 0, 0)), ((0, 0, FINGER_OFFSETS[2]), (0, 0, 0))]

@@ -24,15 +24,29 @@
 //! Limitations: collision geometry must be primitives (box, sphere, cylinder, capsule); URDF
 //! floating, planar and spherical joints are rejected.
 
+pub mod camera;
 pub mod error;
 pub mod model;
+pub mod sim;
 
+pub use camera::{
+    CameraConfig, DepthCamera, DepthImage, Intrinsics, RenderPrimitive, SegmentationImage,
+};
 pub use error::{HandSimError, Result};
 pub use model::forward_kinematics::LinkPoses;
 pub use model::hand_screwdriver::{
     Finger, HandScrewdriverModel, Mounting, SceneKinematics, TaskJacobian, TaskLayout,
     HAND_TASK_DOF, TASK_DOF,
 };
+pub use model::inverse_kinematics::{IkConfig, IkResult};
 pub use model::robot_model::{
     Collision, Geometry, Inertial, Joint, JointKind, JointLimits, Link, RobotModel,
+};
+pub use sim::grasp_closing::{closed_grasp, nearest_object_point, ClosedGrasp, GraspConfig};
+pub use sim::hand_world::HandWorld;
+pub use sim::scripted_turn::turn_targets;
+pub use sim::sim_config::SimConfig;
+pub use sim::simulator::{
+    segment, FingertipContact, InitialState, SimState, Simulator, StepReport, TargetReport,
+    WorldStatus,
 };

@@ -1,0 +1,91 @@
+//! Fingertip contacts from rapier's narrow phase.
+
+use nalgebra::{Point3, Vector3};
+use rapier3d_f64::prelude::*;
+
+use super::physics::Physics;
+use super::simulator::{segment, FingertipContact};
+use super::world_builder::WorldHandles;
+use crate::model::hand_screwdriver::Finger;
+
+/// What each fingertip sphere touches on the screwdriver, with forces over the last step.
+pub(crate) fn fingertip_contacts(
+    physics: &Physics,
+    handles: &WorldHandles,
+) -> [FingertipContact; 3] {
+    let inv_dt = physics.params.inv_dt();
+    Finger::ALL.map(|finger| {
+        let tip = handles.fingertip_colliders[finger.index()];
+        let centre = physics.colliders.get(tip).map_or(Point3::origin(), |c| {
+            Point3::from(c.position().translation.vector)
+        });
+        let mut report = FingertipContact {
+            finger,
+            in_contact: false,
+            world_point: centre,
+            world_normal: Vector3::zeros(),
+            normal_force: 0.0,
+            tangential_force: 0.0,
+            body: segment::BACKGROUND,
+        };
+        let mut weighted_point = Vector3::zeros();
+        let mut weighted_normal = Vector3::zeros();
+        let mut weight_sum = 0.0;
+        let mut nearest = f64::INFINITY;
+        for pair in physics.narrow_phase.contact_pairs_with(tip) {
+            let tip_is_first = pair.collider1 == tip;
+            let other = if tip_is_first {
+                pair.collider2
+            } else {
+                pair.collider1
+            };
+            let Some(other) = physics.colliders.get(other) else {
+                continue;
+            };
+            if other.user_data != u128::from(segment::SCREWDRIVER) {
+                continue;
+            }
+            let Some(tip_collider) = physics.colliders.get(tip) else {
+                continue;
+            };
+            for manifold in &pair.manifolds {
+                // The manifold normal points from collider 1 to collider 2.
+                let outward = if tip_is_first {
+                    -manifold.data.normal
+                } else {
+                    manifold.data.normal
+                };
+                for point in &manifold.points {
+                    nearest = nearest.min(point.dist);
+                    let impulse = point.data.impulse;
+                    let local = if tip_is_first {
+                        point.local_p1
+                    } else {
+                        point.local_p2
+                    };
+                    let world = if tip_is_first {
+                        tip_collider.position() * local
+                    } else {
+                        other.position() * local
+                    };
+                    let weight = impulse.max(1e-12);
+                    weighted_point += world.coords * weight;
+                    weighted_normal += outward * weight;
+                    weight_sum += weight;
+                    report.normal_force += impulse * inv_dt;
+                    report.tangential_force += point.data.tangent_impulse.norm() * inv_dt;
+                }
+            }
+        }
+        if nearest < 5e-4 || report.normal_force > 1e-6 {
+            report.in_contact = true;
+            report.body = segment::SCREWDRIVER;
+            let norm = weighted_normal.norm();
+            if norm > 0.0 && weight_sum > 0.0 {
+                report.world_normal = weighted_normal / norm;
+                report.world_point = Point3::from(weighted_point / weight_sum);
+            }
+        }
+        report
+    })
+}

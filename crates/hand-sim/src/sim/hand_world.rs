@@ -1,0 +1,327 @@
+//! `HandWorld`: the Allegro hand holding the screwdriver on rapier.
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use rapier3d_f64::prelude::*;
+
+use super::contact_report::fingertip_contacts;
+use super::grasp_closing::{closed_grasp, GraspConfig};
+use super::joint_readout::{finger_joints, object_joints, task_vectors, unwrap_angle};
+use super::physics::Physics;
+use super::sim_config::SimConfig;
+use super::simulator::{
+    FingertipContact, InitialState, SimState, Simulator, StepReport, TargetReport, WorldStatus,
+};
+use super::world_builder::{build_world, WorldHandles};
+use crate::error::{check_finite, HandSimError, Result};
+use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
+
+/// Height of the handle's top above the tip (m), for the drop check.
+const HANDLE_TOP: f64 = 0.2;
+
+/// Linear ramp of the joint targets from one action to the next.
+#[derive(Debug, Clone, Copy)]
+struct TargetRamp {
+    from: [f64; HAND_TASK_DOF],
+    to: [f64; HAND_TASK_DOF],
+    elapsed_secs: f64,
+    /// Set when the next `step` starts: the ramp's length.
+    duration_secs: Option<f64>,
+}
+
+impl TargetRamp {
+    fn steady(targets: [f64; HAND_TASK_DOF]) -> Self {
+        Self {
+            from: targets,
+            to: targets,
+            elapsed_secs: 0.0,
+            duration_secs: Some(0.0),
+        }
+    }
+
+    fn current(&self) -> [f64; HAND_TASK_DOF] {
+        let s = match self.duration_secs {
+            Some(d) if d > 0.0 => (self.elapsed_secs / d).min(1.0),
+            Some(_) => 1.0,
+            None => 0.0,
+        };
+        std::array::from_fn(|i| self.from[i] + (self.to[i] - self.from[i]) * s)
+    }
+}
+
+/// The hand + screwdriver + table world. Implements [`Simulator`].
+#[derive(Debug)]
+pub struct HandWorld {
+    model: HandScrewdriverModel,
+    config: SimConfig,
+    grasp: GraspConfig,
+    physics: Physics,
+    handles: WorldHandles,
+    ramp: TargetRamp,
+    time_secs: f64,
+    yaw: f64,
+    status: WorldStatus,
+}
+
+impl HandWorld {
+    /// A world at the nominal start (fingers at the default pose, not yet closed).
+    pub fn new(model: HandScrewdriverModel, config: SimConfig, grasp: GraspConfig) -> Result<Self> {
+        config.validate()?;
+        if !(grasp.grip_force_n >= 0.0 && grasp.grip_force_n.is_finite()) {
+            return Err(HandSimError::InvalidParameter {
+                what: "GraspConfig.grip_force_n",
+                value: grasp.grip_force_n,
+                reason: "must be non-negative and finite",
+            });
+        }
+        if !(grasp.settle_secs >= 0.0 && grasp.settle_secs.is_finite()) {
+            return Err(HandSimError::InvalidParameter {
+                what: "GraspConfig.settle_secs",
+                value: grasp.settle_secs,
+                reason: "must be non-negative and finite",
+            });
+        }
+        let initial = InitialState::nominal();
+        let q = initial.task_q();
+        let (physics, handles) = build_world(&model, &config, &q)?;
+        Ok(Self {
+            model,
+            config,
+            grasp,
+            physics,
+            handles,
+            ramp: TargetRamp::steady(initial.hand_q),
+            time_secs: 0.0,
+            yaw: initial.yaw,
+            status: WorldStatus::Ok,
+        })
+    }
+
+    /// The kinematic model the world was built from.
+    pub fn model(&self) -> &HandScrewdriverModel {
+        &self.model
+    }
+
+    /// The grasp settings.
+    pub fn grasp_config(&self) -> &GraspConfig {
+        &self.grasp
+    }
+
+    /// The physics settings.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// The joint targets the motors track at this instant (task order).
+    pub fn commanded_targets(&self) -> [f64; HAND_TASK_DOF] {
+        self.ramp.current()
+    }
+
+    /// Health after the last step.
+    pub fn status(&self) -> WorldStatus {
+        self.status
+    }
+
+    /// Applies an impulse (N s) at the screwdriver's handle top: a disturbance for tests and
+    /// robustness experiments.
+    pub fn push_object(&mut self, impulse: Vector3<f64>) -> Result<()> {
+        check_finite("impulse", impulse.as_slice())?;
+        if let Some(body) = self.physics.bodies.get_mut(self.handles.object_body) {
+            let top = body.position() * Point3::new(0.0, 0.0, HANDLE_TOP);
+            body.apply_impulse_at_point(impulse, top, true);
+        }
+        Ok(())
+    }
+
+    /// Distance of the handle top from its upright position (m).
+    pub fn handle_top_offset(&self) -> f64 {
+        let nominal =
+            self.model.mounting.world_from_screwdriver_base * Point3::new(0.0, 0.0, HANDLE_TOP);
+        (self.object_pose() * Point3::new(0.0, 0.0, HANDLE_TOP) - nominal).norm()
+    }
+
+    /// Every collider with its world pose and segmentation id, for the camera.
+    pub fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive> {
+        self.physics
+            .colliders
+            .iter()
+            .map(|(_, c)| crate::camera::RenderPrimitive {
+                shape: c.shared_shape().clone(),
+                world_from_shape: *c.position(),
+                segment: u16::try_from(c.user_data).unwrap_or(u16::MAX),
+            })
+            .collect()
+    }
+
+    fn apply_targets(&mut self) {
+        let targets = self.ramp.current();
+        for (t, &(handle, _)) in self.handles.finger_joints.iter().enumerate() {
+            if let Some(joint) = self.physics.impulse_joints.get_mut(handle, false) {
+                joint.data.set_motor_position(
+                    JointAxis::AngX,
+                    targets[t],
+                    self.config.joint_stiffness,
+                    self.config.joint_damping,
+                );
+            }
+        }
+    }
+
+    fn physics_step(&mut self) {
+        self.apply_targets();
+        self.physics.step();
+        self.time_secs += self.config.dt_secs;
+        self.ramp.elapsed_secs += self.config.dt_secs;
+        let (angles, _) = object_joints(&self.physics, &self.handles);
+        self.yaw = unwrap_angle(self.yaw, angles[2]);
+    }
+
+    fn health(&self) -> WorldStatus {
+        let tip = self
+            .model
+            .mounting
+            .world_from_screwdriver_base
+            .translation
+            .vector;
+        let mut status = WorldStatus::Ok;
+        for (_, body) in self.physics.bodies.iter() {
+            let p = body.position().translation.vector;
+            if !(p.iter().all(|v| v.is_finite()) && body.linvel().iter().all(|v| v.is_finite())) {
+                return WorldStatus::Diverged;
+            }
+            if (p - tip).norm() > self.config.workspace_radius {
+                status = WorldStatus::LeftWorkspace;
+            }
+        }
+        if status == WorldStatus::Ok && self.handle_top_offset() > self.config.drop_threshold {
+            status = WorldStatus::Dropped;
+        }
+        status
+    }
+}
+
+impl Simulator for HandWorld {
+    fn reset(&mut self, initial: &InitialState) -> Result<SimState> {
+        check_finite("initial hand q", &initial.hand_q)?;
+        check_finite(
+            "initial roll/pitch/yaw",
+            &[initial.roll, initial.pitch, initial.yaw],
+        )?;
+        let mut q = initial.task_q();
+        self.model.clamp_task_q(&mut q)?;
+        let (physics, handles) = build_world(&self.model, &self.config, &q)?;
+        self.physics = physics;
+        self.handles = handles;
+        self.time_secs = 0.0;
+        self.yaw = initial.yaw;
+        self.status = WorldStatus::Ok;
+        let mut start = [0.0; HAND_TASK_DOF];
+        start.copy_from_slice(&q[..HAND_TASK_DOF]);
+        self.ramp = TargetRamp::steady(start);
+        let grasp = closed_grasp(
+            &self.model,
+            &q,
+            self.grasp.grip_force_n,
+            self.config.joint_stiffness,
+        )?;
+        self.set_joint_targets(&grasp.targets)?;
+        if self.grasp.settle_secs > 0.0 {
+            self.step(self.grasp.settle_secs)?;
+        }
+        self.time_secs = 0.0;
+        Ok(self.state())
+    }
+
+    fn set_joint_targets(&mut self, targets: &[f64]) -> Result<TargetReport> {
+        if targets.len() != HAND_TASK_DOF && targets.len() != TASK_DOF {
+            return Err(HandSimError::WrongLength {
+                what: "joint targets (12 hand joints or a 16-entry task q)",
+                expected: HAND_TASK_DOF,
+                got: targets.len(),
+            });
+        }
+        check_finite("joint targets", targets)?;
+        let limits = self.model.task_limits();
+        let mut to = [0.0; HAND_TASK_DOF];
+        let mut clamped = Vec::new();
+        for (i, v) in to.iter_mut().enumerate() {
+            *v = targets[i].clamp(limits[i].0, limits[i].1);
+            if *v != targets[i] {
+                clamped.push(i);
+            }
+        }
+        self.ramp = TargetRamp {
+            from: self.ramp.current(),
+            to,
+            elapsed_secs: 0.0,
+            duration_secs: if self.config.target_ramp_fraction.is_some() {
+                None
+            } else {
+                Some(0.0)
+            },
+        };
+        Ok(TargetReport {
+            targets: to,
+            clamped,
+        })
+    }
+
+    fn step(&mut self, duration_secs: f64) -> Result<StepReport> {
+        if !(duration_secs.is_finite() && duration_secs >= 0.0) {
+            return Err(HandSimError::InvalidParameter {
+                what: "step duration_secs",
+                value: duration_secs,
+                reason: "must be finite and non-negative",
+            });
+        }
+        if self.status == WorldStatus::Diverged {
+            return Ok(StepReport {
+                status: WorldStatus::Diverged,
+                physics_steps: 0,
+                handle_top_offset: f64::NAN,
+                wall_secs: 0.0,
+            });
+        }
+        let started = Instant::now();
+        if self.ramp.duration_secs.is_none() {
+            let fraction = self.config.target_ramp_fraction.unwrap_or(0.0);
+            self.ramp.duration_secs = Some(fraction * duration_secs);
+        }
+        let steps = (duration_secs / self.config.dt_secs).round() as usize;
+        for _ in 0..steps {
+            self.physics_step();
+        }
+        self.status = self.health();
+        Ok(StepReport {
+            status: self.status,
+            physics_steps: steps,
+            handle_top_offset: self.handle_top_offset(),
+            wall_secs: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    fn state(&self) -> SimState {
+        let (q, q_dot) = task_vectors(
+            finger_joints(&self.physics, &self.handles, &self.model),
+            object_joints(&self.physics, &self.handles),
+            self.yaw,
+        );
+        SimState {
+            q,
+            q_dot,
+            time_secs: self.time_secs,
+        }
+    }
+
+    fn contacts(&self) -> [FingertipContact; 3] {
+        fingertip_contacts(&self.physics, &self.handles)
+    }
+
+    fn object_pose(&self) -> Isometry3<f64> {
+        self.physics
+            .bodies
+            .get(self.handles.object_body)
+            .map_or_else(Isometry3::identity, |b| *b.position())
+    }
+}

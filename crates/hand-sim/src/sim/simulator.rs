@@ -1,0 +1,120 @@
+//! The `Simulator` seam and the data it exchanges.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::error::Result;
+use crate::model::hand_screwdriver::{Finger, HAND_TASK_DOF, TASK_DOF};
+
+/// Segmentation ids of the bodies in the world (collider `user_data` and camera pixels).
+pub mod segment {
+    /// No body hit.
+    pub const BACKGROUND: u16 = 0;
+    /// The table.
+    pub const TABLE: u16 = 1;
+    /// The screwdriver (shaft, handle, nub and cap).
+    pub const SCREWDRIVER: u16 = 2;
+    /// Hand link i has id `HAND_LINK_BASE + i` (index into the hand model's links).
+    pub const HAND_LINK_BASE: u16 = 16;
+
+    /// Whether `id` is one of the hand's links.
+    pub fn is_hand(id: u16) -> bool {
+        id >= HAND_LINK_BASE
+    }
+}
+
+/// Where an episode starts: the screwdriver's orientation and the hand's 12 joints.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InitialState {
+    /// Roll about the world x axis through the tip (rad).
+    pub roll: f64,
+    /// Pitch about y after roll (rad).
+    pub pitch: f64,
+    /// Yaw about the handle axis (rad).
+    pub yaw: f64,
+    /// Hand joints in task order (index, middle, thumb) before the grasp closes (rad).
+    pub hand_q: [f64; HAND_TASK_DOF],
+}
+
+/// The world's configuration and velocities in the task layout.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimState {
+    /// q = [index j0..j3, middle j4..j7, thumb j12..j15, roll, pitch, yaw, cap] (rad); yaw is
+    /// unwrapped (continuous across turns).
+    pub q: [f64; TASK_DOF],
+    /// dq/dt (rad/s); the object's entries are body rates about the world x, y and z axes.
+    pub q_dot: [f64; TASK_DOF],
+    /// Simulated time since the last reset (s).
+    pub time_secs: f64,
+}
+
+/// What one fingertip touches.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FingertipContact {
+    /// Which finger.
+    pub finger: Finger,
+    /// Whether the fingertip sphere touches the screwdriver.
+    pub in_contact: bool,
+    /// Contact point on the fingertip, world frame (the sphere centre when not in contact).
+    pub world_point: Point3<f64>,
+    /// Outward normal of the screwdriver at the contact, world frame (zero when not in contact).
+    pub world_normal: Vector3<f64>,
+    /// Normal force on the screwdriver over the last physics step (N).
+    pub normal_force: f64,
+    /// Magnitude of the tangential (friction) force over the last physics step (N).
+    pub tangential_force: f64,
+    /// Segmentation id of the body touched ([`segment::SCREWDRIVER`]), or
+    /// [`segment::BACKGROUND`] when none.
+    pub body: u16,
+}
+
+/// Health of the world after a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WorldStatus {
+    /// Nothing is wrong.
+    Ok,
+    /// The handle top is more than `drop_threshold` from its nominal position.
+    Dropped,
+    /// A body left the workspace sphere; the state is kept but should not be trusted.
+    LeftWorkspace,
+    /// The engine produced a non-finite value; the world must be reset.
+    Diverged,
+}
+
+/// The outcome of [`Simulator::step`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// Health after the step.
+    pub status: WorldStatus,
+    /// Physics steps taken.
+    pub physics_steps: usize,
+    /// Distance of the handle top from its nominal position (m).
+    pub handle_top_offset: f64,
+    /// Wall-clock time of the step (s).
+    pub wall_secs: f64,
+}
+
+/// The outcome of [`Simulator::set_joint_targets`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetReport {
+    /// The 12 targets in force after clamping (rad).
+    pub targets: [f64; HAND_TASK_DOF],
+    /// Indices (task order) whose requested target was outside the joint limits.
+    pub clamped: Vec<usize>,
+}
+
+/// A world that holds a hand and an object and advances in time.
+pub trait Simulator {
+    /// Puts the world into `initial` and settles a grasp; returns the settled state.
+    fn reset(&mut self, initial: &InitialState) -> Result<SimState>;
+    /// Sets joint position targets: 12 values (task order) or a full 16-value task q whose
+    /// object entries are ignored. Out-of-limit values are clamped and reported.
+    fn set_joint_targets(&mut self, targets: &[f64]) -> Result<TargetReport>;
+    /// Advances by `duration_secs` of simulated time (many physics steps).
+    fn step(&mut self, duration_secs: f64) -> Result<StepReport>;
+    /// Current configuration and velocities.
+    fn state(&self) -> SimState;
+    /// What each fingertip touches, from the last physics step.
+    fn contacts(&self) -> [FingertipContact; 3];
+    /// Ground-truth `world_from_object` (for evaluation only: perception must not use it).
+    fn object_pose(&self) -> Isometry3<f64>;
+}

@@ -18,10 +18,14 @@ pub struct GraspConfig {
     /// (default: 0.03 rad).
     pub hand_noise: f64,
     /// Force with which each fingertip presses along the surface normal once closed
-    /// (default: 1.5 N).
+    /// (default: 4 N).
     pub grip_force_n: f64,
-    /// Simulated time for the fingers to close and settle (default: 0.6 s).
+    /// Simulated time for the fingers to close and settle (default: 0.6 s), split over
+    /// `closing_passes`.
     pub settle_secs: f64,
+    /// Closing passes (default: 3): each recomputes the grasp on the settled pose and doubles
+    /// the grip force of every fingertip still out of contact.
+    pub closing_passes: usize,
 }
 
 impl Default for GraspConfig {
@@ -29,8 +33,9 @@ impl Default for GraspConfig {
         Self {
             tilt_noise: 0.05,
             hand_noise: 0.03,
-            grip_force_n: 1.5,
+            grip_force_n: 4.0,
             settle_secs: 0.6,
+            closing_passes: 3,
         }
     }
 }
@@ -122,11 +127,11 @@ pub struct ClosedGrasp {
 }
 
 /// Closes the fingers from `q` onto the nearest points of the screwdriver: IK to touch, then
-/// targets that press with `grip_force_n` per fingertip along the inward normal.
+/// targets that press each fingertip with `grip_force_n[finger]` along the inward normal.
 pub fn closed_grasp(
     model: &HandScrewdriverModel,
     q: &[f64],
-    grip_force_n: f64,
+    grip_force_n: [f64; 3],
     joint_stiffness: f64,
 ) -> Result<ClosedGrasp> {
     let kin = model.kinematics(q)?;
@@ -147,7 +152,7 @@ pub fn closed_grasp(
             normals[k] = (tip - surface) / signed;
         }
     }
-    let forces = normals.map(|n| -n * grip_force_n);
+    let forces = std::array::from_fn(|k| -normals[k] * grip_force_n[k]);
     let targets = model.targets_for_fingertip_forces(&touch.q, &forces, joint_stiffness)?;
     Ok(ClosedGrasp {
         touch,

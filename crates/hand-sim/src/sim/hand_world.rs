@@ -7,7 +7,9 @@ use rapier3d_f64::prelude::*;
 
 use super::contact_report::fingertip_contacts;
 use super::grasp_closing::{closed_grasp, GraspConfig};
-use super::joint_readout::{finger_joints, object_joints, task_vectors, unwrap_angle};
+use super::joint_readout::{
+    apply_pd_torques, finger_joints, object_joints, task_vectors, unwrap_angle,
+};
 use super::physics::Physics;
 use super::sim_config::SimConfig;
 use super::simulator::{
@@ -118,6 +120,15 @@ impl HandWorld {
         self.ramp.current()
     }
 
+    /// `world_from_link` of hand link `link` as the engine has it (merged links included).
+    pub fn hand_link_pose(&self, link: usize) -> Option<Isometry3<f64>> {
+        let (body, body_from_link) = self.handles.link_bodies.get(link)?;
+        self.physics
+            .bodies
+            .get(*body)
+            .map(|b| b.position() * body_from_link)
+    }
+
     /// Health after the last step.
     pub fn status(&self) -> WorldStatus {
         self.status
@@ -156,16 +167,18 @@ impl HandWorld {
 
     fn apply_targets(&mut self) {
         let targets = self.ramp.current();
-        for (t, &(handle, _)) in self.handles.finger_joints.iter().enumerate() {
-            if let Some(joint) = self.physics.impulse_joints.get_mut(handle, false) {
-                joint.data.set_motor_position(
-                    JointAxis::AngX,
-                    targets[t],
-                    self.config.joint_stiffness,
-                    self.config.joint_damping,
-                );
-            }
-        }
+        let gains = (
+            self.config.joint_stiffness,
+            self.config.joint_damping,
+            self.config.max_joint_torque,
+        );
+        apply_pd_torques(
+            &mut self.physics,
+            &self.handles,
+            &self.model,
+            &targets,
+            gains,
+        );
     }
 
     fn physics_step(&mut self) {
@@ -219,15 +232,26 @@ impl Simulator for HandWorld {
         let mut start = [0.0; HAND_TASK_DOF];
         start.copy_from_slice(&q[..HAND_TASK_DOF]);
         self.ramp = TargetRamp::steady(start);
-        let grasp = closed_grasp(
-            &self.model,
-            &q,
-            self.grasp.grip_force_n,
-            self.config.joint_stiffness,
-        )?;
-        self.set_joint_targets(&grasp.targets)?;
-        if self.grasp.settle_secs > 0.0 {
-            self.step(self.grasp.settle_secs)?;
+        // Close on the initial pose, then again on each settled pose, pressing harder with
+        // the fingertips that are not yet in contact.
+        let mut q_measured = q;
+        let mut forces = [self.grasp.grip_force_n; 3];
+        let passes = self.grasp.closing_passes.max(1);
+        for pass in 0..passes {
+            let grasp = closed_grasp(
+                &self.model,
+                &q_measured,
+                forces,
+                self.config.joint_stiffness,
+            )?;
+            self.set_joint_targets(&grasp.targets)?;
+            self.step(self.grasp.settle_secs / passes as f64)?;
+            q_measured = self.state().q;
+            for contact in self.contacts() {
+                if !contact.in_contact && pass + 1 < passes {
+                    forces[contact.finger.index()] *= 2.0;
+                }
+            }
         }
         self.time_secs = 0.0;
         Ok(self.state())

@@ -53,7 +53,7 @@ pub(crate) fn finger_joints(
 ) -> ([f64; HAND_TASK_DOF], [f64; HAND_TASK_DOF]) {
     let mut q = [0.0; HAND_TASK_DOF];
     let mut q_dot = [0.0; HAND_TASK_DOF];
-    for (t, &(_, j)) in handles.finger_joints.iter().enumerate() {
+    for (t, &j) in handles.finger_joints.iter().enumerate() {
         let joint = &model.hand.joints[j];
         let (parent_body, body_from_parent) = handles.link_bodies[joint.parent_link];
         let (child_body, body_from_child) = handles.link_bodies[joint.child_link];
@@ -67,6 +67,38 @@ pub(crate) fn finger_joints(
         q_dot[t] = (child_angvel - parent_angvel).dot(&world_axis);
     }
     (q, q_dot)
+}
+
+/// Joint-space PD as explicit torques, tau = K (q* - q) - D dq/dt clamped to the effort
+/// limit, applied equal and opposite to each joint's child and parent bodies.
+pub(crate) fn apply_pd_torques(
+    physics: &mut Physics,
+    handles: &WorldHandles,
+    model: &HandScrewdriverModel,
+    targets: &[f64; HAND_TASK_DOF],
+    gains: (f64, f64, f64),
+) {
+    let (stiffness, damping, max_torque) = gains;
+    let (q, q_dot) = finger_joints(physics, handles, model);
+    for (_, body) in physics.bodies.iter_mut() {
+        body.reset_torques(false);
+    }
+    for (t, &j) in handles.finger_joints.iter().enumerate() {
+        let joint = &model.hand.joints[j];
+        let tau =
+            (stiffness * (targets[t] - q[t]) - damping * q_dot[t]).clamp(-max_torque, max_torque);
+        let (parent_body, body_from_parent) = handles.link_bodies[joint.parent_link];
+        let (child_body, _) = handles.link_bodies[joint.child_link];
+        let world_from_parent = body_pose(physics, parent_body).0 * body_from_parent;
+        let axis = world_from_parent.rotation
+            * (joint.parent_from_joint.rotation * joint.axis.into_inner());
+        if let Some(b) = physics.bodies.get_mut(child_body) {
+            b.add_torque(axis * tau, true);
+        }
+        if let Some(b) = physics.bodies.get_mut(parent_body) {
+            b.add_torque(-axis * tau, true);
+        }
+    }
 }
 
 /// The object's wrapped roll, pitch, yaw, cap angle, and their rates (world angular velocity

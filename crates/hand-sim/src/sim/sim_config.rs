@@ -19,9 +19,9 @@ pub struct SimConfig {
     /// engine's units is too soft here: with it a held screwdriver spins about 0.3 rad/s under
     /// the fingers' contact forces; 10 and 30 both hold, 30 turns farther in a scripted turn.)
     pub joint_stiffness: f64,
-    /// Joint PD damping of the fingers (default: 0.1 N m s/rad. The reference's 1.0 is
-    /// unstable here: rapier's force-based motors on the light finger links (about 1e-5 kg m^2)
-    /// hold for 0.8 s and then oscillate with joint errors near 1 rad; 0.1 holds.)
+    /// Joint PD damping of the fingers (default: 0.1 N m s/rad. PD runs as explicit torques;
+    /// in contact, 0.3 already makes the grasp unstable (the screwdriver is flung out of the
+    /// workspace within 12 s), so the reference's 1.0 cannot be used.)
     pub joint_damping: f64,
     /// Rotor inertia added about each finger joint's axis (default: 0.001 kg m^2, the
     /// reference's armature; it dominates the links' own inertia and keeps the chain stable).

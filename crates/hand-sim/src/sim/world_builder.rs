@@ -3,7 +3,9 @@
 //!
 //! - Every moving hand link is a dynamic body whose frame is the link frame; fixed-joint
 //!   children (tip and contact frames) and the parked ring finger are merged into their
-//!   parent body. Finger joints are impulse joints with force-based position motors.
+//!   parent body. Finger joints are impulse joints; joint-space PD runs as explicit torques
+//!   (rapier 0.30's force-based motors fight the grip: they hold only a quarter as much of
+//!   the commanded fingertip force, and multibody motors are broken in this version).
 //! - The screwdriver body hangs on a spherical joint at its tip (roll, pitch and yaw about the
 //!   tip, as the reference's three revolute joints), damped by velocity motors; the cap turns
 //!   on a revolute joint. The screwdriver does not collide with the table (the joint holds it);
@@ -38,7 +40,8 @@ pub(crate) struct WorldHandles {
     /// Per hand link: its body and the link's pose in that body.
     pub link_bodies: Vec<(RigidBodyHandle, Isometry3<f64>)>,
     /// Finger joints in task order, with the hand joint index each drives.
-    pub finger_joints: [(ImpulseJointHandle, usize); HAND_TASK_DOF],
+    /// Finger joints in task order, as indices into the hand model's joints.
+    pub finger_joints: [usize; HAND_TASK_DOF],
     /// Fingertip sphere colliders (index, middle, thumb).
     pub fingertip_colliders: [ColliderHandle; 3],
     pub object_body: RigidBodyHandle,
@@ -57,6 +60,9 @@ pub(crate) fn build_world(
         contact_natural_frequency: config.contact_natural_frequency,
         // Coulomb friction (one cone per contact point) so tangential forces are reported.
         friction_model: FrictionModel::Coulomb,
+        // Rapier lets joints and contacts drift by this (default 1 mm) before correcting; over a
+        // four-joint finger that sagged 2.2 mm under grip, 0.1 mm brings it to 0.6 mm.
+        normalized_allowed_linear_error: 1e-4,
         ..IntegrationParameters::default()
     };
     let mut physics = Physics::new(params, Vector3::new(0.0, 0.0, config.gravity_z));
@@ -69,8 +75,7 @@ pub(crate) fn build_world(
         config,
         &kin.hand.world_from_link,
     )?;
-    let finger_joints =
-        add_finger_joints(&mut physics, &mut masses, model, config, &link_bodies, q);
+    let finger_joints = add_finger_joints(&mut physics, &mut masses, model, config, &link_bodies);
     let fingertip_colliders = fingertip_colliders(&physics, model, &link_bodies);
     let table_body = add_table(&mut physics, model, config);
     let (object_body, cap_body) = add_screwdriver(
@@ -220,11 +225,10 @@ fn add_finger_joints(
     model: &HandScrewdriverModel,
     config: &SimConfig,
     link_bodies: &[(RigidBodyHandle, Isometry3<f64>)],
-    q: &[f64],
-) -> [(ImpulseJointHandle, usize); HAND_TASK_DOF] {
+) -> [usize; HAND_TASK_DOF] {
     let hand: &RobotModel = &model.hand;
     let dofs = model.hand_dofs_of_task();
-    let mut out = [(ImpulseJointHandle::invalid(), 0); HAND_TASK_DOF];
+    let mut out = [0; HAND_TASK_DOF];
     for (t, &dof) in dofs.iter().enumerate() {
         let j = hand.dof_joints[dof];
         let joint = &hand.joints[j];
@@ -236,21 +240,11 @@ fn add_finger_joints(
             .local_frame2(body_from_child * frame)
             .contacts_enabled(false)
             .limits(JointAxis::AngX, [joint.limits.lower, joint.limits.upper])
-            .motor_model(JointAxis::AngX, MotorModel::ForceBased)
-            .motor_position(
-                JointAxis::AngX,
-                q[t],
-                config.joint_stiffness,
-                config.joint_damping,
-            )
-            .motor_max_force(JointAxis::AngX, config.max_joint_torque)
             .build();
-        out[t] = (
-            physics
-                .impulse_joints
-                .insert(parent_body, child_body, data, true),
-            j,
-        );
+        physics
+            .impulse_joints
+            .insert(parent_body, child_body, data, true);
+        out[t] = j;
         let axis = body_from_child.rotation * joint.axis.into_inner();
         add_armature(masses, child_body, &axis, config.joint_armature);
     }

@@ -21,8 +21,36 @@
 //! # Ok(()) }
 //! ```
 //!
-//! Limitations: collision geometry must be primitives (box, sphere, cylinder, capsule); URDF
-//! floating, planar and spherical joints are rejected.
+//! - [`HandWorld`]: the hand, the screwdriver and the table on rapier3d-f64 0.30
+//!   ([`Simulator`]): joint-space PD on the 12 finger joints (explicit torques, with the
+//!   reference's armature), the screwdriver on a damped spherical joint at its tip, the cap on
+//!   a free revolute joint, fingertip contact reports, seeded random starts with a settled grasp
+//!   ([`InitialState::random`]), targets held for an action with an optional linear ramp.
+//! - [`DepthCamera`]: a pinhole depth and segmentation camera ray cast against the world
+//!   (conventions in [`camera`]).
+//!
+//! ```no_run
+//! use hand_sim::*;
+//! # fn main() -> hand_sim::Result<()> {
+//! let model = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir())?;
+//! let mut world = HandWorld::new(model, SimConfig::default(), GraspConfig::default())?;
+//! let state = world.reset(&InitialState::random(7, &GraspConfig::default()))?;
+//! let (targets, _) = turn_targets(world.model(), &state.q, -0.13, 4.0, world.config().joint_stiffness)?;
+//! world.set_joint_targets(&targets)?;
+//! let report = world.step(1.0)?;
+//! let (depth, segmentation) = DepthCamera::new(CameraConfig::default())?.render(&world.render_primitives());
+//! # let _ = (report, depth, segmentation); Ok(()) }
+//! ```
+//!
+//! Limitations:
+//! - collision geometry must be primitives (box, sphere, cylinder, capsule); URDF floating,
+//!   planar and spherical joints are rejected;
+//! - the finger joints are rapier impulse joints, solved iteratively: under grip loads a link
+//!   sits up to about 1.3 mm from forward kinematics of the measured joint angles (1.2 mm at
+//!   rest on the thumb tip); the finger links do not collide with each other;
+//! - the index fingertip rests on the free-spinning cap and, from some random starts, loses
+//!   contact for moments while holding (measured: 7 of 20 seeds over 5 s); the middle finger
+//!   and thumb on the handle held in all 20.
 
 pub mod camera;
 pub mod error;

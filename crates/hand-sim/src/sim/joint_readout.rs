@@ -149,9 +149,18 @@ mod tests {
     #[test]
     fn unwrap_follows_turns() {
         let mut yaw = 3.0;
-        for wrapped in [-3.1, -2.5, 3.0, 2.0] {
+        // Turning positively through +pi: the wrapped angle jumps to -pi and climbs again.
+        for wrapped in [-3.1, -2.5, -1.0] {
             yaw = unwrap_angle(yaw, wrapped);
         }
-        assert!((yaw - (2.0 + std::f64::consts::TAU)).abs() < 1e-12, "{yaw}");
+        assert!(
+            (yaw - (-1.0 + std::f64::consts::TAU)).abs() < 1e-12,
+            "{yaw}"
+        );
+        // And back down through it.
+        for wrapped in [-2.5, 3.0, 2.0] {
+            yaw = unwrap_angle(yaw, wrapped);
+        }
+        assert!((yaw - 2.0).abs() < 1e-12, "{yaw}");
     }
 }

@@ -344,15 +344,10 @@ impl HandScrewdriverModel {
     /// Clamps task q into its limits in place; returns the clamped indices.
     pub fn clamp_task_q(&self, task_q: &mut [f64]) -> Result<Vec<usize>> {
         check_vector("task q", task_q, TASK_DOF)?;
-        let mut clamped = Vec::new();
-        for (i, (lo, hi)) in self.task_limits().into_iter().enumerate() {
-            let v = task_q[i].clamp(lo, hi);
-            if v != task_q[i] {
-                task_q[i] = v;
-                clamped.push(i);
-            }
-        }
-        Ok(clamped)
+        Ok(super::robot_model::clamp_into_limits(
+            task_q,
+            &self.task_limits(),
+        ))
     }
 }
 

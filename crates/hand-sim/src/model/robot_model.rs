@@ -193,14 +193,20 @@ impl RobotModel {
     /// Clamps q into the position limits in place; returns the indices that were clamped.
     pub fn clamp_to_limits(&self, q: &mut [f64]) -> Result<Vec<usize>> {
         crate::error::check_vector("q", q, self.dof())?;
-        let mut clamped = Vec::new();
-        for (i, (lo, hi)) in self.position_limits().into_iter().enumerate() {
-            let v = q[i].clamp(lo, hi);
-            if v != q[i] {
-                clamped.push(i);
-                q[i] = v;
-            }
-        }
-        Ok(clamped)
+        Ok(clamp_into_limits(q, &self.position_limits()))
     }
+}
+
+/// Clamps each `values[i]` into `limits[i]` (pairs beyond `values` are ignored); returns the
+/// indices that changed.
+pub(crate) fn clamp_into_limits(values: &mut [f64], limits: &[(f64, f64)]) -> Vec<usize> {
+    let mut clamped = Vec::new();
+    for (i, (v, &(lo, hi))) in values.iter_mut().zip(limits).enumerate() {
+        let c = v.clamp(lo, hi);
+        if c != *v {
+            *v = c;
+            clamped.push(i);
+        }
+    }
+    clamped
 }

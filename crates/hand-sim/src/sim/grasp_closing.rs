@@ -5,7 +5,7 @@ use rand::{rngs::StdRng, Rng, SeedableRng};
 
 use super::simulator::InitialState;
 use super::world_builder::shared_shape;
-use crate::error::Result;
+use crate::error::{HandSimError, Result};
 use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
 use crate::model::inverse_kinematics::{IkConfig, IkResult};
 
@@ -37,6 +37,26 @@ impl Default for GraspConfig {
             settle_secs: 0.6,
             closing_passes: 3,
         }
+    }
+}
+
+impl GraspConfig {
+    /// Checks the fields once; [`crate::HandWorld::new`] calls it.
+    pub fn validate(&self) -> Result<()> {
+        let checks = [
+            ("GraspConfig.grip_force_n", self.grip_force_n),
+            ("GraspConfig.settle_secs", self.settle_secs),
+        ];
+        for (what, value) in checks {
+            if !(value >= 0.0 && value.is_finite()) {
+                return Err(HandSimError::InvalidParameter {
+                    what,
+                    value,
+                    reason: "must be non-negative and finite",
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -114,6 +134,18 @@ pub fn nearest_object_point(
     Ok(best)
 }
 
+/// Unit outward normal of the screwdriver's surface at its point nearest to `world_point`
+/// (the direction from that surface point to `world_point`, flipped when inside), with the
+/// surface point; `None` when the point lies exactly on the surface.
+pub fn outward_normal(
+    model: &HandScrewdriverModel,
+    q: &[f64],
+    world_point: &Point3<f64>,
+) -> Result<Option<(Point3<f64>, Vector3<f64>)>> {
+    let (surface, signed) = nearest_object_point(model, q, world_point)?;
+    Ok((signed.abs() > 1e-12).then(|| (surface, (world_point - surface) / signed)))
+}
+
 /// A closed grasp: the touching configuration and the joint targets that press from it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClosedGrasp {
@@ -138,18 +170,15 @@ pub fn closed_grasp(
     let tips = model.fingertip_positions(&kin);
     let mut goals = [None; 3];
     for (k, tip) in tips.iter().enumerate() {
-        let (surface, signed) = nearest_object_point(model, q, tip)?;
-        if signed.abs() > 1e-12 {
-            goals[k] = Some(surface + (tip - surface) / signed * model.fingertip_radius);
-        }
+        goals[k] =
+            outward_normal(model, q, tip)?.map(|(surface, n)| surface + n * model.fingertip_radius);
     }
     let touch = model.fingertip_ik(q, &goals, &IkConfig::default())?;
     let kin = model.kinematics(&touch.q)?;
     let mut normals = [Vector3::zeros(); 3];
     for (k, tip) in model.fingertip_positions(&kin).iter().enumerate() {
-        let (surface, signed) = nearest_object_point(model, &touch.q, tip)?;
-        if signed.abs() > 1e-12 {
-            normals[k] = (tip - surface) / signed;
+        if let Some((_, n)) = outward_normal(model, &touch.q, tip)? {
+            normals[k] = n;
         }
     }
     let forces = std::array::from_fn(|k| -normals[k] * grip_force_n[k]);

@@ -18,6 +18,7 @@ use super::simulator::{
 use super::world_builder::{build_world, WorldHandles};
 use crate::error::{check_finite, HandSimError, Result};
 use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
+use crate::model::robot_model::clamp_into_limits;
 
 /// Height of the handle's top above the tip (m), for the drop check.
 const HANDLE_TOP: f64 = 0.2;
@@ -70,20 +71,7 @@ impl HandWorld {
     /// A world at the nominal start (fingers at the default pose, not yet closed).
     pub fn new(model: HandScrewdriverModel, config: SimConfig, grasp: GraspConfig) -> Result<Self> {
         config.validate()?;
-        if !(grasp.grip_force_n >= 0.0 && grasp.grip_force_n.is_finite()) {
-            return Err(HandSimError::InvalidParameter {
-                what: "GraspConfig.grip_force_n",
-                value: grasp.grip_force_n,
-                reason: "must be non-negative and finite",
-            });
-        }
-        if !(grasp.settle_secs >= 0.0 && grasp.settle_secs.is_finite()) {
-            return Err(HandSimError::InvalidParameter {
-                what: "GraspConfig.settle_secs",
-                value: grasp.settle_secs,
-                reason: "must be non-negative and finite",
-            });
-        }
+        grasp.validate()?;
         let initial = InitialState::nominal();
         let q = initial.task_q();
         let (physics, handles) = build_world(&model, &config, &q)?;
@@ -266,15 +254,9 @@ impl Simulator for HandWorld {
             });
         }
         check_finite("joint targets", targets)?;
-        let limits = self.model.task_limits();
         let mut to = [0.0; HAND_TASK_DOF];
-        let mut clamped = Vec::new();
-        for (i, v) in to.iter_mut().enumerate() {
-            *v = targets[i].clamp(limits[i].0, limits[i].1);
-            if *v != targets[i] {
-                clamped.push(i);
-            }
-        }
+        to.copy_from_slice(&targets[..HAND_TASK_DOF]);
+        let clamped = clamp_into_limits(&mut to, &self.model.task_limits());
         self.ramp = TargetRamp {
             from: self.ramp.current(),
             to,

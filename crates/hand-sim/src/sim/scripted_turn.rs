@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use super::grasp_closing::nearest_object_point;
+use super::grasp_closing::outward_normal;
 use crate::error::Result;
 use crate::model::hand_screwdriver::{HandScrewdriverModel, TaskLayout, TASK_DOF};
 use crate::model::inverse_kinematics::{IkConfig, IkResult};
@@ -36,9 +36,8 @@ pub fn turn_targets(
     let mut forces = [Vector3::zeros(); 3];
     for (k, goal) in goals.iter().enumerate() {
         let Some(goal) = goal else { continue };
-        let (surface, signed) = nearest_object_point(model, &q_goal, goal)?;
-        if signed.abs() > 1e-12 {
-            forces[k] = -(goal - surface) / signed * grip_force_n;
+        if let Some((_, n)) = outward_normal(model, &q_goal, goal)? {
+            forces[k] = -n * grip_force_n;
         }
     }
     let targets = model.targets_for_fingertip_forces(&moved.q, &forces, joint_stiffness)?;

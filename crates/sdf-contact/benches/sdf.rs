@@ -1,0 +1,64 @@
+//! SDF and gradient of the screwdriver composite, and of its grid and mesh versions.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use nalgebra::Point3;
+use rand::{Rng, SeedableRng};
+use sdf_contact::{GridSdf, Sdf};
+
+fn points(n: usize) -> Vec<Point3<f64>> {
+    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    (0..n)
+        .map(|_| {
+            Point3::new(
+                rng.gen_range(-0.05..0.05),
+                rng.gen_range(-0.05..0.05),
+                rng.gen_range(-0.01..0.23),
+            )
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let shape = common::screwdriver();
+    let pts = points(1024);
+    c.bench_function(
+        "screwdriver composite: distance + gradient, 1024 points",
+        |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for p in &pts {
+                    let (d, g) = shape.distance_and_gradient(black_box(p));
+                    acc += d + g.x;
+                }
+                acc
+            })
+        },
+    );
+    let grid = GridSdf::sample(
+        &shape,
+        Point3::new(-0.06, -0.06, -0.02),
+        Point3::new(0.06, 0.06, 0.24),
+        0.001,
+    )
+    .unwrap();
+    c.bench_function(
+        "grid (1 mm) of the screwdriver: distance + gradient, 1024 points",
+        |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for p in &pts {
+                    let (d, g) = grid.distance_and_gradient(black_box(p));
+                    acc += d + g.x;
+                }
+                acc
+            })
+        },
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,113 @@
+//! The [`Sdf`] trait, a closure adapter and the world-frame wrapper.
+
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::error::{check_finite, Result};
+
+/// A signed distance field in its object's frame: metres, negative inside.
+///
+/// `distance_and_gradient` returns the gradient of the distance, of unit norm wherever the
+/// distance is differentiable (everywhere but the medial axis and the surface's creases).
+/// The two methods are infallible and allocation-free so they can run in inner loops; use
+/// [`Sdf::try_distance_and_gradient`] at a boundary where the point may be NaN.
+pub trait Sdf {
+    /// Signed distance at `p` (object frame, m).
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        self.distance_and_gradient(p).0
+    }
+
+    /// Signed distance at `p` and its gradient (object frame).
+    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>);
+
+    /// As [`Sdf::distance_and_gradient`], with an `Err` if `p` is not finite.
+    fn try_distance_and_gradient(&self, p: &Point3<f64>) -> Result<(f64, Vector3<f64>)> {
+        check_finite("point", p.coords.as_slice())?;
+        Ok(self.distance_and_gradient(p))
+    }
+}
+
+impl<S: Sdf + ?Sized> Sdf for Box<S> {
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        (**self).distance(p)
+    }
+    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
+        (**self).distance_and_gradient(p)
+    }
+}
+
+impl<S: Sdf + ?Sized> Sdf for &S {
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        (**self).distance(p)
+    }
+    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
+        (**self).distance_and_gradient(p)
+    }
+}
+
+/// An SDF given by a closure returning (distance, gradient): for tests and quick experiments.
+#[derive(Clone, Copy)]
+pub struct SdfFn<F>(pub F);
+
+impl<F> std::fmt::Debug for SdfFn<F> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SdfFn(..)")
+    }
+}
+
+impl<F: Fn(&Point3<f64>) -> (f64, Vector3<f64>)> Sdf for SdfFn<F> {
+    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
+        (self.0)(p)
+    }
+}
+
+/// An object-frame SDF seen from the world: `world_from_object` places the object.
+#[derive(Debug, Clone)]
+pub struct WorldSdf<S> {
+    /// The SDF in the object's frame.
+    pub sdf: S,
+    world_from_object: Isometry3<f64>,
+    object_from_world: Isometry3<f64>,
+}
+
+impl<S: Sdf> WorldSdf<S> {
+    /// Places `sdf` at `world_from_object`.
+    pub fn new(sdf: S, world_from_object: Isometry3<f64>) -> Self {
+        Self {
+            sdf,
+            world_from_object,
+            object_from_world: world_from_object.inverse(),
+        }
+    }
+
+    /// Moves the object; `Err` if the pose is not finite.
+    pub fn set_world_from_object(&mut self, world_from_object: Isometry3<f64>) -> Result<()> {
+        check_finite(
+            "world_from_object translation",
+            world_from_object.translation.vector.as_slice(),
+        )?;
+        check_finite(
+            "world_from_object rotation",
+            world_from_object.rotation.coords.as_slice(),
+        )?;
+        self.world_from_object = world_from_object;
+        self.object_from_world = world_from_object.inverse();
+        Ok(())
+    }
+
+    /// The object's pose.
+    pub fn world_from_object(&self) -> &Isometry3<f64> {
+        &self.world_from_object
+    }
+}
+
+impl<S: Sdf> Sdf for WorldSdf<S> {
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        self.sdf.distance(&(self.object_from_world * p))
+    }
+    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
+        let (d, g) = self
+            .sdf
+            .distance_and_gradient(&(self.object_from_world * p));
+        (d, self.world_from_object.rotation * g)
+    }
+}

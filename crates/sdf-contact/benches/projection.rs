@@ -6,25 +6,18 @@ mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::DVector;
-use sdf_contact::{ContactModel, ContactProjector, ProjectorConfig};
+use sdf_contact::{ContactProjector, ProjectorConfig};
 
-/// Starts whose contacts are all between 4 and 6 mm off the surface.
+/// Starts with all three contacts 5 mm off the surface.
 fn starts_5mm(model: &common::ThreeFingers) -> Vec<DVector<f64>> {
-    model
-        .random_starts(4000, 11)
-        .into_iter()
-        .filter(|q| {
-            let d = model.evaluate(q).unwrap().distances;
-            d.iter().all(|d| (0.004..=0.006).contains(d))
-        })
-        .take(16)
-        .collect()
+    let lm = ContactProjector::new(ProjectorConfig::levenberg_marquardt()).unwrap();
+    model.starts_off_surface(0.005, 32, 11, |q| lm.project(model, q, None).unwrap().q)
 }
 
 fn bench(c: &mut Criterion) {
     let model = common::ThreeFingers::new();
     let starts = starts_5mm(&model);
-    assert!(!starts.is_empty());
+    assert!(starts.len() >= 16, "{} starts", starts.len());
     for (name, config) in [
         (
             "levenberg-marquardt",

@@ -7,7 +7,7 @@ mod common;
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::Point3;
 use rand::{Rng, SeedableRng};
-use sdf_contact::{GridSdf, Sdf};
+use sdf_contact::{sample_surface, GridSdf, Sdf};
 
 fn points(n: usize) -> Vec<Point3<f64>> {
     let mut rng = rand::rngs::StdRng::seed_from_u64(1);
@@ -31,6 +31,34 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let mut acc = 0.0;
                 for p in &pts {
+                    let (d, g) = shape.distance_and_gradient(black_box(p));
+                    acc += d + g.x;
+                }
+                acc
+            })
+        },
+    );
+    c.bench_function("screwdriver composite: distance only, 1024 points", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for p in &pts {
+                acc += shape.distance(black_box(p));
+            }
+            acc
+        })
+    });
+    let near: Vec<Point3<f64>> = sample_surface(&shape, 1024, 5)
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(i, s)| s.point + s.normal * (0.02 * (i as f64 / 1024.0) - 0.005))
+        .collect();
+    c.bench_function(
+        "screwdriver composite: distance + gradient, 1024 points 5 mm in to 15 mm out",
+        |b| {
+            b.iter(|| {
+                let mut acc = 0.0;
+                for p in &near {
                     let (d, g) = shape.distance_and_gradient(black_box(p));
                     acc += d + g.x;
                 }

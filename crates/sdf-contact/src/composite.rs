@@ -1,136 +1,131 @@
-//! Rigid transforms and unions of SDFs; a [`Composite`] is a union of placed primitives.
+//! [`Composite`]: a union of placed primitives, the shape description shared by projection
+//! (its SDF) and perception (its surface samples, see [`crate::sample_surface`]).
 
-use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::error::{check_finite, Result, SdfError};
-use crate::primitives::Primitive;
+use crate::error::{Result, SdfError};
+use crate::primitives::{Capsule, Cuboid, Cylinder, Primitive, SignedSquare, Sphere};
 use crate::sdf::Sdf;
+use crate::transformed::Transformed;
 
-/// An SDF placed in a parent frame by `parent_from_shape` (a rigid transform keeps distances).
-#[derive(Debug, Clone)]
-pub struct Transformed<S> {
-    /// The shape in its own frame.
-    pub shape: S,
-    parent_from_shape: Isometry3<f64>,
-    // shape_from_parent as a matrix and the shape's origin in the parent: a matrix-vector
-    // product is cheaper than a quaternion rotation in the inner loop.
-    shape_from_parent_rotation: Matrix3<f64>,
-    origin_in_parent: Vector3<f64>,
-}
-
-impl<S: Sdf> Transformed<S> {
-    /// Places `shape` at `parent_from_shape`; `Err` if the pose is not finite.
-    pub fn new(shape: S, parent_from_shape: Isometry3<f64>) -> Result<Self> {
-        check_finite(
-            "parent_from_shape translation",
-            parent_from_shape.translation.vector.as_slice(),
-        )?;
-        check_finite(
-            "parent_from_shape rotation",
-            parent_from_shape.rotation.coords.as_slice(),
-        )?;
-        Ok(Self {
-            shape,
-            parent_from_shape,
-            shape_from_parent_rotation: parent_from_shape
-                .rotation
-                .to_rotation_matrix()
-                .matrix()
-                .transpose(),
-            origin_in_parent: parent_from_shape.translation.vector,
-        })
-    }
-
-    /// Where the shape sits in the parent frame.
-    pub fn parent_from_shape(&self) -> &Isometry3<f64> {
-        &self.parent_from_shape
-    }
-}
-
-impl<S: Sdf> Sdf for Transformed<S> {
-    #[inline]
-    fn distance(&self, p: &Point3<f64>) -> f64 {
-        let local = self.shape_from_parent_rotation * (p.coords - self.origin_in_parent);
-        self.shape.distance(&Point3::from(local))
-    }
-
-    #[inline]
-    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
-        let local = self.shape_from_parent_rotation * (p.coords - self.origin_in_parent);
-        let (d, g) = self.shape.distance_and_gradient(&Point3::from(local));
-        (d, self.shape_from_parent_rotation.tr_mul(&g))
-    }
-}
-
-/// The union of SDFs: the minimum distance, with the gradient of the nearest part.
+/// A union of primitives, each placed in the object's frame.
 ///
-/// Inside an overlap of parts the value is the nearest part's (an upper bound of the true
-/// depth): exact outside and on the surface, which is where contacts live.
+/// The value is the minimum over the parts and the gradient is the nearest part's. For speed
+/// the parts are also kept grouped by kind, and a query first picks the nearest part by
+/// sign(d) d^2 (one square root for a cylinder, none for a box), then evaluates only that
+/// part's distance and gradient.
 #[derive(Debug, Clone)]
-pub struct Union<S> {
-    parts: Vec<S>,
+pub struct Composite {
+    parts: Vec<Transformed<Primitive>>,
+    spheres: Vec<Transformed<Sphere>>,
+    capsules: Vec<Transformed<Capsule>>,
+    cylinders: Vec<Transformed<Cylinder>>,
+    cuboids: Vec<Transformed<Cuboid>>,
 }
-
-impl<S: Sdf> Union<S> {
-    /// `Err` if `parts` is empty.
-    pub fn new(parts: Vec<S>) -> Result<Self> {
-        if parts.is_empty() {
-            return Err(SdfError::Empty("union"));
-        }
-        Ok(Self { parts })
-    }
-
-    /// The parts.
-    pub fn parts(&self) -> &[S] {
-        &self.parts
-    }
-
-    /// Signed distance, gradient and the index of the nearest part.
-    pub fn nearest_part(&self, p: &Point3<f64>) -> (f64, Vector3<f64>, usize) {
-        let mut best = (f64::INFINITY, Vector3::z(), 0);
-        for (i, part) in self.parts.iter().enumerate() {
-            if part.distance(p) < best.0 {
-                let (d, g) = part.distance_and_gradient(p);
-                best = (d, g, i);
-            }
-        }
-        best
-    }
-}
-
-impl<S: Sdf> Sdf for Union<S> {
-    fn distance(&self, p: &Point3<f64>) -> f64 {
-        self.parts
-            .iter()
-            .map(|s| s.distance(p))
-            .fold(f64::INFINITY, f64::min)
-    }
-
-    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
-        // One pass of distances, then the gradient of the winner only.
-        let mut best = (f64::INFINITY, 0);
-        for (i, part) in self.parts.iter().enumerate() {
-            let d = part.distance(p);
-            if d < best.0 {
-                best = (d, i);
-            }
-        }
-        self.parts[best.1].distance_and_gradient(p)
-    }
-}
-
-/// A union of primitives placed in the object's frame: the shape description shared by
-/// projection (its SDF) and perception (its surface samples, see [`crate::sample_surface`]).
-pub type Composite = Union<Transformed<Primitive>>;
 
 impl Composite {
     /// A composite from (primitive, object_from_primitive) pairs; `Err` if empty or a pose is
     /// not finite.
     pub fn from_parts(parts: Vec<(Primitive, Isometry3<f64>)>) -> Result<Self> {
-        let placed = parts
-            .into_iter()
-            .map(|(shape, pose)| Transformed::new(shape, pose))
-            .collect::<Result<Vec<_>>>()?;
-        Union::new(placed)
+        if parts.is_empty() {
+            return Err(SdfError::Empty("composite"));
+        }
+        let mut out = Self {
+            parts: Vec::with_capacity(parts.len()),
+            spheres: Vec::new(),
+            capsules: Vec::new(),
+            cylinders: Vec::new(),
+            cuboids: Vec::new(),
+        };
+        for (shape, pose) in parts {
+            out.parts.push(Transformed::new(shape, pose)?);
+            match shape {
+                Primitive::Sphere(s) => out.spheres.push(Transformed::new(s, pose)?),
+                Primitive::Capsule(s) => out.capsules.push(Transformed::new(s, pose)?),
+                Primitive::Cylinder(s) => out.cylinders.push(Transformed::new(s, pose)?),
+                Primitive::Cuboid(s) => out.cuboids.push(Transformed::new(s, pose)?),
+            }
+        }
+        Ok(out)
+    }
+
+    /// The placed parts, in the order given.
+    pub fn parts(&self) -> &[Transformed<Primitive>] {
+        &self.parts
+    }
+}
+
+/// Which typed list and index holds the nearest part.
+#[derive(Clone, Copy)]
+enum Kind {
+    Sphere,
+    Capsule,
+    Cylinder,
+    Cuboid,
+}
+
+#[inline(always)]
+fn fold_nearest<S: SignedSquare>(
+    parts: &[Transformed<S>],
+    kind: Kind,
+    p: &Point3<f64>,
+    best: &mut (f64, Kind, usize),
+) {
+    for (i, part) in parts.iter().enumerate() {
+        let s = part.signed_square(p);
+        if s < best.0 {
+            *best = (s, kind, i);
+        }
+    }
+}
+
+impl Composite {
+    /// The nearest part by sign(d) d^2 (cheap), in a fixed order so ties resolve the same way.
+    #[inline(always)]
+    fn nearest(&self, p: &Point3<f64>) -> (f64, Kind, usize) {
+        let mut best = (f64::INFINITY, Kind::Cylinder, usize::MAX);
+        fold_nearest(&self.spheres, Kind::Sphere, p, &mut best);
+        fold_nearest(&self.capsules, Kind::Capsule, p, &mut best);
+        fold_nearest(&self.cylinders, Kind::Cylinder, p, &mut best);
+        fold_nearest(&self.cuboids, Kind::Cuboid, p, &mut best);
+        best
+    }
+
+    fn winner_distance_and_gradient(
+        &self,
+        kind: Kind,
+        i: usize,
+        p: &Point3<f64>,
+    ) -> (f64, Vector3<f64>) {
+        let part: Option<(f64, Vector3<f64>)> = match kind {
+            Kind::Sphere => self.spheres.get(i).map(|s| s.distance_and_gradient(p)),
+            Kind::Capsule => self.capsules.get(i).map(|s| s.distance_and_gradient(p)),
+            Kind::Cylinder => self.cylinders.get(i).map(|s| s.distance_and_gradient(p)),
+            Kind::Cuboid => self.cuboids.get(i).map(|s| s.distance_and_gradient(p)),
+        };
+        // Only a NaN point finds no nearest part.
+        part.unwrap_or((f64::NAN, Vector3::repeat(f64::NAN)))
+    }
+}
+
+impl Sdf for Composite {
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        let (s, _, i) = self.nearest(p);
+        if i == usize::MAX {
+            return f64::NAN;
+        }
+        s.abs().sqrt().copysign(s)
+    }
+
+    fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
+        let (_, kind, i) = self.nearest(p);
+        self.winner_distance_and_gradient(kind, i, p)
+    }
+
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        self.parts
+            .iter()
+            .map(|s| s.lower_bound(p))
+            .fold(f64::INFINITY, f64::min)
     }
 }

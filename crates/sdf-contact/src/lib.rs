@@ -36,8 +36,10 @@ mod projection;
 mod projector_config;
 mod sampling;
 mod sdf;
+mod transformed;
+mod union;
 
-pub use composite::{Composite, Transformed, Union};
+pub use composite::Composite;
 pub use contact_model::{ContactEval, ContactModel};
 pub use contact_projector::ContactProjector;
 pub use error::{Result, SdfError};
@@ -48,3 +50,5 @@ pub use projection::{Projection, ProjectionStatus};
 pub use projector_config::{ProjectionMethod, ProjectorConfig};
 pub use sampling::{sample_surface, SurfacePoint};
 pub use sdf::{Sdf, SdfFn, WorldSdf};
+pub use transformed::Transformed;
+pub use union::Union;

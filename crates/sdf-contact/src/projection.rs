@@ -97,9 +97,9 @@ impl<'a> Objective<'a> {
     }
 
     /// The proximal step of the regularisers with step `eta` (Algorithm 1, line 3: "apply
-    /// regularization to penalize object motion"): q <- argmin_x |x - q|^2 / (2 eta)
-    /// + lambda/2 |x_object - q_object,0|^2 + mu/2 |x - q_prev|^2, solved entry by entry. Unlike
-    /// a gradient step on the same terms it is stable for any eta * lambda.
+    /// regularization to penalize object motion"): q <- argmin_x of |x - q|^2 / (2 eta) plus
+    /// lambda/2 |x_object - q_object,0|^2 plus mu/2 |x - q_prev|^2, solved entry by entry.
+    /// Unlike a gradient step on the same terms it is stable for any eta * lambda.
     pub fn proximal_step(&self, q: &mut DVector<f64>, eta: f64) {
         let mut weight = DVector::from_element(q.len(), 1.0);
         let mut pulled = q.clone();

@@ -20,8 +20,8 @@ pub struct SurfacePoint {
 /// `count` points uniform by area on the outer surface of `composite`, reproducible for `seed`.
 ///
 /// A part is drawn with probability proportional to its area and a point uniform on it; points
-/// buried inside another part (deeper than 1e-9 m) are rejected, so the samples are uniform on
-/// the union's visible surface. `Err` if nearly nothing of the surface is outside the other parts
+/// inside another part, or on a face glued to another part's face, are rejected (see
+/// `visible`), so the samples are uniform on the union's outer surface. `Err` if nearly nothing of the surface is outside the other parts
 /// (more than 1000 rejections per accepted point).
 pub fn sample_surface(composite: &Composite, count: usize, seed: u64) -> Result<Vec<SurfacePoint>> {
     let parts = composite.parts();
@@ -41,18 +41,33 @@ pub fn sample_surface(composite: &Composite, count: usize, seed: u64) -> Result<
         let (local, local_normal) = part.shape.sample_surface(&mut rng);
         let pose = part.parent_from_shape();
         let point = pose * local;
-        let buried = parts
-            .iter()
-            .enumerate()
-            .any(|(j, other)| j != i && other.distance(&point) < -1e-9);
-        if !buried {
-            out.push(SurfacePoint {
-                point,
-                normal: pose.rotation * local_normal,
-            });
+        let normal = pose.rotation * local_normal;
+        if visible(composite, i, &point, &normal) {
+            out.push(SurfacePoint { point, normal });
         }
     }
     Ok(out)
+}
+
+/// A point of part `i` is on the union's outer surface unless another part contains it, or
+/// touches it with an opposite normal (two faces glued together), or touches it with the same
+/// normal and comes first (two flush faces: keep one).
+fn visible(composite: &Composite, i: usize, point: &Point3<f64>, normal: &Vector3<f64>) -> bool {
+    const TOUCH: f64 = 1e-9;
+    composite.parts().iter().enumerate().all(|(j, other)| {
+        if j == i {
+            return true;
+        }
+        let d = other.distance(point);
+        if d < -TOUCH {
+            return false;
+        }
+        if d > TOUCH {
+            return true;
+        }
+        let (_, g) = other.distance_and_gradient(point);
+        g.dot(normal) >= 0.0 && j > i
+    })
 }
 
 fn pick(areas: &[f64], mut u: f64) -> usize {

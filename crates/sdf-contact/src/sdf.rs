@@ -19,6 +19,12 @@ pub trait Sdf {
     /// Signed distance at `p` and its gradient (object frame).
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>);
 
+    /// A cheap lower bound of the distance at `p` (no square root), used by [`crate::Union`]
+    /// to skip parts that cannot be nearest. The default, minus infinity, never skips.
+    fn lower_bound(&self, _p: &Point3<f64>) -> f64 {
+        f64::NEG_INFINITY
+    }
+
     /// As [`Sdf::distance_and_gradient`], with an `Err` if `p` is not finite.
     fn try_distance_and_gradient(&self, p: &Point3<f64>) -> Result<(f64, Vector3<f64>)> {
         check_finite("point", p.coords.as_slice())?;
@@ -33,6 +39,9 @@ impl<S: Sdf + ?Sized> Sdf for Box<S> {
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         (**self).distance_and_gradient(p)
     }
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        (**self).lower_bound(p)
+    }
 }
 
 impl<S: Sdf + ?Sized> Sdf for &S {
@@ -41,6 +50,9 @@ impl<S: Sdf + ?Sized> Sdf for &S {
     }
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         (**self).distance_and_gradient(p)
+    }
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        (**self).lower_bound(p)
     }
 }
 

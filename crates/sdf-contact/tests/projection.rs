@@ -93,6 +93,25 @@ fn both_projectors_reach_epsilon_from_200_starts_and_lm_needs_far_fewer_iteratio
 }
 
 #[test]
+fn from_5_mm_off_the_surface() {
+    let model = ThreeFingers::new();
+    let lm = ContactProjector::new(ProjectorConfig::levenberg_marquardt()).unwrap();
+    let starts =
+        model.starts_off_surface(0.005, 32, 11, |q| lm.project(&model, q, None).unwrap().q);
+    assert!(starts.len() >= 16, "{} starts", starts.len());
+    let (gd, _) = run(ProjectorConfig::default(), &starts);
+    let (lm, _) = run(ProjectorConfig::levenberg_marquardt(), &starts);
+    println!(
+        "5 mm starts ({}): GD median {} max {}; LM median {} max {}",
+        starts.len(),
+        gd[gd.len() / 2],
+        gd[gd.len() - 1],
+        lm[lm.len() / 2],
+        lm[lm.len() - 1]
+    );
+}
+
+#[test]
 fn smoothness_term_keeps_the_projection_near_the_previous_configuration() {
     // q_prev: a configuration in contact; q0: the next plan's q, its finger joints moved by up
     // to 0.15 rad (the fingertips would slide or leave); the object where q_prev had it.

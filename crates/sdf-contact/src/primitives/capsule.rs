@@ -47,7 +47,28 @@ impl Capsule {
     }
 }
 
+impl super::SignedSquare for Capsule {
+    #[inline(always)]
+    fn signed_square(&self, p: &Point3<f64>) -> f64 {
+        let d = self.distance(p);
+        d * d.abs()
+    }
+}
+
 impl Sdf for Capsule {
+    #[inline(always)]
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        let z = p.z.clamp(-self.half_length, self.half_length);
+        Vector3::new(p.x, p.y, p.z - z).norm() - self.radius
+    }
+
+    /// The enclosing box's distance bound.
+    #[inline(always)]
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        (p.x.abs().max(p.y.abs()) - self.radius).max(p.z.abs() - self.half_length - self.radius)
+    }
+
+    #[inline(always)]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         let z = p.z.clamp(-self.half_length, self.half_length);
         let v = Vector3::new(p.x, p.y, p.z - z);

@@ -58,7 +58,30 @@ impl Cuboid {
     }
 }
 
+impl super::SignedSquare for Cuboid {
+    /// No square root.
+    #[inline(always)]
+    fn signed_square(&self, p: &Point3<f64>) -> f64 {
+        let q = p.coords.abs() - self.half_extents;
+        let inside = q.max().min(0.0);
+        q.map(|v| v.max(0.0)).norm_squared() - inside * inside
+    }
+}
+
 impl Sdf for Cuboid {
+    #[inline(always)]
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        let q = p.coords.abs() - self.half_extents;
+        q.map(|v| v.max(0.0)).norm() + q.max().min(0.0)
+    }
+
+    /// The largest face distance: exact inside, a bound outside.
+    #[inline(always)]
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        (p.coords.abs() - self.half_extents).max()
+    }
+
+    #[inline(always)]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         let sign = p.coords.map(|v| if v >= 0.0 { 1.0 } else { -1.0 });
         let q = p.coords.abs() - self.half_extents;

@@ -66,23 +66,65 @@ impl Cylinder {
     }
 }
 
+impl super::SignedSquare for Cylinder {
+    /// One square root (the radius), none for the outside distance.
+    #[inline(always)]
+    fn signed_square(&self, p: &Point3<f64>) -> f64 {
+        let dr = (p.x * p.x + p.y * p.y).sqrt() - self.radius;
+        let dz = p.z.abs() - self.half_height;
+        let (er, ez) = (dr.max(0.0), dz.max(0.0));
+        let inside = dr.max(dz).min(0.0);
+        er * er + ez * ez - inside * inside
+    }
+}
+
 impl Sdf for Cylinder {
+    #[inline(always)]
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        // Branch-free: the inside term is 0 outside, the outside term is 0 inside.
+        let dr = (p.x * p.x + p.y * p.y).sqrt() - self.radius;
+        let dz = p.z.abs() - self.half_height;
+        let (er, ez) = (dr.max(0.0), dz.max(0.0));
+        (er * er + ez * ez).sqrt() + dr.max(dz).min(0.0)
+    }
+
+    /// The enclosing box's distance bound.
+    #[inline(always)]
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        (p.x.abs().max(p.y.abs()) - self.radius).max(p.z.abs() - self.half_height)
+    }
+
+    #[inline(always)]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         let rho = (p.x * p.x + p.y * p.y).sqrt();
-        let radial = if rho > 0.0 {
-            Vector3::new(p.x / rho, p.y / rho, 0.0)
-        } else {
-            Vector3::x()
-        };
-        let axial = Vector3::new(0.0, 0.0, if p.z >= 0.0 { 1.0 } else { -1.0 });
+        let sz = if p.z >= 0.0 { 1.0 } else { -1.0 };
         let dr = rho - self.radius;
         let dz = p.z.abs() - self.half_height;
         if dr <= 0.0 && dz <= 0.0 {
             // Inside: the nearer of the side and the cap.
-            return if dr > dz { (dr, radial) } else { (dz, axial) };
+            return if dr > dz && rho > 0.0 {
+                (dr, Vector3::new(p.x / rho, p.y / rho, 0.0))
+            } else if dr > dz {
+                (dr, Vector3::x())
+            } else {
+                (dz, Vector3::new(0.0, 0.0, sz))
+            };
         }
-        let (er, ez) = (dr.max(0.0), dz.max(0.0));
-        let d = (er * er + ez * ez).sqrt();
-        (d, (radial * er + axial * ez) / d)
+        if dz <= 0.0 {
+            // Beside the side wall: no second square root.
+            let inv = 1.0 / rho;
+            return (dr, Vector3::new(p.x * inv, p.y * inv, 0.0));
+        }
+        if dr <= 0.0 {
+            // Above or below a cap.
+            return (dz, Vector3::new(0.0, 0.0, sz));
+        }
+        // Beyond the rim: towards the circle edge, with one division for both factors.
+        let d = (dr * dr + dz * dz).sqrt();
+        let inv = 1.0 / (d * rho);
+        (
+            d,
+            Vector3::new(p.x * dr * inv, p.y * dr * inv, sz * dz * rho * inv),
+        )
     }
 }

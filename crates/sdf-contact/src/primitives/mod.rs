@@ -15,6 +15,14 @@ use rand::Rng;
 
 use crate::sdf::Sdf;
 
+/// sign(d) d^2 of the signed distance d: monotone in d, so a union can pick its nearest part
+/// without the square roots and divisions of the distance and gradient.
+#[doc(hidden)]
+pub trait SignedSquare {
+    /// sign(d) d^2 at `p`.
+    fn signed_square(&self, p: &Point3<f64>) -> f64;
+}
+
 /// One of the primitive shapes, so a composite of them is a flat, monomorphic list.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Primitive {
@@ -51,6 +59,26 @@ impl Primitive {
 }
 
 impl Sdf for Primitive {
+    #[inline]
+    fn distance(&self, p: &Point3<f64>) -> f64 {
+        match self {
+            Primitive::Sphere(s) => s.distance(p),
+            Primitive::Capsule(s) => s.distance(p),
+            Primitive::Cylinder(s) => s.distance(p),
+            Primitive::Cuboid(s) => s.distance(p),
+        }
+    }
+
+    #[inline]
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        match self {
+            Primitive::Sphere(s) => s.lower_bound(p),
+            Primitive::Capsule(s) => s.lower_bound(p),
+            Primitive::Cylinder(s) => s.lower_bound(p),
+            Primitive::Cuboid(s) => s.lower_bound(p),
+        }
+    }
+
     #[inline]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         match self {

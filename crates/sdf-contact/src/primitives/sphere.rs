@@ -44,11 +44,27 @@ pub(crate) fn unit_sphere<R: Rng>(rng: &mut R) -> Vector3<f64> {
     Vector3::new(s * phi.cos(), s * phi.sin(), z)
 }
 
+impl super::SignedSquare for Sphere {
+    #[inline(always)]
+    fn signed_square(&self, p: &Point3<f64>) -> f64 {
+        let d = p.coords.norm() - self.radius;
+        d * d.abs()
+    }
+}
+
 impl Sdf for Sphere {
+    #[inline(always)]
     fn distance(&self, p: &Point3<f64>) -> f64 {
         p.coords.norm() - self.radius
     }
 
+    /// The enclosing cube's distance bound.
+    #[inline(always)]
+    fn lower_bound(&self, p: &Point3<f64>) -> f64 {
+        p.x.abs().max(p.y.abs()).max(p.z.abs()) - self.radius
+    }
+
+    #[inline(always)]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         let r = p.coords.norm();
         let g = if r > 0.0 { p.coords / r } else { Vector3::z() };

@@ -36,6 +36,9 @@ pub const TIP_RADIUS: f64 = 0.0137;
 pub const LENGTHS: [f64; 3] = [0.054, 0.0384, 0.0443];
 pub const NOMINAL_JOINTS: [f64; 4] = [0.0, 0.6, 0.8, 0.6];
 
+/// A revolute joint's world axis and a point on it.
+pub type JointAxis = (Vector3<f64>, Point3<f64>);
+
 /// One finger: j0 about the base's z, j1-j3 about the current y, links along x.
 #[derive(Debug, Clone)]
 pub struct Finger {
@@ -44,7 +47,7 @@ pub struct Finger {
 
 impl Finger {
     /// Tip position and the joints' (world axis, world origin).
-    pub fn forward(&self, q: &[f64]) -> (Point3<f64>, [(Vector3<f64>, Point3<f64>); 4]) {
+    pub fn forward(&self, q: &[f64]) -> (Point3<f64>, [JointAxis; 4]) {
         let mut frame =
             self.world_from_base * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), q[0]);
         let mut joints = [(Vector3::z(), Point3::origin()); 4];
@@ -153,6 +156,58 @@ impl ThreeFingers {
             q[14] = rng.gen_range(-std::f64::consts::PI..std::f64::consts::PI);
             let eval = self.evaluate(&q).unwrap();
             if eval.distances.iter().all(|d| (-0.01..=0.02).contains(d)) {
+                out.push(q);
+            }
+        }
+        out
+    }
+}
+
+impl ThreeFingers {
+    /// Starts with every contact `offset` (m) off the surface: random starts put on the surface
+    /// by `on_surface`, then each finger moved along a random joint direction (that increases
+    /// its distance) until its distance is `offset` to 1e-6 m (bisection).
+    pub fn starts_off_surface(
+        &self,
+        offset: f64,
+        count: usize,
+        seed: u64,
+        on_surface: impl Fn(&DVector<f64>) -> DVector<f64>,
+    ) -> Vec<DVector<f64>> {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let mut out = Vec::new();
+        for start in self.random_starts(count, seed) {
+            let mut q = on_surface(&start);
+            for f in 0..3 {
+                let grad = self.evaluate(&q).unwrap().jacobian;
+                let mut v = DVector::zeros(16);
+                for j in 0..4 {
+                    v[4 * f + j] = rng.gen_range(-1.0..1.0);
+                }
+                let slope: f64 = (0..16).map(|i| grad[(f, i)] * v[i]).sum();
+                v *= slope.signum() / v.norm();
+                let d_at = |t: f64| self.evaluate(&(&q + &v * t)).unwrap().distances[f];
+                let (mut lo, mut hi) = (0.0, 0.5);
+                if d_at(hi) < offset {
+                    continue;
+                }
+                while (d_at(0.5 * (lo + hi)) - offset).abs() > 1e-6 {
+                    let mid = 0.5 * (lo + hi);
+                    if d_at(mid) < offset {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                q += &v * (0.5 * (lo + hi));
+            }
+            if self
+                .evaluate(&q)
+                .unwrap()
+                .distances
+                .iter()
+                .all(|d| (d - offset).abs() < 1e-5)
+            {
                 out.push(q);
             }
         }

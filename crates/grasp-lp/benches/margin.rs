@@ -1,0 +1,62 @@
+//! Margin solves on 3-contact grasps: new solver per instance, reused structure, k = 4 and 8,
+//! the exact-cone SOCP, and the 12 solves of a 12-step trajectory.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use grasp_lp::{Formulation, GraspConfig, MarginSolver};
+
+fn bench(c: &mut Criterion) {
+    let grasps = common::random_grasps(64, 9);
+    let mut k = 0;
+    c.bench_function("LP k=4, new solver per grasp", |b| {
+        b.iter(|| {
+            k = (k + 1) % grasps.len();
+            MarginSolver::new(GraspConfig::default())
+                .unwrap()
+                .solve(&grasps[k])
+                .unwrap()
+        })
+    });
+    for (name, config) in [
+        ("LP k=4, reused structure", GraspConfig::default()),
+        (
+            "LP k=8, reused structure",
+            GraspConfig {
+                facets: 8,
+                ..Default::default()
+            },
+        ),
+        (
+            "SOCP exact cone, reused structure",
+            GraspConfig {
+                formulation: Formulation::Socp,
+                ..Default::default()
+            },
+        ),
+    ] {
+        let mut solver = MarginSolver::new(config).unwrap();
+        solver.solve(&grasps[0]).unwrap(); // warm up: the first solve in a process is slower
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % grasps.len();
+                solver.solve(&grasps[k]).unwrap()
+            })
+        });
+    }
+    let mut solver = MarginSolver::new(GraspConfig::default()).unwrap();
+    solver.solve(&grasps[0]).unwrap();
+    c.bench_function("LP k=4, 12 solves (one 12-step trajectory)", |b| {
+        b.iter(|| {
+            k = (k + 12) % (grasps.len() - 12);
+            (0..12)
+                .map(|s| solver.solve(&grasps[k + s]).unwrap().eta)
+                .sum::<f64>()
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

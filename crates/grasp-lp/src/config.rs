@@ -1,0 +1,100 @@
+//! The margin problem's configuration; `Default` is the paper's LP (Section II-C).
+
+use crate::error::{check_positive, GraspError, Result};
+
+/// Which wrench components must balance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum WrenchSpace {
+    /// The paper's 3 x 3n grasp matrix: fx, fy and the torque about z.
+    #[default]
+    Planar,
+    /// The full 6 x 3n grasp matrix: force and torque.
+    Spatial,
+}
+
+/// How the friction cone is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Formulation {
+    /// Polyhedral cone of `facets` facets plus the normal row (Eq. 15-18): a linear program.
+    #[default]
+    Lp,
+    /// The exact circular cone: a second-order cone program (beyond the paper).
+    Socp,
+}
+
+/// Which friction coefficient the cone rows carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ConeModel {
+    /// |f_t| <= mu f_n: facet rows mu f_n - d_j . f_t >= eta. The default, and what the
+    /// experiments use.
+    #[default]
+    Standard,
+    /// Eq. 15 as printed: rows [mu cos t, mu sin t, 1], which bound |f_t| by f_n / mu (a cone
+    /// of coefficient 1 / mu). For reproducing the paper.
+    Paper,
+}
+
+/// Parameters of the margin problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GraspConfig {
+    /// Friction coefficient of the hand's contacts (default 0.3, the paper's LP).
+    pub mu: f64,
+    /// Facets k of the polyhedral cone, at angles 2 pi j / k (Eq. 16; default 4, the
+    /// reference code's). LP only.
+    pub facets: usize,
+    /// Upper bound n_f of each hand contact's normal force (N; default 10).
+    pub max_normal_force: f64,
+    /// LP or SOCP (default LP).
+    pub formulation: Formulation,
+    /// Planar (the paper's) or spatial balance (default planar).
+    pub wrench_space: WrenchSpace,
+    /// Standard or the paper's literal cone rows (default standard).
+    pub cone: ConeModel,
+    /// Clarabel's iteration cap (default 50).
+    pub max_iterations: u32,
+}
+
+impl Default for GraspConfig {
+    fn default() -> Self {
+        Self {
+            mu: 0.3,
+            facets: 4,
+            max_normal_force: 10.0,
+            formulation: Formulation::Lp,
+            wrench_space: WrenchSpace::Planar,
+            cone: ConeModel::Standard,
+            max_iterations: 50,
+        }
+    }
+}
+
+impl GraspConfig {
+    /// `Err` naming the first invalid field.
+    pub fn validate(&self) -> Result<()> {
+        check_positive("mu", self.mu)?;
+        if self.facets < 3 {
+            return Err(GraspError::InvalidParameter {
+                name: "facets",
+                value: self.facets as f64,
+                reason: "a friction pyramid needs k >= 3",
+            });
+        }
+        check_positive("max_normal_force", self.max_normal_force)?;
+        if self.max_iterations == 0 {
+            return Err(GraspError::InvalidParameter {
+                name: "max_iterations",
+                value: 0.0,
+                reason: "must be >= 1",
+            });
+        }
+        Ok(())
+    }
+
+    /// (normal coefficient a, tangential coefficient b) of the cone b |f_t| <= a f_n.
+    pub(crate) fn cone_coefficients(&self, mu: f64) -> (f64, f64) {
+        match self.cone {
+            ConeModel::Standard => (mu, 1.0),
+            ConeModel::Paper => (1.0, mu),
+        }
+    }
+}

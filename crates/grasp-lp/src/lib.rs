@@ -1,0 +1,50 @@
+//! # grasp-lp
+//!
+//! Force-closure margins of a grasp, the paper's Section II-C (Eq. 15-20), on Clarabel.
+//!
+//! - [`Contact`] (position, pushing direction) and [`contact_frame`]; a [`Grasp`] adds the
+//!   reference point (torques are about it), and beyond the paper, [`EnvironmentContact`]s
+//!   (supports with their own friction cone) and an external wrench.
+//! - [`grasp_matrix`]: planar 3 x 3n (fx, fy, tau_z; the paper's) or spatial 6 x 3n.
+//! - [`MarginSolver`]: maximise eta subject to G lambda = 0 (+ w), F lambda >= eta 1,
+//!   0 <= n_i . lambda_i <= n_f, eta >= 0; polyhedral cones (LP) or exact cones (SOCP); the
+//!   standard cone |f_t| <= mu f_n or the paper's literal rows ([`ConeModel`]). Clarabel is
+//!   called directly with a sparsity pattern built once per contact count and updated in place.
+//! - [`GraspQuality`]: implemented by [`MarginSolver`] (eta) and [`FerrariCanny`] (epsilon).
+//!
+//! ```
+//! use grasp_lp::{Contact, Grasp, GraspConfig, MarginSolver};
+//! use nalgebra::{Point3, Vector3};
+//! # fn main() -> grasp_lp::Result<()> {
+//! // Three fingers at 120 degrees around a cylinder of radius 2 cm, pushing inwards.
+//! let contacts = (0..3).map(|i| {
+//!     let a = std::f64::consts::TAU * i as f64 / 3.0;
+//!     let out = Vector3::new(a.cos(), a.sin(), 0.0);
+//!     Contact { position: Point3::from(out * 0.02), normal: -out }
+//! }).collect();
+//! let mut solver = MarginSolver::new(GraspConfig::default())?;
+//! let solution = solver.solve(&Grasp::new(contacts, Point3::origin()))?;
+//! assert!(solution.status.is_solved() && solution.eta > 0.0);
+//! # Ok(()) }
+//! ```
+
+mod config;
+mod contact;
+mod error;
+mod ferrari_canny;
+mod grasp_file;
+mod grasp_matrix;
+mod margin_solver;
+mod problem;
+mod quality;
+mod solution;
+
+pub use config::{ConeModel, Formulation, GraspConfig, WrenchSpace};
+pub use contact::{contact_frame, Contact, EnvironmentContact, Grasp};
+pub use error::{GraspError, Result};
+pub use ferrari_canny::{FerrariCanny, MAX_SUBSETS};
+pub use grasp_file::parse_grasp_file;
+pub use grasp_matrix::{contact_block, grasp_matrix, wrench_rows};
+pub use margin_solver::MarginSolver;
+pub use quality::{GraspQuality, Quality};
+pub use solution::{GraspSolution, GraspStatus};

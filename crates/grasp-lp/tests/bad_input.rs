@@ -1,0 +1,174 @@
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+mod common;
+
+use common::around_cylinder;
+use grasp_lp::{
+    parse_grasp_file, Contact, EnvironmentContact, FerrariCanny, Grasp, GraspConfig, GraspError,
+    MarginSolver,
+};
+use nalgebra::{Point3, Vector3, Vector6};
+
+fn grasp() -> Grasp {
+    Grasp::new(around_cylinder(&[0.0, 2.0, 4.0], 0.02), Point3::origin())
+}
+
+#[test]
+fn bad_configs_are_errors_naming_the_field() {
+    for (config, field) in [
+        (
+            GraspConfig {
+                mu: 0.0,
+                ..Default::default()
+            },
+            "mu",
+        ),
+        (
+            GraspConfig {
+                mu: -0.3,
+                ..Default::default()
+            },
+            "mu",
+        ),
+        (
+            GraspConfig {
+                mu: f64::NAN,
+                ..Default::default()
+            },
+            "mu",
+        ),
+        (
+            GraspConfig {
+                facets: 2,
+                ..Default::default()
+            },
+            "facets",
+        ),
+        (
+            GraspConfig {
+                max_normal_force: 0.0,
+                ..Default::default()
+            },
+            "max_normal_force",
+        ),
+        (
+            GraspConfig {
+                max_normal_force: -1.0,
+                ..Default::default()
+            },
+            "max_normal_force",
+        ),
+        (
+            GraspConfig {
+                max_iterations: 0,
+                ..Default::default()
+            },
+            "max_iterations",
+        ),
+    ] {
+        let err = MarginSolver::new(config.clone()).unwrap_err();
+        assert!(err.to_string().contains(field), "{err} should name {field}");
+        assert!(FerrariCanny::new(config).is_err());
+    }
+}
+
+#[test]
+fn bad_grasps_are_errors() {
+    let mut solver = MarginSolver::new(GraspConfig::default()).unwrap();
+    let empty = Grasp::new(vec![], Point3::origin());
+    assert_eq!(solver.solve(&empty).unwrap_err(), GraspError::NoContacts);
+    for normal in [
+        Vector3::zeros(),
+        Vector3::new(f64::NAN, 0.0, 1.0),
+        Vector3::new(f64::INFINITY, 0.0, 0.0),
+    ] {
+        let mut g = grasp();
+        g.contacts[1].normal = normal;
+        let err = solver.solve(&g).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                GraspError::BadNormal {
+                    which: "hand",
+                    index: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+    let mut g = grasp();
+    g.contacts[2].position.x = f64::NAN;
+    assert!(solver
+        .solve(&g)
+        .unwrap_err()
+        .to_string()
+        .contains("hand contact 2 position"));
+    let mut g = grasp();
+    g.reference_point.z = f64::NAN;
+    assert!(solver.solve(&g).is_err());
+    let mut g = grasp();
+    g.external_wrench = Some(Vector6::repeat(f64::NAN));
+    assert!(solver
+        .solve(&g)
+        .unwrap_err()
+        .to_string()
+        .contains("external_wrench"));
+    let mut g = grasp();
+    g.environment.push(EnvironmentContact {
+        position: Point3::origin(),
+        normal: Vector3::z(),
+        mu: 0.0,
+        max_normal_force: None,
+    });
+    assert!(solver.solve(&g).unwrap_err().to_string().contains("mu"));
+    // After errors the solver still works.
+    assert!(solver.solve(&grasp()).unwrap().eta > 0.0);
+    let fc = FerrariCanny::new(GraspConfig::default()).unwrap();
+    assert_eq!(fc.epsilon(&empty).unwrap_err(), GraspError::NoContacts);
+    let _ = Contact {
+        position: Point3::origin(),
+        normal: Vector3::x(),
+    };
+}
+
+#[test]
+fn bad_grasp_files_are_clear_errors() {
+    let ok = r#"{"contacts": [{"position": [0.02, 0, 0], "normal": [-1, 0, 0]},
+                              {"position": [-0.02, 0, 0], "normal": [1, 0, 0]}]}"#;
+    let (g, c) = parse_grasp_file(ok).unwrap();
+    assert_eq!(g.contacts.len(), 2);
+    assert_eq!(c, GraspConfig::default());
+    assert_eq!(g.reference_point, Point3::origin());
+    for (text, needle) in [
+        ("not json", "grasp file"),
+        (r#"{"mu": 0.3}"#, "contacts"),
+        (r#"{"contacts": []}"#, "no contacts"),
+        (
+            r#"{"contacts": [{"position": [0, 0, 0], "normal": [0, 0, 0]}]}"#,
+            "normal",
+        ),
+        (
+            r#"{"contacts": [{"position": [0, 0], "normal": [1, 0, 0]}]}"#,
+            "grasp file",
+        ),
+        (
+            r#"{"contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "facets": 2}"#,
+            "facets",
+        ),
+        (
+            r#"{"contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "formulation": "qp"}"#,
+            "grasp file",
+        ),
+        (
+            r#"{"contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}], "frobnicate": 1}"#,
+            "frobnicate",
+        ),
+    ] {
+        let err = parse_grasp_file(text).unwrap_err().to_string();
+        assert!(
+            err.contains(needle),
+            "{text}: {err} should mention {needle}"
+        );
+    }
+}

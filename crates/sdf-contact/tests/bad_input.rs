@@ -47,6 +47,10 @@ fn bad_shapes_are_errors() {
         Union::<Sphere>::new(vec![]),
         Err(SdfError::Empty("union"))
     ));
+    assert!(matches!(
+        Composite::from_parts(vec![]),
+        Err(SdfError::Empty("composite"))
+    ));
     let nan_pose = Isometry3::translation(f64::NAN, 0.0, 0.0);
     assert!(Transformed::new(Sphere::new(0.1).unwrap(), nan_pose).is_err());
     assert!(matches!(

@@ -1,0 +1,30 @@
+//! # perception-icp
+mod camera;
+mod error;
+mod fpfh;
+mod icp;
+mod kabsch;
+mod neighbours;
+mod normals;
+mod pipeline;
+mod point_cloud;
+mod pose_blend;
+mod ransac;
+mod voxel;
+pub use camera::{
+    depth_to_cloud, paper_back_project, DepthImage, DepthMask, Intrinsics, SegmentationImage,
+};
+pub use error::{PerceptionError, Result};
+pub use fpfh::{compute_fpfh, Fpfh, FpfhConfig};
+pub use icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
+pub use kabsch::kabsch;
+pub use neighbours::Neighbours;
+pub use normals::{estimate_normals, NormalConfig, NormalOrientation};
+pub use pipeline::{
+    AxisSweep, Estimate, EstimateStatus, PoseEstimator, RegistrationConfig, RegistrationPipeline,
+    StageTimes,
+};
+pub use point_cloud::PointCloud;
+pub use pose_blend::blend_poses;
+pub use ransac::{match_features, ransac, RansacConfig, RansacResult, RansacStatus};
+pub use voxel::voxel_downsample;

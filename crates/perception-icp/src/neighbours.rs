@@ -1,0 +1,78 @@
+//! Nearest-neighbour and radius queries on kiddo's immutable k-d tree.
+
+use std::num::NonZero;
+
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::Point3;
+
+use crate::error::{PerceptionError, Result};
+
+/// A k-d tree over a fixed set of points; items are indices into that set.
+pub struct Neighbours {
+    tree: ImmutableKdTree<f64, 3>,
+    len: usize,
+}
+
+impl std::fmt::Debug for Neighbours {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Neighbours")
+            .field("points", &self.len)
+            .finish()
+    }
+}
+
+impl Neighbours {
+    /// Builds the tree; `Err` on an empty set.
+    pub fn new(points: &[Point3<f64>]) -> Result<Self> {
+        if points.is_empty() {
+            return Err(PerceptionError::EmptyCloud("k-d tree"));
+        }
+        let coords: Vec<[f64; 3]> = points.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let tree = ImmutableKdTree::new_from_slice(&coords)
+            .map_err(|e| PerceptionError::InvalidInput(format!("k-d tree: {e:?}")))?;
+        Ok(Self {
+            tree,
+            len: points.len(),
+        })
+    }
+
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Always false: the tree is never empty.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// (index, squared distance) of the nearest point.
+    pub fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
+        let r = self
+            .tree
+            .query(&[p.x, p.y, p.z])
+            .nearest_one::<SquaredEuclidean<f64>>()
+            .execute();
+        (r.item as usize, r.distance)
+    }
+
+    /// Up to `k` nearest points within `radius`, as (index, squared distance), unsorted.
+    pub fn nearest_within(
+        &self,
+        p: &Point3<f64>,
+        k: usize,
+        radius: f64,
+        out: &mut Vec<(usize, f64)>,
+    ) {
+        out.clear();
+        let Some(k) = NonZero::new(k) else { return };
+        let found = self
+            .tree
+            .query(&[p.x, p.y, p.z])
+            .nearest_n::<SquaredEuclidean<f64>>(k)
+            .within(radius * radius)
+            .unsorted()
+            .execute();
+        out.extend(found.into_iter().map(|r| (r.item as usize, r.distance)));
+    }
+}

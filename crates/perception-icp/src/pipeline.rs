@@ -1,0 +1,419 @@
+//! [`RegistrationPipeline`]: the paper's Section II-A 2 as one [`PoseEstimator`].
+
+use std::time::Instant;
+
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::error::{check_positive, PerceptionError, Result};
+use crate::fpfh::{compute_fpfh, Fpfh, FpfhConfig};
+use crate::icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
+use crate::neighbours::Neighbours;
+use crate::normals::{estimate_normals, NormalConfig, NormalOrientation};
+use crate::point_cloud::PointCloud;
+use crate::pose_blend::blend_poses;
+use crate::ransac::{match_features, ransac, RansacConfig, RansacStatus};
+use crate::voxel::voxel_downsample;
+
+/// An object's axis of near-symmetry in its own frame, and how finely to search rotations
+/// about it (beyond the paper: the handle is symmetric, only the nub fixes the rotation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisSweep {
+    /// A point on the axis (object frame).
+    pub point: Point3<f64>,
+    /// The axis direction (object frame).
+    pub axis: Unit<Vector3<f64>>,
+    /// Hypotheses over a full turn (default 12: every 30 deg).
+    pub steps: usize,
+    /// Point-to-point iterations (coarse gate) to refine each hypothesis before scoring
+    /// (default 6).
+    pub refine_iterations: usize,
+    /// Truncation of the hypothesis score sum min(d^2, tau^2) (m; default 0.004).
+    pub score_truncation: f64,
+    /// Also try each rotation upside down (a half turn about an axis across the symmetry
+    /// axis, through the scan's centre and shifted along the axis by each of `flip_shifts`):
+    /// for objects whose two ends look alike from some views (default true).
+    pub flips: bool,
+    /// Axial offsets (m) of the flip's pivot from the scan's centre (default -30, 0, 30 mm).
+    pub flip_shifts: [f64; 3],
+}
+
+impl AxisSweep {
+    /// A sweep about `axis` through `point` with the default resolution.
+    pub fn new(point: Point3<f64>, axis: Unit<Vector3<f64>>) -> Self {
+        Self {
+            point,
+            axis,
+            steps: 12,
+            refine_iterations: 6,
+            score_truncation: 0.004,
+            flips: true,
+            flip_shifts: [-0.03, 0.0, 0.03],
+        }
+    }
+}
+
+/// The pipeline's parameters. `Default` is the paper's (Section II-A 2 d and the reference code).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegistrationConfig {
+    /// Voxel size for both clouds (m; default 0.005).
+    pub voxel: f64,
+    /// Normal estimation (default radius 10 mm, 30 neighbours).
+    pub normals: NormalConfig,
+    /// FPFH (default radius 25 mm, 100 neighbours).
+    pub fpfh: FpfhConfig,
+    /// Global registration (default 15 mm, 3 points, 0.9, 50,000, 0.999).
+    pub ransac: RansacConfig,
+    /// Point-to-point stage (default 10 mm, 200 iterations).
+    pub coarse: IcpConfig,
+    /// Point-to-plane stage (default 2.5 mm, 500 iterations).
+    pub fine: IcpConfig,
+    /// Trust alpha in the RANSAC pose against a prior (Eq. 8-9; default 0.01). With a prior
+    /// and alpha = 0, RANSAC is skipped.
+    pub alpha: f64,
+    /// Rotations about a symmetry axis to try after ICP (default none, as the paper).
+    pub axis_sweep: Option<AxisSweep>,
+}
+
+impl Default for RegistrationConfig {
+    fn default() -> Self {
+        Self {
+            voxel: 0.005,
+            normals: NormalConfig::default(),
+            fpfh: FpfhConfig::default(),
+            ransac: RansacConfig::default(),
+            coarse: IcpConfig::coarse(),
+            fine: IcpConfig::fine(),
+            alpha: 0.01,
+            axis_sweep: None,
+        }
+    }
+}
+
+/// Milliseconds per stage of one estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StageTimes {
+    /// Voxel downsampling of the scan.
+    pub downsample_ms: f64,
+    /// Scan normals.
+    pub normals_ms: f64,
+    /// Scan FPFH.
+    pub fpfh_ms: f64,
+    /// Descriptor matching and RANSAC.
+    pub ransac_ms: f64,
+    /// Point-to-point ICP.
+    pub icp_coarse_ms: f64,
+    /// Point-to-plane ICP.
+    pub icp_fine_ms: f64,
+    /// Symmetry-axis hypotheses.
+    pub axis_sweep_ms: f64,
+    /// Everything.
+    pub total_ms: f64,
+}
+
+/// How an estimate ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EstimateStatus {
+    /// ICP converged from a trusted start.
+    Ok,
+    /// RANSAC had too few inliers and there was no prior: the pose is a best guess.
+    GlobalRegistrationFailed,
+    /// The fine ICP did not converge within its iterations.
+    NotConverged,
+}
+
+/// A pose estimate with its diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The object's pose.
+    pub world_from_object: Isometry3<f64>,
+    /// The transform taking scan points into the model frame (its inverse).
+    pub model_from_scan: Isometry3<f64>,
+    /// Fine ICP fitness (share of scan points within its distance of the model).
+    pub fitness: f64,
+    /// Fine ICP inlier RMSE (m).
+    pub inlier_rmse: f64,
+    /// RANSAC's correspondence inliers (0 when skipped).
+    pub ransac_inliers: usize,
+    /// How it ended.
+    pub status: EstimateStatus,
+    /// Timings.
+    pub stage_ms: StageTimes,
+}
+
+/// Estimates an object's pose from a scan of it in the world frame.
+pub trait PoseEstimator {
+    /// The pose of the object seen in `scan` (world frame, with its sensor origin), from
+    /// `prior` if given (the previous estimate when tracking; never ground truth).
+    fn estimate(&self, scan: &PointCloud, prior: Option<Isometry3<f64>>) -> Result<Estimate>;
+}
+
+/// A model cloud prepared once: downsampled, outward normals, FPFH, k-d tree.
+#[derive(Debug)]
+struct PreparedModel {
+    points: Vec<Point3<f64>>,
+    normals: Vec<Vector3<f64>>,
+    features: Vec<Fpfh>,
+    tree: Neighbours,
+}
+
+/// FPFH + RANSAC, then point-to-point and point-to-plane ICP; the scan is registered onto the
+/// model (more accurate for a partial scan than the other way round).
+#[derive(Debug)]
+pub struct RegistrationPipeline {
+    config: RegistrationConfig,
+    model: PreparedModel,
+}
+
+impl RegistrationPipeline {
+    /// Prepares `model` (object frame; its normals are kept if given, else estimated and
+    /// oriented away from its centroid). `Err` on a bad config or an unusable model.
+    pub fn new(model: &PointCloud, config: RegistrationConfig) -> Result<Self> {
+        check_positive("voxel size", config.voxel)?;
+        check_positive("alpha + 1", config.alpha + 1.0)?;
+        if model.len() < config.ransac.ransac_n.max(3) {
+            return Err(PerceptionError::TooFewPoints {
+                what: "model",
+                got: model.len(),
+                needed: config.ransac.ransac_n.max(3),
+            });
+        }
+        let mut down = voxel_downsample(model, config.voxel)?;
+        if down.normals.is_none() {
+            let c = down.centroid()?;
+            estimate_normals(&mut down, &config.normals, NormalOrientation::AwayFrom(c))?;
+        }
+        let features = compute_fpfh(&down, &config.fpfh)?;
+        let tree = Neighbours::new(&down.points)?;
+        let normals = down.normals.take().unwrap_or_default();
+        Ok(Self {
+            config,
+            model: PreparedModel {
+                points: down.points,
+                normals,
+                features,
+                tree,
+            },
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &RegistrationConfig {
+        &self.config
+    }
+
+    /// The downsampled model points (object frame).
+    pub fn model_points(&self) -> &[Point3<f64>] {
+        &self.model.points
+    }
+
+    fn target(&self) -> IcpTarget<'_> {
+        IcpTarget {
+            points: &self.model.points,
+            normals: Some(&self.model.normals),
+            tree: &self.model.tree,
+        }
+    }
+
+    /// Tries rotations of the scan about the model's symmetry axis (and, with `flips`, upside
+    /// down), refines each briefly and keeps the one with the lowest truncated score.
+    fn sweep(
+        &self,
+        sweep: &AxisSweep,
+        source: &[Point3<f64>],
+        start: &Isometry3<f64>,
+    ) -> Result<Isometry3<f64>> {
+        let target = self.target();
+        let refine = IcpConfig {
+            max_iterations: sweep.refine_iterations.max(1),
+            ..self.config.coarse
+        };
+        let score = |t: &Isometry3<f64>| {
+            truncated_score(&self.model.tree, source, t, sweep.score_truncation)
+        };
+        // Rotate about the axis point nearest to the scan's centre, so the overlap stays.
+        let centre = source
+            .iter()
+            .map(|p| (start * p).coords)
+            .sum::<Vector3<f64>>()
+            / source.len().max(1) as f64;
+        let along = sweep.axis.dot(&(centre - sweep.point.coords));
+        let pivot_at = |shift: f64| sweep.point.coords + sweep.axis.into_inner() * (along + shift);
+        let across = Unit::new_normalize(
+            sweep
+                .axis
+                .cross(&Vector3::x())
+                .try_normalize(1e-6)
+                .unwrap_or_else(|| sweep.axis.cross(&Vector3::y())),
+        );
+        let about = |pivot: Vector3<f64>, rotation: UnitQuaternion<f64>| {
+            Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::identity())
+                * Isometry3::from_parts(Translation3::identity(), rotation)
+                * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
+        };
+        let mut best = (score(start), *start);
+        let mut candidates: Vec<(Vector3<f64>, UnitQuaternion<f64>)> = Vec::new();
+        for k in 0..sweep.steps.max(1) {
+            let turn = UnitQuaternion::from_axis_angle(
+                &sweep.axis,
+                std::f64::consts::TAU * k as f64 / sweep.steps as f64,
+            );
+            if k > 0 {
+                candidates.push((pivot_at(0.0), turn));
+            }
+            if sweep.flips {
+                let flip = UnitQuaternion::from_axis_angle(&across, std::f64::consts::PI) * turn;
+                candidates.extend(sweep.flip_shifts.iter().map(|s| (pivot_at(*s), flip)));
+            }
+        }
+        for (pivot, rotation) in candidates {
+            let candidate = icp(
+                source,
+                &target,
+                &(about(pivot, rotation) * start),
+                IcpMetric::PointToPoint,
+                &refine,
+            )?
+            .transform;
+            let s = score(&candidate);
+            if s < best.0 {
+                best = (s, candidate);
+            }
+        }
+        Ok(best.1)
+    }
+}
+
+/// sum over source points of min(d^2, tau^2), d the distance to the nearest model point.
+fn truncated_score(tree: &Neighbours, source: &[Point3<f64>], t: &Isometry3<f64>, tau: f64) -> f64 {
+    source
+        .iter()
+        .map(|p| tree.nearest(&(t * p)).1.min(tau * tau))
+        .sum()
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+impl PoseEstimator for RegistrationPipeline {
+    fn estimate(&self, scan: &PointCloud, prior: Option<Isometry3<f64>>) -> Result<Estimate> {
+        let start = Instant::now();
+        let mut times = StageTimes::default();
+        let cfg = &self.config;
+        // Downsample, normals towards the sensor.
+        let t = Instant::now();
+        let mut down = voxel_downsample(scan, cfg.voxel)?;
+        times.downsample_ms = ms(t);
+        if down.len() < cfg.ransac.ransac_n.max(3) {
+            return Err(PerceptionError::TooFewPoints {
+                what: "scan after downsampling",
+                got: down.len(),
+                needed: cfg.ransac.ransac_n.max(3),
+            });
+        }
+        let t = Instant::now();
+        estimate_normals(&mut down, &cfg.normals, NormalOrientation::TowardsSensor)?;
+        times.normals_ms = ms(t);
+        let target = self.target();
+        let prior_model_from_scan = prior.map(|p| p.inverse());
+        // Global registration (Eq. 7), blended with a prior (Eq. 8-9).
+        let mut ransac_inliers = 0;
+        let mut alternatives = Vec::new();
+        let mut global_failed = false;
+        let init = if prior_model_from_scan.is_some() && cfg.alpha == 0.0 {
+            prior_model_from_scan.unwrap_or_else(Isometry3::identity)
+        } else {
+            let t = Instant::now();
+            let features = compute_fpfh(&down, &cfg.fpfh)?;
+            times.fpfh_ms = ms(t);
+            let t = Instant::now();
+            let matches = match_features(&features, &self.model.features, cfg.ransac.mutual);
+            let global = ransac(&down.points, &target, &matches, &cfg.ransac)?;
+            times.ransac_ms = ms(t);
+            ransac_inliers = global.inliers;
+            alternatives = global.alternatives.clone();
+            match prior_model_from_scan {
+                Some(p) => blend_poses(&p, &global.transform, cfg.alpha),
+                None => {
+                    global_failed = global.status == RansacStatus::TooFewInliers;
+                    global.transform
+                }
+            }
+        };
+        // Local refinement: point-to-point, then point-to-plane (Eq. 10). Without a prior,
+        // RANSAC's runners-up are refined too and the best truncated fit wins.
+        let t = Instant::now();
+        let mut coarse = icp(
+            &down.points,
+            &target,
+            &init,
+            IcpMetric::PointToPoint,
+            &cfg.coarse,
+        )?;
+        if prior_model_from_scan.is_none() {
+            let mut best =
+                truncated_score(&self.model.tree, &down.points, &coarse.transform, 0.004);
+            for alternative in &alternatives {
+                let other = icp(
+                    &down.points,
+                    &target,
+                    alternative,
+                    IcpMetric::PointToPoint,
+                    &cfg.coarse,
+                )?;
+                let s = truncated_score(&self.model.tree, &down.points, &other.transform, 0.004);
+                if s < best {
+                    (best, coarse) = (s, other);
+                }
+            }
+        }
+        times.icp_coarse_ms = ms(t);
+        let t = Instant::now();
+        let mut fine: IcpResult = icp(
+            &down.points,
+            &target,
+            &coarse.transform,
+            IcpMetric::PointToPlane,
+            &cfg.fine,
+        )?;
+        times.icp_fine_ms = ms(t);
+        if let Some(sweep) = &cfg.axis_sweep {
+            let t = Instant::now();
+            let best = self.sweep(sweep, &down.points, &fine.transform)?;
+            // The coarse gate again, so the few points that fix the rotation about the axis
+            // (the nub) pull it in, then the fine stage.
+            let again = icp(
+                &down.points,
+                &target,
+                &best,
+                IcpMetric::PointToPoint,
+                &cfg.coarse,
+            )?;
+            fine = icp(
+                &down.points,
+                &target,
+                &again.transform,
+                IcpMetric::PointToPlane,
+                &cfg.fine,
+            )?;
+            times.axis_sweep_ms = ms(t);
+        }
+        times.total_ms = ms(start);
+        let status = if global_failed {
+            EstimateStatus::GlobalRegistrationFailed
+        } else if !fine.converged {
+            EstimateStatus::NotConverged
+        } else {
+            EstimateStatus::Ok
+        };
+        Ok(Estimate {
+            world_from_object: fine.transform.inverse(),
+            model_from_scan: fine.transform,
+            fitness: fine.fitness,
+            inlier_rmse: fine.inlier_rmse,
+            ransac_inliers,
+            status,
+            stage_ms: times,
+        })
+    }
+}

@@ -8,7 +8,7 @@
 //!
 //! The paper's Eq. 2-3 use another frame (OpenGL's: x right, y up, z backward, so Z = -depth)
 //! and normalised focal lengths f_u = 2 fx / W, f_v = 2 fy / H: X = -(u - c_u) / W * Z * 2 / f_u,
-//! Y = (v - c_v) / H * Z * 2 / f_v. [`paper_back_project`] implements it; it equals the
+//! Y = (v - c_v) / H * Z * 2 / f_v. [`PaperIntrinsics::back_project`] implements it; it equals the
 //! OpenCV point with y and z negated.
 
 use nalgebra::{Isometry3, Point3};
@@ -85,24 +85,46 @@ impl Intrinsics {
     }
 }
 
-/// The paper's Eq. 1-3 literally: Z = D(u, v) in its (negative) OpenGL convention, normalised
-/// focal lengths f_u, f_v, image size W x H.
-pub fn paper_back_project(
-    u: f64,
-    v: f64,
-    z: f64,
-    f_u: f64,
-    f_v: f64,
-    c_u: f64,
-    c_v: f64,
-    size: (usize, usize),
-) -> Point3<f64> {
-    let (w, h) = (size.0 as f64, size.1 as f64);
-    Point3::new(
-        -(u - c_u) / w * z * 2.0 / f_u,
-        (v - c_v) / h * z * 2.0 / f_v,
-        z,
-    )
+/// The paper's intrinsics (Eq. 2-3): normalised focal lengths f_u = 2 fx / W, f_v = 2 fy / H,
+/// principal point (c_u, c_v) in pixels, image size W x H.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PaperIntrinsics {
+    /// Normalised focal length along u.
+    pub f_u: f64,
+    /// Normalised focal length along v.
+    pub f_v: f64,
+    /// Principal point u (px).
+    pub c_u: f64,
+    /// Principal point v (px).
+    pub c_v: f64,
+    /// Image width W (px).
+    pub width: usize,
+    /// Image height H (px).
+    pub height: usize,
+}
+
+impl PaperIntrinsics {
+    /// The same camera as `k` for an image of `width` x `height`.
+    pub fn from_pinhole(k: &Intrinsics, width: usize, height: usize) -> Self {
+        Self {
+            f_u: 2.0 * k.fx / width as f64,
+            f_v: 2.0 * k.fy / height as f64,
+            c_u: k.cx,
+            c_v: k.cy,
+            width,
+            height,
+        }
+    }
+
+    /// Eq. 1-3 literally: Z = D(u, v) in the paper's (negative, OpenGL) convention.
+    pub fn back_project(&self, u: f64, v: f64, z: f64) -> Point3<f64> {
+        let (w, h) = (self.width as f64, self.height as f64);
+        Point3::new(
+            -(u - self.c_u) / w * z * 2.0 / self.f_u,
+            (v - self.c_v) / h * z * 2.0 / self.f_v,
+            z,
+        )
+    }
 }
 
 /// A depth image: metres per pixel, NaN or 0 where there is no return.

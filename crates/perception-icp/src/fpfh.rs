@@ -44,7 +44,8 @@ fn pair_features(
     }
     let a1 = n1.dot(&d) / dist;
     let a2 = n2.dot(&d) / dist;
-    let (u, n_t, phi) = if a1.abs().acos() > a2.abs().acos() {
+    // acos is decreasing: acos|a1| > acos|a2| exactly when |a1| < |a2|.
+    let (u, n_t, phi) = if a1.abs() < a2.abs() {
         d = -d;
         (n2, n1, -a2)
     } else {

@@ -5,7 +5,7 @@ use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
 use crate::kabsch::kabsch;
-use crate::neighbours::Neighbours;
+use crate::nearest_grid::NearestPoint;
 
 /// Stopping rule and correspondence gate of one ICP stage.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -73,14 +73,22 @@ pub struct IcpResult {
 }
 
 /// A target cloud prepared for ICP: points, optional normals, k-d tree.
-#[derive(Debug)]
 pub struct IcpTarget<'a> {
     /// Target points.
     pub points: &'a [Point3<f64>],
     /// Target normals (point-to-plane needs them).
     pub normals: Option<&'a [Vector3<f64>]>,
-    /// Their k-d tree.
-    pub tree: &'a Neighbours,
+    /// Nearest-point queries on them (a k-d tree or a [`crate::NearestGrid`]).
+    pub tree: &'a dyn NearestPoint,
+}
+
+impl std::fmt::Debug for IcpTarget<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("IcpTarget")
+            .field("points", &self.points.len())
+            .field("normals", &self.normals.is_some())
+            .finish()
+    }
 }
 
 /// Which error ICP minimises.
@@ -182,17 +190,23 @@ pub(crate) fn correspondences(
     out: &mut Vec<(usize, usize, f64)>,
 ) {
     let max2 = max_distance * max_distance;
-    let found: Vec<Option<(usize, usize, f64)>> = source
-        .par_iter()
-        .enumerate()
-        .with_min_len(128)
-        .map(|(i, p)| {
-            let (j, d2) = target.tree.nearest(&(t * p));
-            (d2 <= max2).then_some((i, j, d2))
-        })
-        .collect();
+    let one = |(i, p): (usize, &Point3<f64>)| {
+        let (j, d2) = target.tree.nearest(&(t * p));
+        (d2 <= max2).then_some((i, j, d2))
+    };
     out.clear();
-    out.extend(found.into_iter().flatten());
+    // Measured on 2 cores with ~1000 points: two threads beat one (131 against 165 us).
+    if source.len() < 256 {
+        out.extend(source.iter().enumerate().filter_map(one));
+    } else {
+        let found: Vec<_> = source
+            .par_iter()
+            .enumerate()
+            .with_min_len(256)
+            .map(one)
+            .collect();
+        out.extend(found.into_iter().flatten());
+    }
 }
 
 fn score(pairs: &[(usize, usize, f64)], n: usize) -> (f64, f64) {

@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::error::{check_positive, PerceptionError, Result};
 use crate::fpfh::{compute_fpfh, Fpfh, FpfhConfig};
 use crate::icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
-use crate::neighbours::Neighbours;
+use crate::nearest_grid::{NearestGrid, NearestPoint};
 use crate::normals::{estimate_normals, NormalConfig, NormalOrientation};
 use crate::point_cloud::PointCloud;
 use crate::pose_blend::blend_poses;
@@ -153,7 +153,7 @@ struct PreparedModel {
     points: Vec<Point3<f64>>,
     normals: Vec<Vector3<f64>>,
     features: Vec<Fpfh>,
-    tree: Neighbours,
+    tree: NearestGrid,
 }
 
 /// FPFH + RANSAC, then point-to-point and point-to-plane ICP; the scan is registered onto the
@@ -183,7 +183,12 @@ impl RegistrationPipeline {
             estimate_normals(&mut down, &config.normals, NormalOrientation::AwayFrom(c))?;
         }
         let features = compute_fpfh(&down, &config.fpfh)?;
-        let tree = Neighbours::new(&down.points)?;
+        // Cells of 2 mm, margin past the widest gate (RANSAC's).
+        let margin = config
+            .ransac
+            .max_correspondence_distance
+            .max(config.coarse.max_correspondence_distance);
+        let tree = NearestGrid::new(&down.points, 0.002, margin)?;
         let normals = down.normals.take().unwrap_or_default();
         Ok(Self {
             config,
@@ -284,7 +289,12 @@ impl RegistrationPipeline {
 }
 
 /// sum over source points of min(d^2, tau^2), d the distance to the nearest model point.
-fn truncated_score(tree: &Neighbours, source: &[Point3<f64>], t: &Isometry3<f64>, tau: f64) -> f64 {
+fn truncated_score(
+    tree: &dyn NearestPoint,
+    source: &[Point3<f64>],
+    t: &Isometry3<f64>,
+    tau: f64,
+) -> f64 {
     source
         .iter()
         .map(|p| tree.nearest(&(t * p)).1.min(tau * tau))

@@ -2,10 +2,10 @@
 
 mod common;
 
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Vector3};
 use perception_icp::{AxisSweep, PoseEstimator, RegistrationConfig, RegistrationPipeline};
 use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 
 fn pipeline() -> RegistrationPipeline {
     let config = RegistrationConfig {

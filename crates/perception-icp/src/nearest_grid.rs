@@ -1,0 +1,124 @@
+//! Exact nearest-neighbour queries on a fixed model by a precomputed grid of candidate lists:
+//! O(1) cell lookup and a handful of distance checks, for the inner loops of ICP and RANSAC.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::error::{check_positive, PerceptionError, Result};
+use crate::neighbours::Neighbours;
+
+/// Nearest point queries on a fixed point set.
+pub trait NearestPoint: Sync {
+    /// (index, squared distance) of the nearest point to `p`.
+    fn nearest(&self, p: &Point3<f64>) -> (usize, f64);
+}
+
+impl NearestPoint for Neighbours {
+    fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
+        Neighbours::nearest(self, p)
+    }
+}
+
+/// For every cell of side `cell` over the points' bounding box grown by `margin`, the points
+/// that can be nearest to some point of the cell: those within d0 + 2 delta of the cell centre,
+/// d0 the centre's nearest distance and delta the cell's half diagonal (any query q in the
+/// cell has its nearest point within d(q) <= d0 + delta of q, so within d0 + 2 delta of the
+/// centre). Queries outside the grown box go to the k-d tree.
+#[derive(Debug)]
+pub struct NearestGrid {
+    points: Vec<Point3<f64>>,
+    tree: Neighbours,
+    origin: Point3<f64>,
+    cell: f64,
+    counts: [usize; 3],
+    offsets: Vec<u32>,
+    candidates: Vec<u32>,
+}
+
+impl NearestGrid {
+    /// Builds the grid; `Err` on an empty set, a non-positive cell or margin, or more than
+    /// 4 M cells.
+    pub fn new(points: &[Point3<f64>], cell: f64, margin: f64) -> Result<Self> {
+        check_positive("grid cell", cell)?;
+        check_positive("grid margin", margin)?;
+        let tree = Neighbours::new(points)?;
+        let mut lo = points[0];
+        let mut hi = points[0];
+        for p in points {
+            lo = lo.inf(p);
+            hi = hi.sup(p);
+        }
+        let origin = lo - Vector3::repeat(margin);
+        let extent = hi - lo + Vector3::repeat(2.0 * margin);
+        let counts = [0, 1, 2].map(|a| (extent[a] / cell).ceil() as usize + 1);
+        let total = counts[0] * counts[1] * counts[2];
+        if total > 4 << 20 {
+            return Err(PerceptionError::InvalidParameter {
+                name: "grid cell",
+                value: cell,
+                reason: "too fine for the cloud: more than 4 M cells",
+            });
+        }
+        let half_diagonal = cell * 3f64.sqrt() / 2.0;
+        let mut offsets = Vec::with_capacity(total + 1);
+        let mut candidates = Vec::new();
+        let mut found = Vec::new();
+        offsets.push(0);
+        for k in 0..counts[2] {
+            for j in 0..counts[1] {
+                for i in 0..counts[0] {
+                    let centre = origin
+                        + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * cell;
+                    let (_, d0) = tree.nearest(&centre);
+                    tree.nearest_within(
+                        &centre,
+                        points.len(),
+                        d0.sqrt() + 2.0 * half_diagonal,
+                        &mut found,
+                    );
+                    candidates.extend(found.iter().map(|(idx, _)| *idx as u32));
+                    offsets.push(candidates.len() as u32);
+                }
+            }
+        }
+        Ok(Self {
+            points: points.to_vec(),
+            tree,
+            origin,
+            cell,
+            counts,
+            offsets,
+            candidates,
+        })
+    }
+}
+
+impl NearestPoint for NearestGrid {
+    #[inline]
+    fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
+        let g = (p - self.origin) / self.cell;
+        let (i, j, k) = (g.x.floor(), g.y.floor(), g.z.floor());
+        let inside = i >= 0.0
+            && j >= 0.0
+            && k >= 0.0
+            && (i as usize) < self.counts[0]
+            && (j as usize) < self.counts[1]
+            && (k as usize) < self.counts[2];
+        if !inside {
+            return self.tree.nearest(p);
+        }
+        let c = i as usize + self.counts[0] * (j as usize + self.counts[1] * k as usize);
+        let (a, b) = (self.offsets[c] as usize, self.offsets[c + 1] as usize);
+        let mut best = (0usize, f64::INFINITY);
+        for &idx in &self.candidates[a..b] {
+            let d = (self.points[idx as usize] - p).norm_squared();
+            if d < best.1 {
+                best = (idx as usize, d);
+            }
+        }
+        if best.1.is_finite() {
+            best
+        } else {
+            self.tree.nearest(p)
+        }
+    }
+}

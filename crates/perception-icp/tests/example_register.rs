@@ -1,0 +1,100 @@
+//! Runs the `register` example (built by `cargo test`) on files written here.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use nalgebra::Point3;
+use perception_icp::{write_ply, PlyFormat};
+use rand::rngs::StdRng;
+use rand::SeedableRng;
+
+fn example() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let dir = exe.parent().unwrap().parent().unwrap();
+    let path = dir
+        .join("examples")
+        .join(format!("register{}", std::env::consts::EXE_SUFFIX));
+    assert!(path.exists(), "build the example first: {}", path.display());
+    path
+}
+
+#[test]
+fn register_prints_the_pose_as_json_and_rejects_bad_input() {
+    let dir = std::env::temp_dir().join(format!("perception-example-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut rng = StdRng::seed_from_u64(8);
+    let truth = common::random_pose(&mut rng);
+    let camera = common::camera_for(&truth, &mut rng);
+    let scan = common::scan(&truth, camera, 0.001, 9);
+    let (scan_path, model_path) = (dir.join("scan.ply"), dir.join("model.ply"));
+    write_ply(
+        scan_path.to_str().unwrap(),
+        &scan,
+        PlyFormat::BinaryLittleEndian,
+    )
+    .unwrap();
+    write_ply(
+        model_path.to_str().unwrap(),
+        &common::model(),
+        PlyFormat::Ascii,
+    )
+    .unwrap();
+    let q = truth.rotation.coords;
+    let t = truth.translation.vector;
+    let out = Command::new(example())
+        .args([scan_path.to_str().unwrap(), model_path.to_str().unwrap()])
+        .args([
+            "--prior",
+            &format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, q.x, q.y, q.z, q.w),
+        ])
+        .args([
+            "--viewpoint",
+            &format!("{},{},{}", camera.x, camera.y, camera.z),
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    for key in [
+        "model_from_scan",
+        "fitness",
+        "inlier_rmse",
+        "status",
+        "stage_ms",
+    ] {
+        assert!(text.contains(key), "{text}");
+    }
+    // The printed matrix maps a scan point onto the model: check one.
+    let start = text.find("\"model_from_scan\": [").unwrap() + 20;
+    let end = text[start..].find("]],").unwrap() + start + 1;
+    let numbers: Vec<f64> = text[start..end]
+        .split(['[', ']', ','])
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+    assert_eq!(numbers.len(), 16);
+    let m = nalgebra::Matrix4::from_row_slice(&numbers);
+    let p = truth * Point3::new(0.0, 0.0, 0.15);
+    let back = m * p.to_homogeneous();
+    assert!(
+        (back.xyz() - Point3::new(0.0, 0.0, 0.15).coords).norm() < 0.003,
+        "{back}"
+    );
+    let bad = Command::new(example())
+        .args([scan_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    let missing = Command::new(example())
+        .args(["/nonexistent.ply", model_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("nonexistent"));
+}

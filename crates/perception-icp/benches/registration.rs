@@ -39,6 +39,23 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    let tuned = RegistrationPipeline::new(
+        &common::model(),
+        RegistrationConfig::tuned(AxisSweep::new(Point3::origin(), Vector3::z_axis())),
+    )
+    .unwrap();
+    let mut tuned_stages = Vec::new();
+    c.bench_function(
+        "pipeline, no prior, tuned preset (coarse ICP 30 iterations)",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % cases.len();
+                let e = tuned.estimate(&cases[k].1, None).unwrap();
+                tuned_stages.push(e.stage_ms);
+                e
+            })
+        },
+    );
     let tracking = RegistrationPipeline::new(
         &common::model(),
         RegistrationConfig {
@@ -82,16 +99,19 @@ fn bench(c: &mut Criterion) {
     c.bench_function("one point-to-plane ICP iteration", |b| {
         b.iter(|| icp(&down.points, &target, &init, IcpMetric::PointToPlane, &one).unwrap())
     });
-    let median = |f: &dyn Fn(&StageTimes) -> f64| {
-        let mut v: Vec<f64> = stages.iter().map(f).collect();
-        v.sort_by(f64::total_cmp);
-        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
-    };
-    println!(
+    for (name, stages) in [("paper defaults", &stages), ("tuned preset", &tuned_stages)] {
+        let median = |f: &dyn Fn(&StageTimes) -> f64| {
+            let mut v: Vec<f64> = stages.iter().map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+        };
+        print!("{name}: ");
+        println!(
         "stage medians (ms): downsample {:.2} normals {:.2} fpfh {:.2} ransac {:.2} icp coarse {:.2} icp fine {:.2} axis sweep {:.2} total {:.2}",
         median(&|s| s.downsample_ms), median(&|s| s.normals_ms), median(&|s| s.fpfh_ms), median(&|s| s.ransac_ms),
         median(&|s| s.icp_coarse_ms), median(&|s| s.icp_fine_ms), median(&|s| s.axis_sweep_ms), median(&|s| s.total_ms)
     );
+    }
 }
 
 criterion_group! { name = benches; config = Criterion::default().sample_size(20); targets = bench }

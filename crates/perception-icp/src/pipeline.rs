@@ -35,6 +35,8 @@ pub struct AxisSweep {
     pub flips: bool,
     /// Axial offsets (m) of the flip's pivot from the scan's centre (default -30, 0, 30 mm).
     pub flip_shifts: [f64; 3],
+    /// Candidates (by their unrefined score) that are refined and rescored (default 6).
+    pub refine_best: usize,
 }
 
 impl AxisSweep {
@@ -48,6 +50,7 @@ impl AxisSweep {
             score_truncation: 0.004,
             flips: true,
             flip_shifts: [-0.03, 0.0, 0.03],
+            refine_best: 6,
         }
     }
 }
@@ -72,6 +75,22 @@ pub struct RegistrationConfig {
     pub alpha: f64,
     /// Rotations about a symmetry axis to try after ICP (default none, as the paper).
     pub axis_sweep: Option<AxisSweep>,
+}
+
+impl RegistrationConfig {
+    /// The paper's values with a symmetry-axis sweep and the point-to-point stage capped at 30
+    /// iterations (the point-to-plane stage that follows converges from there; measured on the
+    /// reference case: same accuracy, about a third less time).
+    pub fn tuned(axis_sweep: AxisSweep) -> Self {
+        Self {
+            coarse: IcpConfig {
+                max_iterations: 30,
+                ..IcpConfig::coarse()
+            },
+            axis_sweep: Some(axis_sweep),
+            ..Self::default()
+        }
+    }
 }
 
 impl Default for RegistrationConfig {
@@ -270,15 +289,17 @@ impl RegistrationPipeline {
                 candidates.extend(sweep.flip_shifts.iter().map(|s| (pivot_at(*s), flip)));
             }
         }
-        for (pivot, rotation) in candidates {
-            let candidate = icp(
-                source,
-                &target,
-                &(about(pivot, rotation) * start),
-                IcpMetric::PointToPoint,
-                &refine,
-            )?
-            .transform;
+        // Score every candidate as it is (cheap), then refine the most promising few.
+        let mut scored: Vec<(f64, Isometry3<f64>)> = candidates
+            .into_iter()
+            .map(|(pivot, rotation)| {
+                let t = about(pivot, rotation) * start;
+                (score(&t), t)
+            })
+            .collect();
+        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, t) in scored.into_iter().take(sweep.refine_best.max(1)) {
+            let candidate = icp(source, &target, &t, IcpMetric::PointToPoint, &refine)?.transform;
             let s = score(&candidate);
             if s < best.0 {
                 best = (s, candidate);

@@ -134,7 +134,13 @@ pub(crate) fn build(grasp: &Grasp, config: &GraspConfig) -> ProblemData {
                 bld.row(3 * i, &-row, Some((eta, 1.0)), 0.0);
             }
         }
-        bld.row(3 * i, &-normal, Some((eta, 1.0)), 0.0);
+        // The normal row of Eq. 15 (n . lambda >= eta). The cone rows sum to
+        // k (a f_n - eta) >= 0 (the facet directions sum to zero), so for a <= 1 they already
+        // give f_n >= eta / a >= eta; the row is then redundant and left out (same feasible
+        // set, a smaller problem). The same holds for the second-order cone.
+        if a > 1.0 {
+            bld.row(3 * i, &-normal, Some((eta, 1.0)), 0.0);
+        }
         bld.row(3 * i, &normal, None, config.max_normal_force);
     }
     // Environment contacts: their own cones, no margin.
@@ -152,7 +158,8 @@ pub(crate) fn build(grasp: &Grasp, config: &GraspConfig) -> ProblemData {
             bld.row(var, &normal, None, bound);
         }
     }
-    // eta >= 0.
+    // eta >= 0 (with an external wrench a negative eta would admit pulling forces); then
+    // n . lambda >= 0 follows from n . lambda >= eta.
     bld.triplets.push((bld.row, eta, -1.0));
     bld.b.push(0.0);
     bld.row += 1;

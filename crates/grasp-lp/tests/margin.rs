@@ -106,6 +106,11 @@ fn every_solution_satisfies_its_constraints_on_1000_random_grasps() {
             mu: 0.6,
             ..Default::default()
         },
+        // mu > 1: the normal row is no longer implied by the cone rows and is kept.
+        GraspConfig {
+            mu: 1.5,
+            ..Default::default()
+        },
     ];
     let mut solvers: Vec<_> = configs
         .iter()

@@ -3,6 +3,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
+use crate::cylinder_batch::CylinderBatch;
 use crate::error::{Result, SdfError};
 use crate::primitives::{Capsule, Cuboid, Cylinder, Primitive, SignedSquare, Sphere};
 use crate::sdf::Sdf;
@@ -21,6 +22,7 @@ pub struct Composite {
     capsules: Vec<Transformed<Capsule>>,
     cylinders: Vec<Transformed<Cylinder>>,
     cuboids: Vec<Transformed<Cuboid>>,
+    cylinder_batch: CylinderBatch,
 }
 
 impl Composite {
@@ -36,6 +38,7 @@ impl Composite {
             capsules: Vec::new(),
             cylinders: Vec::new(),
             cuboids: Vec::new(),
+            cylinder_batch: CylinderBatch::default(),
         };
         for (shape, pose) in parts {
             out.parts.push(Transformed::new(shape, pose)?);
@@ -46,6 +49,7 @@ impl Composite {
                 Primitive::Cuboid(s) => out.cuboids.push(Transformed::new(s, pose)?),
             }
         }
+        out.cylinder_batch = CylinderBatch::new(&out.cylinders);
         Ok(out)
     }
 
@@ -86,7 +90,10 @@ impl Composite {
         let mut best = (f64::INFINITY, Kind::Cylinder, usize::MAX);
         fold_nearest(&self.spheres, Kind::Sphere, p, &mut best);
         fold_nearest(&self.capsules, Kind::Capsule, p, &mut best);
-        fold_nearest(&self.cylinders, Kind::Cylinder, p, &mut best);
+        let mut cylinder = (best.0, usize::MAX);
+        if self.cylinder_batch.nearest(p, &mut cylinder) {
+            best = (cylinder.0, Kind::Cylinder, cylinder.1);
+        }
         fold_nearest(&self.cuboids, Kind::Cuboid, p, &mut best);
         best
     }

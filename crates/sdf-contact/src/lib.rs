@@ -28,6 +28,7 @@
 mod composite;
 mod contact_model;
 mod contact_projector;
+mod cylinder_batch;
 mod error;
 mod grid_sdf;
 mod mesh_sdf;

@@ -189,10 +189,11 @@ pub(crate) fn correspondences(
     max_distance: f64,
     out: &mut Vec<(usize, usize, f64)>,
 ) {
-    let max2 = max_distance * max_distance;
     let one = |(i, p): (usize, &Point3<f64>)| {
-        let (j, d2) = target.tree.nearest(&(t * p));
-        (d2 <= max2).then_some((i, j, d2))
+        target
+            .tree
+            .nearest_within(&(t * p), max_distance)
+            .map(|(j, d2)| (i, j, d2))
     };
     out.clear();
     // Measured on 2 cores with ~1000 points: two threads beat one (131 against 165 us).

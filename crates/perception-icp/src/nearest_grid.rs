@@ -10,6 +10,13 @@ use crate::neighbours::Neighbours;
 pub trait NearestPoint: Sync {
     /// (index, squared distance) of the nearest point to `p`.
     fn nearest(&self, p: &Point3<f64>) -> (usize, f64);
+
+    /// The nearest point if it is within `max_distance` (m), else `None`; a structure may
+    /// answer `None` without searching when it knows nothing is that close.
+    fn nearest_within(&self, p: &Point3<f64>, max_distance: f64) -> Option<(usize, f64)> {
+        let (i, d2) = self.nearest(p);
+        (d2 <= max_distance * max_distance).then_some((i, d2))
+    }
 }
 
 impl NearestPoint for Neighbours {
@@ -32,6 +39,7 @@ pub struct NearestGrid {
     counts: [usize; 3],
     offsets: Vec<u32>,
     candidates: Vec<u32>,
+    margin: f64,
 }
 
 impl NearestGrid {
@@ -88,11 +96,57 @@ impl NearestGrid {
             counts,
             offsets,
             candidates,
+            margin,
         })
     }
 }
 
+impl NearestGrid {
+    /// The cell holding `p`, if inside the grid.
+    #[inline]
+    fn cell_of(&self, p: &Point3<f64>) -> Option<usize> {
+        let g = (p - self.origin) / self.cell;
+        let (i, j, k) = (g.x.floor(), g.y.floor(), g.z.floor());
+        let inside = i >= 0.0
+            && j >= 0.0
+            && k >= 0.0
+            && (i as usize) < self.counts[0]
+            && (j as usize) < self.counts[1]
+            && (k as usize) < self.counts[2];
+        inside.then(|| i as usize + self.counts[0] * (j as usize + self.counts[1] * k as usize))
+    }
+
+    #[inline]
+    fn scan_cell(&self, c: usize, p: &Point3<f64>) -> (usize, f64) {
+        let (a, b) = (self.offsets[c] as usize, self.offsets[c + 1] as usize);
+        let mut best = (0usize, f64::INFINITY);
+        for &idx in &self.candidates[a..b] {
+            let d = (self.points[idx as usize] - p).norm_squared();
+            if d < best.1 {
+                best = (idx as usize, d);
+            }
+        }
+        best
+    }
+}
+
 impl NearestPoint for NearestGrid {
+    #[inline]
+    fn nearest_within(&self, p: &Point3<f64>, max_distance: f64) -> Option<(usize, f64)> {
+        match self.cell_of(p) {
+            Some(c) => {
+                let (i, d2) = self.scan_cell(c, p);
+                (d2 <= max_distance * max_distance).then_some((i, d2))
+            }
+            // Outside the grown box nothing is within the margin.
+            None if max_distance <= self.margin => None,
+            None => {
+                let (i, d2) = self.tree.nearest(p);
+                (d2 <= max_distance * max_distance).then_some((i, d2))
+            }
+        }
+    }
+
     #[inline]
     fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
         let g = (p - self.origin) / self.cell;

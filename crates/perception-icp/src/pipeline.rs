@@ -322,6 +322,9 @@ fn truncated_score(
         .sum()
 }
 
+/// Iterations of the point-to-point runs that only position a hypothesis for a later stage.
+const SHORT_COARSE: usize = 15;
+
 fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }
@@ -371,33 +374,46 @@ impl PoseEstimator for RegistrationPipeline {
                 }
             }
         };
-        // Local refinement: point-to-point, then point-to-plane (Eq. 10). Without a prior,
-        // RANSAC's runners-up are refined too and the best truncated fit wins.
+        // Local refinement: point-to-point, then point-to-plane (Eq. 10). Without a prior, a
+        // short point-to-point run from RANSAC's best and from each runner-up, scored by the
+        // truncated fit; the winner goes on.
         let t = Instant::now();
-        let mut coarse = icp(
-            &down.points,
-            &target,
-            &init,
-            IcpMetric::PointToPoint,
-            &cfg.coarse,
-        )?;
-        if prior_model_from_scan.is_none() {
-            let mut best =
-                truncated_score(&self.model.tree, &down.points, &coarse.transform, 0.004);
-            for alternative in &alternatives {
-                let other = icp(
+        let mut start_pose = init;
+        if prior_model_from_scan.is_none() && !alternatives.is_empty() {
+            let short = IcpConfig {
+                max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
+                ..cfg.coarse
+            };
+            let mut best = f64::INFINITY;
+            for hypothesis in std::iter::once(&init).chain(&alternatives) {
+                let run = icp(
                     &down.points,
                     &target,
-                    alternative,
+                    hypothesis,
                     IcpMetric::PointToPoint,
-                    &cfg.coarse,
+                    &short,
                 )?;
-                let s = truncated_score(&self.model.tree, &down.points, &other.transform, 0.004);
+                let s = truncated_score(&self.model.tree, &down.points, &run.transform, 0.004);
                 if s < best {
-                    (best, coarse) = (s, other);
+                    (best, start_pose) = (s, run.transform);
                 }
             }
         }
+        // With a sweep to follow (it reruns the full coarse stage) a short run is enough here.
+        let first = match cfg.axis_sweep {
+            Some(_) => IcpConfig {
+                max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
+                ..cfg.coarse
+            },
+            None => cfg.coarse,
+        };
+        let coarse = icp(
+            &down.points,
+            &target,
+            &start_pose,
+            IcpMetric::PointToPoint,
+            &first,
+        )?;
         times.icp_coarse_ms = ms(t);
         let t = Instant::now();
         let mut fine: IcpResult = icp(

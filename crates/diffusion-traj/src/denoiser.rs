@@ -1,0 +1,99 @@
+//! The [`Denoiser`] trait and the MLP denoiser.
+
+use candle_core::{DType, Device, Tensor, D};
+use candle_nn::{linear, Linear, Module, VarBuilder};
+use serde::{Deserialize, Serialize};
+
+/// Predicts the noise epsilon in a noisy, normalised trajectory.
+///
+/// `x`: (batch, horizon * dim); `t`: (batch,) diffusion steps as f32; `context`:
+/// (batch, context_dim + 1), the last column 1 where the context is given and 0 where it is
+/// dropped (classifier-free guidance). Returns (batch, horizon * dim). Implement it to bring
+/// your own network; its weights must live in the `VarBuilder` the model hands it.
+pub trait Denoiser {
+    /// The predicted noise.
+    fn predict(&self, x: &Tensor, t: &Tensor, context: &Tensor) -> candle_core::Result<Tensor>;
+}
+
+/// Sizes of the MLP denoiser.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MlpConfig {
+    /// Hidden width (default 256).
+    pub hidden: usize,
+    /// Hidden layers (default 3).
+    pub layers: usize,
+    /// Sinusoidal step-embedding size (default 64).
+    pub time_embedding: usize,
+}
+
+impl Default for MlpConfig {
+    fn default() -> Self {
+        Self {
+            hidden: 256,
+            layers: 3,
+            time_embedding: 64,
+        }
+    }
+}
+
+/// An MLP over [flattened trajectory, sinusoidal step embedding, context with its flag], Mish
+/// activations, with residual hidden layers: the fast default denoiser.
+#[derive(Debug)]
+pub struct MlpDenoiser {
+    input: Linear,
+    hidden: Vec<Linear>,
+    output: Linear,
+    time_embedding: usize,
+}
+
+/// x tanh(softplus(x)).
+pub(crate) fn mish(x: &Tensor) -> candle_core::Result<Tensor> {
+    x * x.exp()?.affine(1.0, 1.0)?.log()?.tanh()?
+}
+
+/// The sinusoidal embedding of step t: sin and cos of t / 10000^(2i / size).
+pub(crate) fn sinusoidal(t: &Tensor, size: usize, device: &Device) -> candle_core::Result<Tensor> {
+    let half = size / 2;
+    let freqs: Vec<f32> = (0..half)
+        .map(|i| (-(10000f32.ln()) * i as f32 / half as f32).exp())
+        .collect();
+    let freqs = Tensor::from_vec(freqs, (1, half), device)?;
+    let args = t.unsqueeze(1)?.broadcast_mul(&freqs)?;
+    Tensor::cat(&[args.sin()?, args.cos()?], D::Minus1)
+}
+
+impl MlpDenoiser {
+    /// Builds the layers under `vb` for trajectories of `width` values and contexts of
+    /// `context_dim` values.
+    pub fn new(
+        config: &MlpConfig,
+        width: usize,
+        context_dim: usize,
+        vb: VarBuilder<'_>,
+    ) -> candle_core::Result<Self> {
+        let inputs = width + config.time_embedding + context_dim + 1;
+        let input = linear(inputs, config.hidden, vb.pp("input"))?;
+        let hidden = (0..config.layers)
+            .map(|i| linear(config.hidden, config.hidden, vb.pp(format!("hidden{i}"))))
+            .collect::<candle_core::Result<_>>()?;
+        let output = linear(config.hidden, width, vb.pp("output"))?;
+        Ok(Self {
+            input,
+            hidden,
+            output,
+            time_embedding: config.time_embedding,
+        })
+    }
+}
+
+impl Denoiser for MlpDenoiser {
+    fn predict(&self, x: &Tensor, t: &Tensor, context: &Tensor) -> candle_core::Result<Tensor> {
+        let emb = sinusoidal(t, self.time_embedding, x.device())?;
+        let input = Tensor::cat(&[x, &emb, context], D::Minus1)?.to_dtype(DType::F32)?;
+        let mut h = mish(&self.input.forward(&input)?)?;
+        for layer in &self.hidden {
+            h = (&h + mish(&layer.forward(&h)?)?)?;
+        }
+        self.output.forward(&h)
+    }
+}

@@ -39,6 +39,7 @@ fn bench(c: &mut Criterion) {
     ] {
         let mut solver = MarginSolver::new(config).unwrap();
         solver.solve(&grasps[0]).unwrap(); // warm up: the first solve in a process is slower
+        k = 0; // every bench cycles through the same grasps from the same start
         c.bench_function(name, |b| {
             b.iter(|| {
                 k = (k + 1) % grasps.len();

@@ -87,6 +87,8 @@ impl MarginSolver {
             // Measured on 3 contacts: refinement of the tiny KKT solves costs a third of the
             // time and changes no result at the tests' 1e-7 tolerance.
             .iterative_refinement_enable(false)
+            .tol_gap_abs(self.config.gap_tolerance)
+            .tol_gap_rel(self.config.gap_tolerance)
             .build()
             .map_err(|e| GraspError::Solver(e.to_string()))
     }

@@ -65,6 +65,13 @@ fn bad_configs_are_errors_naming_the_field() {
             },
             "max_iterations",
         ),
+        (
+            GraspConfig {
+                gap_tolerance: 0.0,
+                ..Default::default()
+            },
+            "gap_tolerance",
+        ),
     ] {
         let err = MarginSolver::new(config.clone()).unwrap_err();
         assert!(err.to_string().contains(field), "{err} should name {field}");

@@ -10,16 +10,18 @@
 //! Work in progress (see the issue): the temporal U-Net denoiser and the progress bar are not
 //! here yet.
 
+mod config;
 mod dataset;
 mod denoiser;
 mod error;
 mod model;
+mod sampling;
 mod schedule;
+mod training;
 
+pub use config::{Metadata, ModelConfig, Sampler, TrainConfig, TrainSummary, FORMAT_VERSION};
 pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample};
 pub use denoiser::{Denoiser, MlpConfig, MlpDenoiser};
 pub use error::{DiffusionError, Result};
-pub use model::{
-    DiffusionModel, Metadata, ModelConfig, Sampler, TrainConfig, TrainSummary, FORMAT_VERSION,
-};
+pub use model::DiffusionModel;
 pub use schedule::{NoiseSchedule, ScheduleKind};

@@ -1,4 +1,5 @@
 //! # perception-icp
+mod axis_sweep;
 mod camera;
 mod error;
 mod fpfh;

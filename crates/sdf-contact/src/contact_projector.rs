@@ -95,10 +95,9 @@ impl ContactProjector {
     ) -> Result<Projection> {
         let cfg = &self.config;
         let rates = DVector::from_column_slice(&cfg.rates);
-        let mut evaluations = 0;
-        for iteration in 0..=cfg.max_iterations {
+        let mut iteration = 0;
+        loop {
             let eval = checked_evaluate(model, &q)?;
-            evaluations += 1;
             let converged = max_abs(&eval.distances) < cfg.epsilon;
             if converged || iteration == cfg.max_iterations {
                 let status = if converged {
@@ -106,11 +105,12 @@ impl ContactProjector {
                 } else {
                     ProjectionStatus::MaxIterations
                 };
+                // One evaluation per update, plus this last one.
                 return Ok(finish(
                     q,
                     eval.distances,
                     iteration,
-                    evaluations,
+                    iteration + 1,
                     objective,
                     status,
                 ));
@@ -123,8 +123,8 @@ impl ContactProjector {
             q += step;
             objective.proximal_step(&mut q, cfg.step_size);
             clamp(&mut q, model.limits());
+            iteration += 1;
         }
-        unreachable_projection()
     }
 
     /// Damped Gauss-Newton on the residuals of Eq. 13 with an adaptive damping: a step is
@@ -227,11 +227,4 @@ fn finish(
         evaluations,
         status,
     }
-}
-
-fn unreachable_projection() -> Result<Projection> {
-    // The loop above returns at iteration == max_iterations at the latest.
-    Err(SdfError::Model(
-        "gradient descent ended without a result".into(),
-    ))
 }

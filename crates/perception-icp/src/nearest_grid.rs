@@ -149,30 +149,9 @@ impl NearestPoint for NearestGrid {
 
     #[inline]
     fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
-        let g = (p - self.origin) / self.cell;
-        let (i, j, k) = (g.x.floor(), g.y.floor(), g.z.floor());
-        let inside = i >= 0.0
-            && j >= 0.0
-            && k >= 0.0
-            && (i as usize) < self.counts[0]
-            && (j as usize) < self.counts[1]
-            && (k as usize) < self.counts[2];
-        if !inside {
-            return self.tree.nearest(p);
-        }
-        let c = i as usize + self.counts[0] * (j as usize + self.counts[1] * k as usize);
-        let (a, b) = (self.offsets[c] as usize, self.offsets[c + 1] as usize);
-        let mut best = (0usize, f64::INFINITY);
-        for &idx in &self.candidates[a..b] {
-            let d = (self.points[idx as usize] - p).norm_squared();
-            if d < best.1 {
-                best = (idx as usize, d);
-            }
-        }
-        if best.1.is_finite() {
-            best
-        } else {
-            self.tree.nearest(p)
+        match self.cell_of(p).map(|c| self.scan_cell(c, p)) {
+            Some(best) if best.1.is_finite() => best,
+            _ => self.tree.nearest(p),
         }
     }
 }

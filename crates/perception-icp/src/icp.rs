@@ -121,7 +121,9 @@ pub fn icp(
     let mut t = *init;
     let (mut fitness, mut rmse) = (0.0, 0.0);
     let mut pairs = Vec::with_capacity(source.len());
-    for iteration in 0..config.max_iterations {
+    // One correspondence pass per pose: the last pass scores the returned transform.
+    let mut iteration = 0;
+    loop {
         correspondences(
             source,
             target,
@@ -130,54 +132,42 @@ pub fn icp(
             &mut pairs,
         );
         let (f, r) = score(&pairs, source.len());
-        if iteration > 0
+        let converged = iteration > 0
             && (f - fitness).abs() < config.relative_fitness
-            && (r - rmse).abs() < config.relative_rmse
-        {
-            return Ok(IcpResult {
-                transform: t,
-                fitness: f,
-                inlier_rmse: r,
-                iterations: iteration,
-                converged: true,
-            });
-        }
-        (fitness, rmse) = (f, r);
-        if pairs.len() < 3 {
-            break;
-        }
-        let step = match metric {
-            IcpMetric::PointToPoint => {
-                let moved: Vec<Point3<f64>> =
-                    pairs.iter().map(|(i, _, _)| t * source[*i]).collect();
-                kabsch(
-                    moved
-                        .iter()
-                        .zip(pairs.iter().map(|(_, j, _)| &target.points[*j])),
-                )
+            && (r - rmse).abs() < config.relative_rmse;
+        let step = if converged || iteration == config.max_iterations || pairs.len() < 3 {
+            None
+        } else {
+            match metric {
+                IcpMetric::PointToPoint => {
+                    let moved: Vec<Point3<f64>> =
+                        pairs.iter().map(|(i, _, _)| t * source[*i]).collect();
+                    kabsch(
+                        moved
+                            .iter()
+                            .zip(pairs.iter().map(|(_, j, _)| &target.points[*j])),
+                    )
+                }
+                IcpMetric::PointToPlane => point_to_plane_step(source, target, &t, &pairs),
             }
-            IcpMetric::PointToPlane => point_to_plane_step(source, target, &t, &pairs),
         };
         match step {
-            Some(delta) => t = delta * t,
-            None => break,
+            Some(delta) => {
+                (fitness, rmse) = (f, r);
+                t = delta * t;
+                iteration += 1;
+            }
+            None => {
+                return Ok(IcpResult {
+                    transform: t,
+                    fitness: f,
+                    inlier_rmse: r,
+                    iterations: iteration,
+                    converged,
+                });
+            }
         }
     }
-    correspondences(
-        source,
-        target,
-        &t,
-        config.max_correspondence_distance,
-        &mut pairs,
-    );
-    let (f, r) = score(&pairs, source.len());
-    Ok(IcpResult {
-        transform: t,
-        fitness: f,
-        inlier_rmse: r,
-        iterations: config.max_iterations,
-        converged: false,
-    })
 }
 
 /// (source index, target index, squared distance) of every source point whose nearest target

@@ -1,0 +1,279 @@
+//! The perception-planning-correction-control loop of one episode.
+
+use std::time::Instant;
+
+use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use hand_sim::{
+    CameraConfig, HandWorld, InitialState, SimState, Simulator, TaskLayout, WorldStatus,
+    HAND_TASK_DOF, TASK_DOF,
+};
+use sdf_contact::ProjectorConfig;
+
+use crate::error::Result;
+use crate::expert::{expert_step, ExpertConfig};
+use crate::hand_contact_model::HandContactModel;
+use crate::layout::EPISODE_STEPS;
+use crate::lp_ds_correction::{LpDsConfig, LpDsCorrector};
+use crate::method::Method;
+use crate::planner::{Plan, Planner};
+use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
+use crate::projection_correction::ProjectionCorrector;
+use crate::record::{EpisodeRecord, StageMs, StepRecord};
+use crate::task_world::TaskAssets;
+
+/// Settings of an episode.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopConfig {
+    /// Steps (default 12).
+    pub steps: usize,
+    /// Simulated time each action is held (default 1 s).
+    pub step_secs: f64,
+    /// The camera (default: the reference's; its noise seed is replaced by the trial seed).
+    pub camera: CameraConfig,
+    /// The projection (default: the paper's gradient descent).
+    pub projector: ProjectorConfig,
+    /// The LP + DS correction (default: the paper's LP, K_x and DS).
+    pub lp_ds: LpDsConfig,
+    /// The expert (default: -pi/2 over the episode).
+    pub expert: ExpertConfig,
+}
+
+impl Default for LoopConfig {
+    fn default() -> Self {
+        Self {
+            steps: EPISODE_STEPS,
+            step_secs: 1.0,
+            camera: CameraConfig::default(),
+            projector: ProjectorConfig::default(),
+            lp_ds: LpDsConfig::default(),
+            expert: ExpertConfig::default(),
+        }
+    }
+}
+
+/// What a method commands for one step.
+enum Command {
+    /// One set of targets held for the step.
+    Hold([f64; HAND_TASK_DOF]),
+    /// Targets at a fixed rate over the step.
+    Stream(Vec<[f64; HAND_TASK_DOF]>),
+}
+
+/// Runs episodes of any method against one planner.
+pub struct ClosedLoop<'a> {
+    assets: &'a TaskAssets,
+    planner: &'a dyn Planner,
+    config: LoopConfig,
+}
+
+impl std::fmt::Debug for ClosedLoop<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ClosedLoop")
+            .field("config", &self.config)
+            .finish()
+    }
+}
+
+/// Per-step outputs of the correction besides the command.
+#[derive(Default)]
+struct Diagnostics {
+    lp_eta: Option<f64>,
+    projection: Option<(usize, f64)>,
+}
+
+impl<'a> ClosedLoop<'a> {
+    /// A loop over `assets` planning with `planner`.
+    pub fn new(assets: &'a TaskAssets, planner: &'a dyn Planner, config: LoopConfig) -> Self {
+        Self {
+            assets,
+            planner,
+            config,
+        }
+    }
+
+    /// One episode of `method` from the random initial state of `seed`, diffusion noise from
+    /// `noise_seed`. A drop ends the episode early (recorded, not an error).
+    pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {
+        let assets = self.assets;
+        let mut world = assets.world()?;
+        let camera = CameraConfig {
+            noise_seed: seed,
+            ..self.config.camera
+        };
+        let mut tracker = PoseTracker::new(&assets.composite, camera)?;
+        let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+        let projector = ProjectionCorrector::new(self.config.projector.clone())?;
+        let mut lp_ds = LpDsCorrector::new(self.config.lp_ds.clone())?;
+        let mut expert_lp = MarginSolver::new(LpConfig::default())?;
+        let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
+        let yaw0 = start.q[TaskLayout::YAW];
+        let mut plan: Option<Plan> = None;
+        let mut steps = Vec::with_capacity(self.config.steps);
+        let mut dropped = false;
+        for t in 0..self.config.steps {
+            let before = world.state();
+            let obs = tracker.observe(&world)?; // render depth + segmentation, estimate pose
+            let q = measured_state(&before, &obs); // joint encoders + estimated pose
+            let t_plan = Instant::now();
+            if plan.is_none() && method != Method::Expert {
+                plan = Some(self.planner.plan(&q, noise_seed)?); // plan once, at the start
+            }
+            let plan_ms = ms(t_plan);
+            let action = plan
+                .as_ref()
+                .and_then(|p| p.rows.get(t))
+                .map_or([0.0; HAND_TASK_DOF], |r| r.action);
+            let t_corr = Instant::now();
+            let mut diag = Diagnostics::default();
+            let command = match method {
+                Method::Baseline => Command::Hold(add(&q, &action)),
+                Method::Projection => {
+                    let (q_star, p) = projector.correct(&contact_model, &q)?;
+                    diag.projection = Some((p.iterations, p.max_residual));
+                    Command::Hold(add(&q_star, &action))
+                }
+                Method::LpDs | Method::Both => {
+                    let mut q_from = q;
+                    if method == Method::Both {
+                        let (q_star, p) = projector.correct(&contact_model, &q)?;
+                        diag.projection = Some((p.iterations, p.max_residual));
+                        q_from[..HAND_TASK_DOF].copy_from_slice(&q_star[..HAND_TASK_DOF]);
+                    }
+                    let cmd = lp_ds.correct(
+                        &assets.model,
+                        &contact_model,
+                        &q_from,
+                        &add(&q_from, &action),
+                        &world.contacts(),
+                        obs.cloud_centroid,
+                        self.config.step_secs,
+                    )?;
+                    diag.lp_eta = cmd.eta;
+                    Command::Stream(cmd.targets)
+                }
+                Method::Expert => {
+                    let yaw_target = yaw0
+                        + self.config.expert.goal_yaw * (t + 1) as f64 / self.config.steps as f64;
+                    let step = expert_step(
+                        &assets.model,
+                        &contact_model,
+                        &before.q,
+                        yaw_target,
+                        &self.config.expert,
+                        assets.sim.joint_stiffness,
+                        &mut expert_lp,
+                    )?;
+                    diag.lp_eta = step.margin;
+                    Command::Hold(step.targets)
+                }
+            };
+            let correction_ms = ms(t_corr);
+            let t_sim = Instant::now();
+            let status = self.execute(&mut world, command)?; // command, step 1 s
+            let simulation_ms = ms(t_sim);
+            let after = world.state();
+            let record = step_record(t, &before, &after, &obs, &world, status, diag);
+            let record = StepRecord {
+                ms: StageMs {
+                    render: obs.render_ms,
+                    perception: obs.perception_ms,
+                    plan: plan_ms,
+                    correction: correction_ms,
+                    simulation: simulation_ms,
+                },
+                ..record
+            };
+            dropped = record.dropped;
+            steps.push(record);
+            if dropped {
+                break;
+            }
+        }
+        Ok(EpisodeRecord {
+            method: method.name().to_string(),
+            seed,
+            noise_seed,
+            steps,
+            final_yaw_change: world.state().q[TaskLayout::YAW] - yaw0,
+            dropped,
+            plan: plan.map(|p| (p.candidate, p.cost)),
+        })
+    }
+
+    fn execute(&self, world: &mut HandWorld, command: Command) -> Result<WorldStatus> {
+        let mut status = WorldStatus::Ok;
+        match command {
+            Command::Hold(targets) => {
+                world.set_joint_targets(&targets)?;
+                status = world.step(self.config.step_secs)?.status;
+            }
+            Command::Stream(targets) => {
+                let dt = self.config.step_secs / targets.len().max(1) as f64;
+                for t in targets {
+                    world.set_joint_targets(&t)?;
+                    status = world.step(dt)?.status;
+                    if status != WorldStatus::Ok {
+                        break;
+                    }
+                }
+            }
+        }
+        Ok(status)
+    }
+}
+
+/// q from the joint encoders and the estimated pose (cap unobservable: 0).
+fn measured_state(state: &SimState, obs: &Observation) -> [f64; TASK_DOF] {
+    let mut q = state.q;
+    q[TaskLayout::ROLL] = obs.rpy[0];
+    q[TaskLayout::PITCH] = obs.rpy[1];
+    q[TaskLayout::YAW] = obs.rpy[2];
+    q[TaskLayout::CAP] = 0.0;
+    q
+}
+
+/// q's hand joints plus an action.
+fn add(q: &[f64; TASK_DOF], action: &[f64; HAND_TASK_DOF]) -> [f64; HAND_TASK_DOF] {
+    let mut out = [0.0; HAND_TASK_DOF];
+    for i in 0..HAND_TASK_DOF {
+        out[i] = q[i] + action[i];
+    }
+    out
+}
+
+fn ms(since: Instant) -> f64 {
+    since.elapsed().as_secs_f64() * 1e3
+}
+
+fn step_record(
+    step: usize,
+    before: &SimState,
+    after: &SimState,
+    obs: &Observation,
+    world: &HandWorld,
+    status: WorldStatus,
+    diag: Diagnostics,
+) -> StepRecord {
+    let truth = [
+        before.q[TaskLayout::ROLL],
+        before.q[TaskLayout::PITCH],
+        before.q[TaskLayout::YAW],
+    ];
+    let half = std::f64::consts::FRAC_PI_2;
+    let yaw_error = obs.rpy[2] - nearest_branch(truth[2], obs.rpy[2], 2);
+    StepRecord {
+        step,
+        truth_rpy: truth,
+        estimate_rpy: obs.rpy,
+        yaw_error: yaw_error.clamp(-half, half),
+        yaw_change: after.q[TaskLayout::YAW] - before.q[TaskLayout::YAW],
+        contacts_held: world.contacts().map(|c| c.in_contact),
+        dropped: status != WorldStatus::Ok,
+        handle_top_offset: world.handle_top_offset(),
+        hand_q: after.q[..HAND_TASK_DOF].to_vec(),
+        lp_eta: diag.lp_eta,
+        projection: diag.projection,
+        fitness: obs.estimate.fitness,
+        ms: StageMs::default(),
+    }
+}

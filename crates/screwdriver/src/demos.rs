@@ -1,0 +1,203 @@
+//! Expert demonstrations: seeded episodes of the expert in the simulator, kept when they turn
+//! without a drop, written as one dataset file.
+
+use std::path::Path;
+
+use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{file_error, Result, TaskError};
+use crate::expert::{expert_step, ExpertConfig};
+use crate::hand_contact_model::HandContactModel;
+use crate::layout::{TrajectoryRow, EPISODE_STEPS, FORCE_DIM, HORIZON, STEP_DIM};
+use crate::task_world::{canonical_state, half_turn_shift, TaskAssets};
+
+/// Dataset file format version.
+pub const DEMO_FORMAT_VERSION: u32 = 1;
+
+/// One expert episode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DemoEpisode {
+    /// Seed of the initial state.
+    pub seed: u64,
+    /// HORIZON x STEP_DIM values ([`crate::layout`]), yaw canonical (start in (-pi/2, pi/2]).
+    pub trajectory: Vec<f64>,
+    /// Final yaw minus initial yaw (rad, ground truth).
+    pub yaw_change: f64,
+    /// Whether the screwdriver dropped or tipped (or the world failed) during the episode.
+    pub dropped: bool,
+    /// Smallest grasp-LP margin over the steps (None if some step had no solvable grasp).
+    pub min_margin: Option<f64>,
+    /// Kept for training: no drop and at least half the goal turned.
+    pub kept: bool,
+}
+
+/// A dataset of expert episodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DemoFile {
+    /// [`DEMO_FORMAT_VERSION`].
+    pub version: u32,
+    /// Rows per trajectory.
+    pub horizon: usize,
+    /// Values per row.
+    pub step_dim: usize,
+    /// The expert's goal (rad).
+    pub goal_yaw: f64,
+    /// Every episode run, kept or not.
+    pub episodes: Vec<DemoEpisode>,
+}
+
+/// Runs the expert from the random initial state of `seed`.
+pub fn expert_episode(
+    assets: &TaskAssets,
+    seed: u64,
+    config: &ExpertConfig,
+) -> Result<DemoEpisode> {
+    let mut world = assets.world()?;
+    let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+    let mut lp = MarginSolver::new(LpConfig::default())?;
+    let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
+    let yaw0 = start.q[TaskLayout::YAW];
+    let shift = half_turn_shift(yaw0);
+    let mut flat = Vec::with_capacity(HORIZON * STEP_DIM);
+    let mut dropped = false;
+    let mut min_margin = Some(f64::INFINITY);
+    for k in 0..EPISODE_STEPS {
+        let q = world.state().q;
+        let yaw_target = yaw0 + config.goal_yaw * (k + 1) as f64 / EPISODE_STEPS as f64;
+        let step = expert_step(
+            &assets.model,
+            &contact_model,
+            &q,
+            yaw_target,
+            config,
+            assets.sim.joint_stiffness,
+            &mut lp,
+        )?;
+        min_margin = match (min_margin, step.margin) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            _ => None,
+        };
+        let mut row = TrajectoryRow {
+            state: canonical_state(&q, shift),
+            action: [0.0; HAND_TASK_DOF],
+            forces: [0.0; FORCE_DIM],
+        };
+        for j in 0..HAND_TASK_DOF {
+            row.action[j] = step.targets[j] - q[j];
+        }
+        for (f, force) in step.forces.iter().enumerate() {
+            row.forces[3 * f..3 * f + 3].copy_from_slice(force.as_slice());
+        }
+        row.write(&mut flat);
+        world.set_joint_targets(&step.targets)?;
+        let report = world.step(1.0)?;
+        if report.status != WorldStatus::Ok {
+            dropped = true;
+            break;
+        }
+    }
+    let end = world.state().q;
+    if !dropped {
+        TrajectoryRow {
+            state: canonical_state(&end, shift),
+            action: [0.0; HAND_TASK_DOF],
+            forces: [0.0; FORCE_DIM],
+        }
+        .write(&mut flat);
+    }
+    let yaw_change = end[TaskLayout::YAW] - yaw0;
+    let kept = !dropped
+        && flat.len() == HORIZON * STEP_DIM
+        && yaw_change * config.goal_yaw.signum() >= 0.5 * config.goal_yaw.abs();
+    Ok(DemoEpisode {
+        seed,
+        trajectory: flat,
+        yaw_change,
+        dropped,
+        min_margin,
+        kept,
+    })
+}
+
+/// Runs `episodes` expert episodes with seeds `first_seed..`, in parallel over episodes;
+/// `on_done` is called after each (for progress). An episode whose world fails is recorded as
+/// dropped, not as an error.
+pub fn collect_demos(
+    assets: &TaskAssets,
+    episodes: usize,
+    first_seed: u64,
+    config: &ExpertConfig,
+    on_done: &(dyn Fn(&DemoEpisode) + Sync),
+) -> DemoFile {
+    let episodes: Vec<DemoEpisode> = (0..episodes as u64)
+        .into_par_iter()
+        .map(|i| {
+            let seed = first_seed + i;
+            let episode = expert_episode(assets, seed, config).unwrap_or(DemoEpisode {
+                seed,
+                trajectory: Vec::new(),
+                yaw_change: 0.0,
+                dropped: true,
+                min_margin: None,
+                kept: false,
+            });
+            on_done(&episode);
+            episode
+        })
+        .collect();
+    DemoFile {
+        version: DEMO_FORMAT_VERSION,
+        horizon: HORIZON,
+        step_dim: STEP_DIM,
+        goal_yaw: config.goal_yaw,
+        episodes,
+    }
+}
+
+impl DemoFile {
+    /// Writes the file atomically (temporary file, then rename).
+    pub fn save(&self, path: &Path) -> Result<()> {
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| file_error(dir, e))?;
+        }
+        let text = serde_json::to_string(self).map_err(|e| file_error(path, e))?;
+        let tmp = path.with_extension("tmp");
+        std::fs::write(&tmp, text).map_err(|e| file_error(&tmp, e))?;
+        std::fs::rename(&tmp, path).map_err(|e| file_error(path, e))
+    }
+
+    /// Reads a file written by [`DemoFile::save`]; `Err` naming the file if it is missing, not
+    /// a dataset, of another version or of another layout.
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| file_error(path, e))?;
+        let file: Self = serde_json::from_str(&text)
+            .map_err(|e| file_error(path, format!("not a demonstration file: {e}")))?;
+        if file.version != DEMO_FORMAT_VERSION {
+            return Err(file_error(
+                path,
+                format!(
+                    "version {} (this build reads {DEMO_FORMAT_VERSION})",
+                    file.version
+                ),
+            ));
+        }
+        if (file.horizon, file.step_dim) != (HORIZON, STEP_DIM) {
+            return Err(TaskError::File {
+                path: path.display().to_string(),
+                message: format!(
+                    "layout {}x{} (this build uses {HORIZON}x{STEP_DIM})",
+                    file.horizon, file.step_dim
+                ),
+            });
+        }
+        Ok(file)
+    }
+
+    /// Episodes kept for training.
+    pub fn kept(&self) -> impl Iterator<Item = &DemoEpisode> {
+        self.episodes.iter().filter(|e| e.kept)
+    }
+}

@@ -1,0 +1,97 @@
+//! The expert planner that makes the demonstrations: each step turns the object target about
+//! its axis, keeps the contacts fixed on the object (sticking contact) and roll and pitch at
+//! zero, solves the fingers by damped least-squares IK within limits, presses each fingertip
+//! along the inward normal, and checks with the grasp LP that the contacts can hold.
+
+use grasp_lp::MarginSolver;
+use hand_sim::{HandScrewdriverModel, IkConfig, TaskLayout, HAND_TASK_DOF, TASK_DOF};
+use nalgebra::Vector3;
+
+use crate::error::Result;
+use crate::grasp_contacts::grasp_from_gaps;
+use crate::hand_contact_model::HandContactModel;
+
+/// The expert's parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExpertConfig {
+    /// Yaw turned over the episode (default -pi/2, the reference goal).
+    pub goal_yaw: f64,
+    /// Largest yaw asked for in one step (default pi/12 rad).
+    pub max_step_yaw: f64,
+    /// Force each fingertip presses with along the inward normal (default 4 N).
+    pub grip_force_n: f64,
+    /// Fingertips within this gap count as contacts for the LP check (default 3 mm).
+    pub contact_gap_m: f64,
+}
+
+impl Default for ExpertConfig {
+    fn default() -> Self {
+        Self {
+            goal_yaw: -std::f64::consts::FRAC_PI_2,
+            max_step_yaw: std::f64::consts::PI / 12.0,
+            grip_force_n: 4.0,
+            contact_gap_m: 0.003,
+        }
+    }
+}
+
+/// One step of the expert.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExpertStep {
+    /// The 12 joint targets (task order).
+    pub targets: [f64; HAND_TASK_DOF],
+    /// The fingertip forces the targets press with (world frame, N).
+    pub forces: [Vector3<f64>; 3],
+    /// The grasp LP's margin eta at the current contacts (`None` if no contact or not solved).
+    pub margin: Option<f64>,
+    /// Whether the IK reached every fingertip goal.
+    pub ik_converged: bool,
+}
+
+/// The expert's action from the measured `q` towards yaw `yaw_target` (Eq. 15-20 for the
+/// check). `lp` is reused across steps.
+pub fn expert_step(
+    model: &HandScrewdriverModel,
+    contact_model: &HandContactModel<'_>,
+    q: &[f64; TASK_DOF],
+    yaw_target: f64,
+    config: &ExpertConfig,
+    joint_stiffness: f64,
+    lp: &mut MarginSolver,
+) -> Result<ExpertStep> {
+    let kin = model.kinematics(q)?;
+    let world_from_object = model.world_from_object(&kin);
+    let mut q_goal = *q;
+    q_goal[TaskLayout::ROLL] = 0.0;
+    q_goal[TaskLayout::PITCH] = 0.0;
+    let turn = (yaw_target - q[TaskLayout::YAW]).clamp(-config.max_step_yaw, config.max_step_yaw);
+    q_goal[TaskLayout::YAW] += turn;
+    let world_from_goal = model.world_from_object(&model.kinematics(&q_goal)?);
+    let goal_from_world = world_from_goal * world_from_object.inverse();
+    // Sticking contact: each fingertip is carried with the object to the goal pose.
+    let tips = model.fingertip_positions(&kin);
+    let goals = tips.map(|p| Some(goal_from_world * p));
+    let moved = model.fingertip_ik(q, &goals, &IkConfig::default())?;
+    q_goal[..HAND_TASK_DOF].copy_from_slice(&moved.q[..HAND_TASK_DOF]);
+    let gaps = contact_model.gaps(&q_goal)?;
+    let forces = gaps.map(|g| -g.outward_normal * config.grip_force_n);
+    let pressed = model.targets_for_fingertip_forces(&q_goal, &forces, joint_stiffness)?;
+    let mut targets = [0.0; HAND_TASK_DOF];
+    targets.copy_from_slice(&pressed[..HAND_TASK_DOF]);
+    // The LP check on the contacts as they are now, torques about the handle's centre.
+    let now = contact_model.gaps(q)?;
+    let centre = world_from_object * nalgebra::Point3::new(0.0, 0.0, 0.15);
+    let margin = match grasp_from_gaps(&now, config.contact_gap_m, centre) {
+        Some(grasp) => {
+            let solution = lp.solve(&grasp)?;
+            solution.status.is_solved().then_some(solution.eta)
+        }
+        None => None,
+    };
+    Ok(ExpertStep {
+        targets,
+        forces,
+        margin,
+        ik_converged: moved.converged,
+    })
+}

@@ -1,0 +1,57 @@
+//! # screwdriver
+//!
+//! The task crate: the paper's in-hand screwdriver turning, composed from the workspace's
+//! libraries. Data flows one way, one line per stage in [`ClosedLoop::run`]: render depth and
+//! segmentation (hand-sim), estimate the screwdriver's pose (perception-icp, prior = the
+//! previous estimate), build q from the joint encoders and the estimate, plan (diffusion-traj,
+//! once at the start), correct (sdf-contact projection, or grasp-lp + ds-attractor), command
+//! and step the simulation.
+//!
+//! - [`layout`]: the task state and the 13 x 37 trajectory layout.
+//! - Adapters: [`HandContactModel`] (the `ContactModel` of the hand and the screwdriver's SDF),
+//!   [`screwdriver_composite`] and [`model_cloud`] (one geometry from the URDF for the SDF and
+//!   perception), [`grasp_from_report`] / [`grasp_from_gaps`] (grasp-lp contacts).
+//! - [`expert_step`] and [`collect_demos`]: demonstrations; [`train_model`]: the shipped model.
+//! - [`ClosedLoop`] with a [`Method`]: baseline, projection, lp-ds, both, expert.
+
+mod closed_loop;
+mod demos;
+mod error;
+mod expert;
+mod grasp_contacts;
+mod hand_contact_model;
+pub mod layout;
+mod lp_ds_correction;
+mod method;
+mod object_geometry;
+mod planner;
+mod pose_tracker;
+mod projection_correction;
+mod record;
+mod task_world;
+mod training;
+
+pub use closed_loop::{ClosedLoop, LoopConfig};
+pub use demos::{collect_demos, expert_episode, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
+pub use error::{Result, TaskError};
+pub use expert::{expert_step, ExpertConfig, ExpertStep};
+pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
+pub use hand_contact_model::{FingertipGap, HandContactModel};
+pub use lp_ds_correction::{LpDsCommand, LpDsConfig, LpDsCorrector};
+pub use method::Method;
+pub use object_geometry::{
+    axis_sweep, model_cloud, screwdriver_composite, BODY_LINK, CAP_LINK, MODEL_CLOUD_POINTS,
+};
+pub use planner::{DiffusionPlanner, Plan, Planner, PlannerConfig};
+pub use pose_tracker::{
+    nearest_branch, roll_pitch_yaw, rotation_from_rpy, Observation, PoseTracker,
+};
+pub use projection_correction::ProjectionCorrector;
+pub use record::{median, EpisodeRecord, StageMs, StepRecord};
+pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
+pub use training::{dataset, task_model_config, train_model};
+
+/// The shipped model's directory: `assets/model` of the workspace.
+pub fn default_model_dir() -> std::path::PathBuf {
+    TaskAssets::default_dir().join("model")
+}

@@ -1,0 +1,194 @@
+//! The paper's Section II-C in the loop: the grasp LP on the current contacts (Eq. 15-20),
+//! its forces turned into fingertip attractors (Eq. 21-23), and the fingertips driven to them
+//! by the dynamical system through the hand's Jacobian at a high rate inside the step.
+
+use ds_attractor::{
+    dls_joint_velocity, AttractorBuilder, ContactStiffness, DynamicalSystem, FingertipDs, ForceMap,
+    PassiveDsConfig,
+};
+use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use hand_sim::{FingertipContact, HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
+use nalgebra::{DMatrix, DVector, Point3, Vector3};
+
+use crate::error::Result;
+use crate::grasp_contacts::grasp_from_gaps;
+use crate::hand_contact_model::HandContactModel;
+
+/// Settings of [`LpDsCorrector`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct LpDsConfig {
+    /// The LP (default: the paper's, mu 0.3, 4 facets, planar balance).
+    pub lp: LpConfig,
+    /// K_x of Eq. 21 (default 300, 600 N/m).
+    pub stiffness: ContactStiffness,
+    /// The DS (default: the reference's k 1, d_max 0.05 m, k_rbf 15).
+    pub ds: PassiveDsConfig,
+    /// Joint-target updates per 1 s step (default 50).
+    pub rate_hz: f64,
+    /// DS integration sub-steps per update (default 4).
+    pub ds_substeps: usize,
+    /// Damping of the least-squares joint step (default 0.01 m).
+    pub dls_damping: f64,
+    /// Fingertips within this SDF gap count as contacts (default 5 mm).
+    pub contact_gap_m: f64,
+    /// Bounds of n_f, the LP's normal-force limit, which is the largest measured normal force
+    /// clamped into this range (default 0.5 to 10 N).
+    pub normal_force_range: (f64, f64),
+}
+
+impl Default for LpDsConfig {
+    fn default() -> Self {
+        Self {
+            lp: LpConfig::default(),
+            stiffness: ContactStiffness::default(),
+            ds: PassiveDsConfig::default(),
+            rate_hz: 50.0,
+            ds_substeps: 4,
+            dls_damping: 0.01,
+            contact_gap_m: 0.005,
+            normal_force_range: (0.5, 10.0),
+        }
+    }
+}
+
+/// The joint targets of one step, one per update, and what the LP said.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LpDsCommand {
+    /// Targets at `rate_hz` over the step (task order, 12 joints).
+    pub targets: Vec<[f64; HAND_TASK_DOF]>,
+    /// LP margin eta (None: no contact, or not solved).
+    pub eta: Option<f64>,
+    /// The LP forces per fingertip (zero for a fingertip out of contact; N, world frame).
+    pub forces: [Vector3<f64>; 3],
+    /// The attractors x* (world frame).
+    pub attractors: [Point3<f64>; 3],
+}
+
+/// LP + DS correction of a planned action.
+#[derive(Debug)]
+pub struct LpDsCorrector {
+    config: LpDsConfig,
+    lp: MarginSolver,
+    builder: AttractorBuilder,
+}
+
+impl LpDsCorrector {
+    /// `Err` on an invalid LP, stiffness or rate.
+    pub fn new(config: LpDsConfig) -> Result<Self> {
+        let lp = MarginSolver::new(config.lp.clone())?;
+        let builder = AttractorBuilder::new(config.stiffness, ForceMap::ContactFrame)?;
+        FingertipDs::new(config.ds, Vector3::zeros())?;
+        if !(config.rate_hz.is_finite() && config.rate_hz >= 1.0 && config.ds_substeps >= 1) {
+            return Err(crate::error::TaskError::Invalid {
+                name: "LpDsConfig.rate_hz / ds_substeps",
+                reason: "need rate >= 1 Hz and at least one DS sub-step".into(),
+            });
+        }
+        Ok(Self {
+            config,
+            lp,
+            builder,
+        })
+    }
+
+    /// Targets for one step of `duration_secs`. `q` is the measured-and-estimated state,
+    /// `planned` the 12 joint targets the plan asks for (q + a), `report` the contact report
+    /// (its normal forces bound the LP), `reference_point` the observed cloud's centroid.
+    pub fn correct(
+        &mut self,
+        model: &HandScrewdriverModel,
+        contact_model: &HandContactModel<'_>,
+        q: &[f64; TASK_DOF],
+        planned: &[f64; HAND_TASK_DOF],
+        report: &[FingertipContact; 3],
+        reference_point: Point3<f64>,
+        duration_secs: f64,
+    ) -> Result<LpDsCommand> {
+        // Eq. 15-20: forces of the largest margin on the contacts as they are now.
+        let gaps = contact_model.gaps(q)?;
+        let (lo, hi) = self.config.normal_force_range;
+        let measured = report.iter().map(|c| c.normal_force).fold(0.0, f64::max);
+        let mut lp_config = self.config.lp.clone();
+        lp_config.max_normal_force = measured.clamp(lo, hi);
+        if lp_config.max_normal_force != self.lp.config().max_normal_force {
+            self.lp = MarginSolver::new(lp_config)?;
+        }
+        let touching: Vec<usize> = (0..3)
+            .filter(|&f| gaps[f].gap < self.config.contact_gap_m)
+            .collect();
+        let mut forces = [Vector3::zeros(); 3];
+        let mut eta = None;
+        if let Some(grasp) = grasp_from_gaps(&gaps, self.config.contact_gap_m, reference_point) {
+            let solution = self.lp.solve(&grasp)?;
+            if solution.status.is_solved() {
+                eta = Some(solution.eta);
+                for (slot, &f) in touching.iter().enumerate() {
+                    forces[f] = solution.forces[slot];
+                }
+            }
+        }
+        // Eq. 22-23: the planned fingertip positions shifted by the compliance times the force.
+        let mut q_plan = *q;
+        q_plan[..HAND_TASK_DOF].copy_from_slice(planned);
+        let planned_tips = model.fingertip_positions(&model.kinematics(&q_plan)?);
+        let mut attractors = planned_tips;
+        for f in 0..3 {
+            attractors[f] += self.builder.displacement(
+                &gaps[f].contact_point,
+                &gaps[f].outward_normal,
+                &forces[f],
+            )?;
+        }
+        let targets = self.drive(model, q, &attractors, duration_secs)?;
+        Ok(LpDsCommand {
+            targets,
+            eta,
+            forces,
+            attractors,
+        })
+    }
+
+    /// The DS x_dot = f(x) of each fingertip towards its attractor, integrated from the
+    /// current fingertips; joint targets follow by damped least squares (J of the commanded
+    /// configuration), one target per update.
+    fn drive(
+        &self,
+        model: &HandScrewdriverModel,
+        q: &[f64; TASK_DOF],
+        attractors: &[Point3<f64>; 3],
+        duration_secs: f64,
+    ) -> Result<Vec<[f64; HAND_TASK_DOF]>> {
+        let updates = (duration_secs * self.config.rate_hz).round().max(1.0) as usize;
+        let dt = duration_secs / (updates * self.config.ds_substeps) as f64;
+        let systems = attractors
+            .iter()
+            .map(|a| FingertipDs::new(self.config.ds, a.coords))
+            .collect::<std::result::Result<Vec<_>, _>>()?;
+        let limits = model.task_limits();
+        let mut q_cmd = *q;
+        let mut out = Vec::with_capacity(updates);
+        for _ in 0..updates {
+            for _ in 0..self.config.ds_substeps {
+                let kin = model.kinematics(&q_cmd)?;
+                let tips = model.fingertip_positions(&kin);
+                let jacobians = model.fingertip_jacobians(&kin)?;
+                let mut j = DMatrix::zeros(9, HAND_TASK_DOF);
+                let mut dx = DVector::zeros(9);
+                for f in 0..3 {
+                    let v = systems[f].velocity(&tips[f].coords);
+                    dx.rows_mut(3 * f, 3).copy_from(&(v * dt));
+                    j.view_mut((3 * f, 0), (3, HAND_TASK_DOF))
+                        .copy_from(&jacobians[f].columns(0, HAND_TASK_DOF));
+                }
+                let dq = dls_joint_velocity(&j, &dx, self.config.dls_damping)?;
+                for i in 0..HAND_TASK_DOF {
+                    q_cmd[i] = (q_cmd[i] + dq[i]).clamp(limits[i].0, limits[i].1);
+                }
+            }
+            let mut t = [0.0; HAND_TASK_DOF];
+            t.copy_from_slice(&q_cmd[..HAND_TASK_DOF]);
+            out.push(t);
+        }
+        Ok(out)
+    }
+}

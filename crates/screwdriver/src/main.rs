@@ -1,0 +1,285 @@
+//! `screwdriver`: demonstrations, training and the closed loop of the paper.
+//!
+//! - `screwdriver run [--method M|all] [--seed N] [--json FILE]`: one episode per method.
+//! - `screwdriver demos [--episodes N] [--seed S] [--out FILE]`: expert demonstrations.
+//! - `screwdriver train [--demos FILE] [--out DIR] [--steps N] [--seed S]`: the shipped model.
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::{bail, Context};
+use clap::{Parser, Subcommand};
+use diffusion_traj::TrainConfig;
+use screwdriver::{
+    collect_demos, default_model_dir, median, task_model_config, train_model, ClosedLoop, DemoFile,
+    DiffusionPlanner, EpisodeRecord, ExpertConfig, LoopConfig, Method, PlannerConfig, TaskAssets,
+};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "screwdriver",
+    about = "In-hand screwdriver turning: the paper's closed loop"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one episode per method on one seed and print a per-step table and a summary.
+    Run {
+        /// baseline, projection, lp-ds, both, expert, or all (default all).
+        #[arg(long, default_value = "all")]
+        method: String,
+        /// Seed of the initial state and the camera noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Seed of the diffusion noise (default: the seed).
+        #[arg(long)]
+        noise_seed: Option<u64>,
+        /// The model directory (default: assets/model).
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Write the episode records (a JSON array) to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Print only the summaries.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Run the expert from seeded random grasps and write the demonstrations.
+    Demos {
+        /// Episodes (default 1000).
+        #[arg(long, default_value_t = 1000)]
+        episodes: usize,
+        /// Seed of the first episode (episodes use seed, seed + 1, ...).
+        #[arg(long, default_value_t = 1_000_000)]
+        seed: u64,
+        /// Output file (default out/demos.json).
+        #[arg(long, default_value = "out/demos.json")]
+        out: PathBuf,
+    },
+    /// Train the diffusion model on the demonstrations and save it.
+    Train {
+        /// Demonstrations (default out/demos.json).
+        #[arg(long, default_value = "out/demos.json")]
+        demos: PathBuf,
+        /// Output directory (default assets/model).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Optimiser steps (default 6000).
+        #[arg(long, default_value_t = 6000)]
+        steps: usize,
+        /// Seed of batches and noise.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+    },
+}
+
+fn main() -> anyhow::Result<()> {
+    match Cli::parse().command {
+        Command::Run {
+            method,
+            seed,
+            noise_seed,
+            model,
+            json,
+            quiet,
+        } => run(
+            &method,
+            seed,
+            noise_seed.unwrap_or(seed),
+            model,
+            json,
+            quiet,
+        ),
+        Command::Demos {
+            episodes,
+            seed,
+            out,
+        } => demos(episodes, seed, &out),
+        Command::Train {
+            demos,
+            out,
+            steps,
+            seed,
+        } => train(&demos, out.unwrap_or_else(default_model_dir), steps, seed),
+    }
+}
+
+fn parse_methods(arg: &str) -> anyhow::Result<Vec<Method>> {
+    if arg == "all" {
+        return Ok(Method::ALL.to_vec());
+    }
+    arg.split(',')
+        .map(|m| m.trim().parse::<Method>().map_err(anyhow::Error::from))
+        .collect()
+}
+
+fn run(
+    method: &str,
+    seed: u64,
+    noise_seed: u64,
+    model: Option<PathBuf>,
+    json: Option<PathBuf>,
+    quiet: bool,
+) -> anyhow::Result<()> {
+    let methods = parse_methods(method)?;
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let model_dir = model.unwrap_or_else(default_model_dir);
+    let planner = DiffusionPlanner::load(&model_dir, PlannerConfig::default())
+        .with_context(|| format!("loading the diffusion model from {}", model_dir.display()))?;
+    let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
+    let mut records = Vec::new();
+    for m in methods {
+        let record = closed_loop
+            .run(m, seed, noise_seed)
+            .with_context(|| format!("method {m}, seed {seed}"))?;
+        if !quiet {
+            print_steps(&record);
+        }
+        records.push(record);
+    }
+    println!("\nseed {seed}, noise seed {noise_seed}: summary (goal -1.571 rad)");
+    println!(
+        "{:<11} {:>10} {:>8} {:>9} {:>12} {:>12} {:>10}",
+        "method", "yaw (rad)", "dropped", "contacts", "compute ms", "roll/pitch°", "yaw err°"
+    );
+    for r in &records {
+        let tilt = mean(r.steps.iter().map(|s| {
+            0.5 * ((s.estimate_rpy[0] - s.truth_rpy[0]).abs()
+                + (s.estimate_rpy[1] - s.truth_rpy[1]).abs())
+        }));
+        let yaw_err = mean(r.steps.iter().map(|s| s.yaw_error.abs()));
+        println!(
+            "{:<11} {:>10.3} {:>8} {:>8.0}% {:>12.2} {:>12.2} {:>10.2}",
+            r.method,
+            r.final_yaw_change,
+            r.dropped,
+            100.0 * r.contact_share(),
+            r.median_compute_ms(),
+            tilt.to_degrees(),
+            yaw_err.to_degrees()
+        );
+    }
+    if let Some(path) = json {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        std::fs::write(&path, serde_json::to_string_pretty(&records)?)
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    let v: Vec<f64> = values.collect();
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn print_steps(r: &EpisodeRecord) {
+    println!(
+        "\n{} (seed {}, plan candidate {:?})",
+        r.method,
+        r.seed,
+        r.plan.map(|p| p.0)
+    );
+    println!(
+        "{:>4} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} {:>8}",
+        "step",
+        "roll",
+        "r est",
+        "pitch",
+        "p est",
+        "yaw",
+        "y est",
+        "dyaw",
+        "touch",
+        "perc ms",
+        "corr ms",
+        "sim ms"
+    );
+    for s in &r.steps {
+        let touch: String = s
+            .contacts_held
+            .iter()
+            .map(|&c| if c { 'x' } else { '.' })
+            .collect();
+        println!(
+            "{:>4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>7} {:>8.2} {:>8.2} {:>8.1}",
+            s.step,
+            s.truth_rpy[0],
+            s.estimate_rpy[0],
+            s.truth_rpy[1],
+            s.estimate_rpy[1],
+            s.truth_rpy[2],
+            s.estimate_rpy[2],
+            s.yaw_change,
+            touch,
+            s.ms.perception,
+            s.ms.correction + s.ms.plan,
+            s.ms.simulation
+        );
+    }
+}
+
+fn demos(episodes: usize, seed: u64, out: &std::path::Path) -> anyhow::Result<()> {
+    if episodes == 0 {
+        bail!("--episodes must be at least 1");
+    }
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let config = ExpertConfig::default();
+    let done = AtomicUsize::new(0);
+    let start = Instant::now();
+    let file = collect_demos(&assets, episodes, seed, &config, &|e| {
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if n % 50 == 0 || n == episodes {
+            eprintln!(
+                "demos: {n}/{episodes} in {:.0} s (last: seed {}, yaw {:.3}, kept {})",
+                start.elapsed().as_secs_f64(),
+                e.seed,
+                e.yaw_change,
+                e.kept
+            );
+        }
+    });
+    file.save(out)?;
+    let yaws: Vec<f64> = file.episodes.iter().map(|e| e.yaw_change).collect();
+    let kept = file.kept().count();
+    let dropped = file.episodes.iter().filter(|e| e.dropped).count();
+    println!(
+        "expert: {episodes} episodes in {:.0} s; kept {kept}; dropped {dropped} ({:.1}%); yaw change mean {:.3} rad, median {:.3}, min {:.3}, max {:.3}",
+        start.elapsed().as_secs_f64(),
+        100.0 * dropped as f64 / episodes as f64,
+        mean(yaws.iter().copied()),
+        median(yaws.clone()),
+        yaws.iter().copied().fold(f64::INFINITY, f64::min),
+        yaws.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+fn train(demos: &std::path::Path, out: PathBuf, steps: usize, seed: u64) -> anyhow::Result<()> {
+    let file = DemoFile::load(demos)?;
+    let config = TrainConfig {
+        steps,
+        seed,
+        validate_every: 500,
+        ..TrainConfig::default()
+    };
+    let (_, summary) = train_model(&file, task_model_config(), &config, &out)?;
+    println!(
+        "trained on {} episodes: {} steps in {:.0} s, final loss {:.4}, best validation loss {:?}",
+        file.kept().count(),
+        summary.steps,
+        summary.secs,
+        summary.final_loss,
+        summary.best_validation_loss
+    );
+    println!("wrote {}", out.display());
+    Ok(())
+}

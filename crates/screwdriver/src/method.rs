@@ -1,0 +1,62 @@
+//! The methods compared: the paper's baseline and two corrections, both together, the expert.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::TaskError;
+
+/// A closed-loop method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Method {
+    /// One diffusion trajectory sampled at the start and executed open loop (the paper's).
+    Baseline,
+    /// The plan's actions from the SDF-projected configuration after each step (II-B).
+    Projection,
+    /// The plan's actions corrected by the grasp LP and driven by the DS (II-C).
+    LpDs,
+    /// Projection, then LP + DS from the projected configuration.
+    Both,
+    /// The demonstrator with ground truth (the upper reference, not a perception method).
+    Expert,
+}
+
+impl Method {
+    /// Every method, in report order.
+    pub const ALL: [Method; 5] = [
+        Method::Baseline,
+        Method::Projection,
+        Method::LpDs,
+        Method::Both,
+        Method::Expert,
+    ];
+
+    /// Its command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Baseline => "baseline",
+            Method::Projection => "projection",
+            Method::LpDs => "lp-ds",
+            Method::Both => "both",
+            Method::Expert => "expert",
+        }
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = TaskError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| TaskError::Invalid {
+                name: "method",
+                reason: format!("`{s}` is not one of baseline, projection, lp-ds, both, expert"),
+            })
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

@@ -1,0 +1,148 @@
+//! The diffusion planner: N candidate trajectories from the current state, the best one by
+//! predicted turn.
+
+use std::path::Path;
+
+use diffusion_traj::{DiffusionModel, Sampler};
+use hand_sim::TaskLayout;
+
+use crate::error::{file_error, Result, TaskError};
+use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
+
+/// A planned trajectory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The HORIZON rows.
+    pub rows: Vec<TrajectoryRow>,
+    /// Which candidate was chosen.
+    pub candidate: usize,
+    /// Its cost.
+    pub cost: f64,
+}
+
+/// Plans from a start state.
+pub trait Planner {
+    /// A trajectory whose first state is `q0` (the planner's canonical state), reproducible for
+    /// `seed`.
+    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan>;
+}
+
+/// Settings of [`DiffusionPlanner`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannerConfig {
+    /// Candidates sampled per plan (default 16, the reference's).
+    pub candidates: usize,
+    /// Sampler (default DDIM with 16 steps, deterministic).
+    pub sampler: Sampler,
+    /// Classifier-free guidance weight (default 1: plain conditional; the model has no context).
+    pub guidance: f64,
+    /// The yaw to turn over the trajectory (default -pi/2).
+    pub goal_yaw: f64,
+    /// Weight of |roll| + |pitch| at the end in the cost (default 1).
+    pub tilt_weight: f64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        Self {
+            candidates: 16,
+            sampler: Sampler::Ddim {
+                steps: 16,
+                eta: 0.0,
+            },
+            guidance: 1.0,
+            goal_yaw: -std::f64::consts::FRAC_PI_2,
+            tilt_weight: 1.0,
+        }
+    }
+}
+
+/// The trained diffusion model with candidate selection: cost = |predicted yaw change - goal|
+/// + tilt_weight (|roll| + |pitch|) at the last row.
+#[derive(Debug)]
+pub struct DiffusionPlanner {
+    model: DiffusionModel,
+    config: PlannerConfig,
+}
+
+impl DiffusionPlanner {
+    /// Loads the model in `dir` (`model.json`, `model.safetensors`); `Err` naming the file if
+    /// either is missing or corrupt, or if the model is not of this task's layout.
+    pub fn load(dir: &Path, config: PlannerConfig) -> Result<Self> {
+        for file in ["model.json", "model.safetensors"] {
+            let path = dir.join(file);
+            if !path.is_file() {
+                return Err(file_error(
+                    &path,
+                    "missing model file (run `screwdriver train`)",
+                ));
+            }
+        }
+        let model = DiffusionModel::load(dir)?;
+        let m = model.metadata();
+        if (m.horizon, m.dim, m.condition_dim) != (HORIZON, STEP_DIM, STATE_DIM) {
+            return Err(TaskError::File {
+                path: dir.join("model.json").display().to_string(),
+                message: format!(
+                    "model of horizon {}, dim {}, condition {}; the task needs {HORIZON}, {STEP_DIM}, {STATE_DIM}",
+                    m.horizon, m.dim, m.condition_dim
+                ),
+            });
+        }
+        Self::new(model, config)
+    }
+
+    /// Wraps a model; `Err` if there are no candidates.
+    pub fn new(model: DiffusionModel, config: PlannerConfig) -> Result<Self> {
+        if config.candidates == 0 {
+            return Err(TaskError::Invalid {
+                name: "planner candidates",
+                reason: "must be >= 1".into(),
+            });
+        }
+        Ok(Self { model, config })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &DiffusionModel {
+        &self.model
+    }
+
+    fn cost(&self, rows: &[TrajectoryRow]) -> f64 {
+        let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
+        let turned = last[TaskLayout::YAW] - first[TaskLayout::YAW];
+        (turned - self.config.goal_yaw).abs()
+            + self.config.tilt_weight
+                * (last[TaskLayout::ROLL].abs() + last[TaskLayout::PITCH].abs())
+    }
+}
+
+impl Planner for DiffusionPlanner {
+    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan> {
+        let c = &self.config;
+        let samples = self
+            .model
+            .sample(q0, None, c.candidates, c.sampler, c.guidance, seed)?;
+        let mut best: Option<Plan> = None;
+        for (i, flat) in samples.iter().enumerate() {
+            let rows: Vec<TrajectoryRow> = (0..HORIZON)
+                .filter_map(|k| TrajectoryRow::read(flat, k))
+                .collect();
+            if rows.len() != HORIZON {
+                continue;
+            }
+            let cost = self.cost(&rows);
+            if best.as_ref().is_none_or(|b| cost < b.cost) {
+                best = Some(Plan {
+                    rows,
+                    candidate: i,
+                    cost,
+                });
+            }
+        }
+        best.ok_or(TaskError::Invalid {
+            name: "diffusion samples",
+            reason: "no sample of the task's shape".into(),
+        })
+    }
+}

@@ -1,0 +1,162 @@
+//! From the simulator's depth camera to the screwdriver's roll, pitch and yaw, with the
+//! previous estimate as the prior (never ground truth).
+
+use std::time::Instant;
+
+use hand_sim::{segment, CameraConfig, DepthCamera, HandWorld};
+use nalgebra::{Isometry3, Point3, Rotation3};
+use perception_icp::{
+    depth_to_cloud, DepthImage, DepthMask, Estimate, Intrinsics, PointCloud, PoseEstimator,
+    RegistrationConfig, RegistrationPipeline, SegmentationImage,
+};
+use sdf_contact::Composite;
+
+use crate::error::Result;
+use crate::object_geometry::{axis_sweep, model_cloud, MODEL_CLOUD_POINTS};
+
+/// Roll, pitch, yaw of `world_from_object` in the screwdriver URDF's convention
+/// R = Rx(roll) Ry(pitch) Rz(yaw) about the tip (the base frame is aligned with the world).
+pub fn roll_pitch_yaw(world_from_object: &Isometry3<f64>) -> (f64, f64, f64) {
+    let r = world_from_object.rotation.to_rotation_matrix();
+    let m = r.matrix();
+    let pitch = m[(0, 2)].clamp(-1.0, 1.0).asin();
+    let roll = (-m[(1, 2)]).atan2(m[(2, 2)]);
+    let yaw = (-m[(0, 1)]).atan2(m[(0, 0)]);
+    (roll, pitch, yaw)
+}
+
+/// The rotation R = Rx(roll) Ry(pitch) Rz(yaw).
+pub fn rotation_from_rpy(roll: f64, pitch: f64, yaw: f64) -> Rotation3<f64> {
+    Rotation3::from_axis_angle(&nalgebra::Vector3::x_axis(), roll)
+        * Rotation3::from_axis_angle(&nalgebra::Vector3::y_axis(), pitch)
+        * Rotation3::from_axis_angle(&nalgebra::Vector3::z_axis(), yaw)
+}
+
+/// The angle `a + 2 pi k / order` nearest to `reference`: unwraps an angle known modulo
+/// 2 pi / order (order 2 for the screwdriver, whose nub bar is symmetric under a half turn).
+pub fn nearest_branch(a: f64, reference: f64, order: u32) -> f64 {
+    let period = std::f64::consts::TAU / f64::from(order.max(1));
+    a + ((reference - a) / period).round() * period
+}
+
+/// What one observation gives.
+#[derive(Debug, Clone)]
+pub struct Observation {
+    /// The registration's estimate (world_from_object and diagnostics).
+    pub estimate: Estimate,
+    /// Roll, pitch (rad) and yaw unwrapped against the previous estimate (rad; the first yaw
+    /// is taken in (-pi/2, pi/2], the object being symmetric under a half turn).
+    pub rpy: [f64; 3],
+    /// Centroid of the segmented cloud (world frame): the LP's reference point.
+    pub cloud_centroid: Point3<f64>,
+    /// Points in the segmented cloud.
+    pub cloud_points: usize,
+    /// Rendering time (ms).
+    pub render_ms: f64,
+    /// Back-projection and registration time (ms).
+    pub perception_ms: f64,
+}
+
+/// Renders, segments and registers the screwdriver each step; the prior of every estimate
+/// after the first is the previous estimate.
+#[derive(Debug)]
+pub struct PoseTracker {
+    camera: DepthCamera,
+    intrinsics: Intrinsics,
+    initial: RegistrationPipeline,
+    tracking: RegistrationPipeline,
+    previous: Option<(Isometry3<f64>, f64)>,
+}
+
+impl PoseTracker {
+    /// A tracker with the reference camera (`camera`) and a model cloud sampled from
+    /// `composite`. The first estimate runs global registration with the symmetry sweep; later
+    /// ones start ICP from the previous estimate (alpha = 0) and sweep again.
+    pub fn new(composite: &Composite, camera: CameraConfig) -> Result<Self> {
+        let model = model_cloud(composite, MODEL_CLOUD_POINTS, 7)?;
+        let camera = DepthCamera::new(camera)?;
+        let k = camera.intrinsics();
+        let intrinsics = Intrinsics::new(k.fx, k.fy, k.cx, k.cy)?;
+        let initial = RegistrationPipeline::new(&model, RegistrationConfig::tuned(axis_sweep()))?;
+        let tracking = RegistrationPipeline::new(
+            &model,
+            RegistrationConfig {
+                alpha: 0.0,
+                ..RegistrationConfig::tuned(axis_sweep())
+            },
+        )?;
+        Ok(Self {
+            camera,
+            intrinsics,
+            initial,
+            tracking,
+            previous: None,
+        })
+    }
+
+    /// Forgets the previous estimate (a new episode).
+    pub fn reset(&mut self) {
+        self.previous = None;
+    }
+
+    /// Renders `world` and estimates the screwdriver's pose.
+    pub fn observe(&mut self, world: &HandWorld) -> Result<Observation> {
+        let t = Instant::now();
+        let (depth, seg) = self.camera.render(&world.render_primitives());
+        let render_ms = t.elapsed().as_secs_f64() * 1e3;
+        let t = Instant::now();
+        let cloud = self.segmented_cloud(&depth, &seg)?;
+        let cloud_centroid = cloud.centroid()?;
+        let (estimate, rpy) = self.register(&cloud)?;
+        Ok(Observation {
+            estimate,
+            rpy,
+            cloud_centroid,
+            cloud_points: cloud.len(),
+            render_ms,
+            perception_ms: t.elapsed().as_secs_f64() * 1e3,
+        })
+    }
+
+    /// The screwdriver's pixels back-projected into the world (Eq. 1-5).
+    pub fn segmented_cloud(
+        &self,
+        depth: &hand_sim::DepthImage,
+        seg: &hand_sim::SegmentationImage,
+    ) -> Result<PointCloud> {
+        let depth = DepthImage {
+            width: depth.width,
+            height: depth.height,
+            depth: depth.depth_m.clone(),
+        };
+        let seg = SegmentationImage {
+            width: seg.width,
+            height: seg.height,
+            ids: seg.ids.iter().map(|&i| u32::from(i)).collect(),
+        };
+        let mask = DepthMask {
+            id: Some(u32::from(segment::SCREWDRIVER)),
+            ..DepthMask::default()
+        };
+        Ok(depth_to_cloud(
+            &depth,
+            Some(&seg),
+            &self.intrinsics,
+            self.camera.world_from_camera(),
+            &mask,
+        )?)
+    }
+
+    /// Registers a segmented cloud with the previous estimate as the prior.
+    pub fn register(&mut self, cloud: &PointCloud) -> Result<(Estimate, [f64; 3])> {
+        let estimate = match self.previous {
+            None => self.initial.estimate(cloud, None)?,
+            Some((prior, _)) => self.tracking.estimate(cloud, Some(prior))?,
+        };
+        let (roll, pitch, yaw) = roll_pitch_yaw(&estimate.world_from_object);
+        let reference = self.previous.map_or(0.0, |(_, y)| y);
+        let yaw = nearest_branch(yaw, reference, 2);
+        self.previous = Some((estimate.world_from_object, yaw));
+        Ok((estimate, [roll, pitch, yaw]))
+    }
+}

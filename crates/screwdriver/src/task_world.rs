@@ -1,0 +1,75 @@
+//! Everything one episode needs, loaded once from `assets/`: the hand + screwdriver model, its
+//! SDF composite (from the same URDF), and the simulator's configuration.
+
+use std::path::{Path, PathBuf};
+
+use hand_sim::{GraspConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF};
+use sdf_contact::Composite;
+
+use crate::error::{file_error, Result};
+use crate::object_geometry::screwdriver_composite;
+
+/// The loaded task description, shared (read-only) by every episode.
+#[derive(Debug, Clone)]
+pub struct TaskAssets {
+    /// Hand and screwdriver kinematics.
+    pub model: HandScrewdriverModel,
+    /// The screwdriver's SDF in its object frame.
+    pub composite: Composite,
+    /// Physics settings.
+    pub sim: SimConfig,
+    /// Initial-state and grasp-closing settings.
+    pub grasp: GraspConfig,
+    /// Where the URDFs were read from.
+    pub dir: PathBuf,
+}
+
+impl TaskAssets {
+    /// The workspace's `assets/` directory.
+    pub fn default_dir() -> PathBuf {
+        HandScrewdriverModel::default_assets_dir()
+    }
+
+    /// Loads the URDFs from `dir`; `Err` naming the file that is missing or wrong.
+    pub fn load(dir: &Path) -> Result<Self> {
+        for file in ["allegro_right.urdf", "screwdriver.urdf"] {
+            let path = dir.join(file);
+            if !path.is_file() {
+                return Err(file_error(&path, "missing asset"));
+            }
+        }
+        let model = HandScrewdriverModel::load(dir)?;
+        let composite = screwdriver_composite(&model.screwdriver)?;
+        Ok(Self {
+            model,
+            composite,
+            sim: SimConfig::default(),
+            grasp: GraspConfig::default(),
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    /// A fresh simulated world.
+    pub fn world(&self) -> Result<HandWorld> {
+        Ok(HandWorld::new(
+            self.model.clone(),
+            self.sim.clone(),
+            self.grasp,
+        )?)
+    }
+}
+
+/// The planner's view of a state: yaw shifted by a multiple of pi (the screwdriver is
+/// symmetric under a half turn) by `yaw_shift`, and the unobservable cap angle set to 0.
+pub fn canonical_state(q: &[f64; TASK_DOF], yaw_shift: f64) -> [f64; TASK_DOF] {
+    let mut out = *q;
+    out[TaskLayout::YAW] += yaw_shift;
+    out[TaskLayout::CAP] = 0.0;
+    out
+}
+
+/// The multiple of pi that brings `yaw` into (-pi/2, pi/2].
+pub fn half_turn_shift(yaw: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    -(yaw / pi).round() * pi
+}

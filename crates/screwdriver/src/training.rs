@@ -1,0 +1,59 @@
+//! Training the shipped diffusion model on the demonstrations.
+
+use std::path::Path;
+
+use diffusion_traj::{
+    DiffusionModel, MlpConfig, ModelConfig, TrainConfig, TrainSummary, TrajectoryDataset,
+    TrajectorySample,
+};
+
+use crate::demos::DemoFile;
+use crate::error::{Result, TaskError};
+use crate::layout::{HORIZON, STATE_DIM, STEP_DIM};
+
+/// The task's model: cosine schedule, 256 steps, MLP 512 x 3 (the fast default denoiser; the
+/// U-Net is not in diffusion-traj yet), no context.
+pub fn task_model_config() -> ModelConfig {
+    ModelConfig {
+        mlp: MlpConfig {
+            hidden: 512,
+            layers: 3,
+            time_embedding: 64,
+        },
+        ..ModelConfig::default()
+    }
+}
+
+/// The dataset of the kept episodes; `Err` if none is kept.
+pub fn dataset(demos: &DemoFile) -> Result<TrajectoryDataset> {
+    let samples: Vec<TrajectorySample> = demos
+        .kept()
+        .map(|e| TrajectorySample {
+            trajectory: e.trajectory.clone(),
+            context: Vec::new(),
+        })
+        .collect();
+    if samples.is_empty() {
+        return Err(TaskError::Invalid {
+            name: "demonstrations",
+            reason: "no kept episode to train on".into(),
+        });
+    }
+    Ok(TrajectoryDataset::new(
+        HORIZON, STEP_DIM, STATE_DIM, 0, samples,
+    )?)
+}
+
+/// Trains a fresh model on `demos` and saves it in `out_dir`.
+pub fn train_model(
+    demos: &DemoFile,
+    model_config: ModelConfig,
+    train_config: &TrainConfig,
+    out_dir: &Path,
+) -> Result<(DiffusionModel, TrainSummary)> {
+    let data = dataset(demos)?;
+    let mut model = DiffusionModel::new(&data, model_config)?;
+    let summary = model.train(&data, train_config)?;
+    model.save(out_dir)?;
+    Ok((model, summary))
+}

@@ -29,7 +29,7 @@ impl Default for ExpertConfig {
         Self {
             goal_yaw: -std::f64::consts::FRAC_PI_2,
             max_step_yaw: std::f64::consts::PI / 12.0,
-            grip_force_n: 4.0,
+            grip_force_n: 8.0,
             contact_gap_m: 0.003,
         }
     }
@@ -68,9 +68,10 @@ pub fn expert_step(
     q_goal[TaskLayout::YAW] += turn;
     let world_from_goal = model.world_from_object(&model.kinematics(&q_goal)?);
     let goal_from_world = world_from_goal * world_from_object.inverse();
-    // Sticking contact: each fingertip is carried with the object to the goal pose.
-    let tips = model.fingertip_positions(&kin);
-    let goals = tips.map(|p| Some(goal_from_world * p));
+    // Sticking contact: each fingertip, put back onto the surface along the normal (a finger
+    // that slipped off re-touches), is carried with the object to the goal pose.
+    let now = contact_model.gaps(q)?;
+    let goals = now.map(|g| Some(goal_from_world * (g.centre - g.outward_normal * g.gap)));
     let moved = model.fingertip_ik(q, &goals, &IkConfig::default())?;
     q_goal[..HAND_TASK_DOF].copy_from_slice(&moved.q[..HAND_TASK_DOF]);
     let gaps = contact_model.gaps(&q_goal)?;
@@ -79,7 +80,6 @@ pub fn expert_step(
     let mut targets = [0.0; HAND_TASK_DOF];
     targets.copy_from_slice(&pressed[..HAND_TASK_DOF]);
     // The LP check on the contacts as they are now, torques about the handle's centre.
-    let now = contact_model.gaps(q)?;
     let centre = world_from_object * nalgebra::Point3::new(0.0, 0.0, 0.15);
     let margin = match grasp_from_gaps(&now, config.contact_gap_m, centre) {
         Some(grasp) => {

@@ -21,6 +21,12 @@ pub struct ModelConfig {
     pub mlp: MlpConfig,
     /// Probability of dropping the context in training, for classifier-free guidance (0.1).
     pub context_dropout: f64,
+    /// Add the Gaussian-data predictor sqrt(1 - alpha_bar_t) x_t to the network's output, so
+    /// the network learns only the residual noise (default false). For unit-variance data it
+    /// is the optimal epsilon at every t; it matters when the trajectory has more values than
+    /// the MLP's hidden width, which cannot pass x_t through at high noise levels.
+    #[serde(default)]
+    pub gaussian_skip: bool,
 }
 
 impl Default for ModelConfig {
@@ -30,6 +36,7 @@ impl Default for ModelConfig {
             steps: 256,
             mlp: MlpConfig::default(),
             context_dropout: 0.1,
+            gaussian_skip: false,
         }
     }
 }

@@ -91,11 +91,17 @@ impl DiffusionModel {
         let eps = |x: &Tensor, t: usize| -> candle_core::Result<Tensor> {
             let ts = Tensor::from_vec(vec![t as f32; count], count, &device)?;
             let e = self.ema_net.predict(x, &ts, &ctx)?;
-            if context.is_none() || guidance == 1.0 {
-                return Ok(e);
+            let e = if context.is_none() || guidance == 1.0 {
+                e
+            } else {
+                let u = self.ema_net.predict(x, &ts, &null)?;
+                (&u + ((e - &u)? * guidance)?)?
+            };
+            if self.meta.config.gaussian_skip {
+                e + (x * (1.0 - self.schedule.alpha_bars[t]).sqrt())?
+            } else {
+                Ok(e)
             }
-            let u = self.ema_net.predict(x, &ts, &null)?;
-            &u + ((e - &u)? * guidance)?
         };
         let steps: Vec<usize> = match sampler {
             Sampler::Ddpm => (0..self.schedule.steps()).rev().collect(),

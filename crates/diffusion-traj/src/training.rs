@@ -136,11 +136,14 @@ impl DiffusionModel {
         // Inpainting: the start state is given, clean.
         let mask = self.condition_mask(b)?;
         xt = (xt.broadcast_mul(&mask.affine(-1.0, 1.0)?)? + x0.broadcast_mul(&mask)?)?;
-        let pred = net.predict(
+        let mut pred = net.predict(
             &xt,
             &Tensor::from_vec(ts, b, &device)?,
             &Tensor::from_vec(ctx, (b, c + 1), &device)?,
         )?;
+        if self.meta.config.gaussian_skip {
+            pred = (pred + xt.broadcast_mul(&s)?)?;
+        }
         let err = (pred - noise)?
             .sqr()?
             .broadcast_mul(&mask.affine(-1.0, 1.0)?)?;

@@ -7,7 +7,10 @@ use hand_sim::{InitialState, Simulator, TaskLayout};
 use screwdriver::{expert_step, ExpertConfig, HandContactModel, TaskAssets};
 
 fn main() -> anyhow::Result<()> {
-    let seed: u64 = std::env::args().nth(1).unwrap_or_else(|| "0".into()).parse()?;
+    let seed: u64 = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "0".into())
+        .parse()?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let mut world = assets.world()?;
     let cm = HandContactModel::new(&assets.model, &assets.composite);
@@ -19,7 +22,15 @@ fn main() -> anyhow::Result<()> {
     for k in 0..12 {
         let q = world.state().q;
         let target = yaw0 + config.goal_yaw * (k + 1) as f64 / 12.0;
-        let step = expert_step(&assets.model, &cm, &q, target, &config, assets.sim.joint_stiffness, &mut lp)?;
+        let step = expert_step(
+            &assets.model,
+            &cm,
+            &q,
+            target,
+            &config,
+            assets.sim.joint_stiffness,
+            &mut lp,
+        )?;
         let gaps = cm.gaps(&q)?;
         world.set_joint_targets(&step.targets)?;
         let report = world.step(1.0)?;

@@ -49,10 +49,27 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Run methods over seeds `seed..seed+trials` in parallel and print per-method means
+    /// (paired: every method runs from the same initial state and plan noise of a trial).
+    Compare {
+        /// Comma-separated methods, or all (default baseline,projection,lp-ds).
+        #[arg(long, default_value = "baseline,projection,lp-ds")]
+        methods: String,
+        /// Trials.
+        #[arg(long, default_value_t = 12)]
+        trials: u64,
+        /// First seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// DDIM steps of the planner (0: DDPM over all 256 steps).
+        #[arg(long, default_value_t = 16)]
+        ddim_steps: usize,
+    },
     /// Run the expert from seeded random grasps and write the demonstrations.
     Demos {
-        /// Episodes (default 1000).
-        #[arg(long, default_value_t = 1000)]
+        /// Episodes (default 1700: about 1,100 are kept, the expert stalls on the nub in a
+        /// third of the initial yaws).
+        #[arg(long, default_value_t = 1700)]
         episodes: usize,
         /// Seed of the first episode (episodes use seed, seed + 1, ...).
         #[arg(long, default_value_t = 1_000_000)]
@@ -69,8 +86,8 @@ enum Command {
         /// Output directory (default assets/model).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Optimiser steps (default 6000).
-        #[arg(long, default_value_t = 6000)]
+        /// Optimiser steps (default 8000).
+        #[arg(long, default_value_t = 8000)]
         steps: usize,
         /// Seed of batches and noise.
         #[arg(long, default_value_t = 0)]
@@ -95,6 +112,12 @@ fn main() -> anyhow::Result<()> {
             json,
             quiet,
         ),
+        Command::Compare {
+            methods,
+            trials,
+            seed,
+            ddim_steps,
+        } => compare(&methods, trials, seed, ddim_steps),
         Command::Demos {
             episodes,
             seed,
@@ -171,6 +194,64 @@ fn run(
         std::fs::write(&path, serde_json::to_string_pretty(&records)?)
             .with_context(|| format!("writing {}", path.display()))?;
         println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn compare(methods: &str, trials: u64, first: u64, ddim_steps: usize) -> anyhow::Result<()> {
+    use rayon::prelude::*;
+    let methods = parse_methods(methods)?;
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let sampler = if ddim_steps == 0 {
+        diffusion_traj::Sampler::Ddpm
+    } else {
+        diffusion_traj::Sampler::Ddim {
+            steps: ddim_steps,
+            eta: 0.0,
+        }
+    };
+    let planner = DiffusionPlanner::load(
+        &default_model_dir(),
+        PlannerConfig {
+            sampler,
+            ..PlannerConfig::default()
+        },
+    )?;
+    let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
+    let start = Instant::now();
+    let results: Vec<Vec<EpisodeRecord>> = (first..first + trials)
+        .into_par_iter()
+        .map(|seed| {
+            methods
+                .iter()
+                .map(|&m| closed_loop.run(m, seed, seed))
+                .collect::<screwdriver::Result<Vec<_>>>()
+        })
+        .collect::<screwdriver::Result<Vec<_>>>()?;
+    println!(
+        "{trials} trials from seed {first} in {:.0} s",
+        start.elapsed().as_secs_f64()
+    );
+    println!(
+        "{:<11} {:>10} {:>8} {:>9} {:>10}",
+        "method", "mean yaw", "drops", "contacts", "beats base"
+    );
+    for (i, m) in methods.iter().enumerate() {
+        let yaw = mean(results.iter().map(|r| r[i].final_yaw_change));
+        let drops = results.iter().filter(|r| r[i].dropped).count();
+        let contacts = mean(results.iter().map(|r| r[i].contact_share()));
+        let wins = results
+            .iter()
+            .filter(|r| r[i].final_yaw_change < r[0].final_yaw_change)
+            .count();
+        println!(
+            "{:<11} {:>10.3} {:>8} {:>8.0}% {:>10}",
+            m.name(),
+            yaw,
+            drops,
+            100.0 * contacts,
+            wins
+        );
     }
     Ok(())
 }

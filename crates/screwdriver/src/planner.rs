@@ -21,7 +21,7 @@ pub struct Plan {
 }
 
 /// Plans from a start state.
-pub trait Planner {
+pub trait Planner: Sync {
     /// A trajectory whose first state is `q0` (the planner's canonical state), reproducible for
     /// `seed`.
     fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan>;

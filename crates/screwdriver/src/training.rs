@@ -11,15 +11,17 @@ use crate::demos::DemoFile;
 use crate::error::{Result, TaskError};
 use crate::layout::{HORIZON, STATE_DIM, STEP_DIM};
 
-/// The task's model: cosine schedule, 256 steps, MLP 512 x 3 (the fast default denoiser; the
-/// U-Net is not in diffusion-traj yet), no context.
+/// The task's model: cosine schedule, 256 steps, MLP 256 x 3 (the fast default denoiser; the
+/// U-Net is not in diffusion-traj yet) with the Gaussian skip (a trajectory has 481 values,
+/// more than the hidden width), no context.
 pub fn task_model_config() -> ModelConfig {
     ModelConfig {
         mlp: MlpConfig {
-            hidden: 512,
+            hidden: 256,
             layers: 3,
             time_embedding: 64,
         },
+        gaussian_skip: true,
         ..ModelConfig::default()
     }
 }

@@ -1,0 +1,52 @@
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+use screwdriver::{
+    default_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, LoopConfig, Method,
+    PlannerConfig, StageMs, TaskAssets,
+};
+
+/// The record without its wall-clock times.
+fn without_times(mut r: EpisodeRecord) -> EpisodeRecord {
+    for s in &mut r.steps {
+        s.ms = StageMs::default();
+    }
+    r
+}
+
+#[test]
+fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let config = LoopConfig {
+        steps: 2,
+        ..LoopConfig::default()
+    };
+    let closed_loop = ClosedLoop::new(&assets, &planner, config);
+    for method in Method::ALL {
+        let a = closed_loop.run(method, 5, 5).unwrap();
+        let b = closed_loop.run(method, 5, 5).unwrap();
+        assert_eq!(a.steps.len(), 2, "{method}");
+        assert_eq!(a.method, method.name());
+        for s in &a.steps {
+            assert!(s
+                .truth_rpy
+                .iter()
+                .chain(&s.estimate_rpy)
+                .all(|v| v.is_finite()));
+            assert!(s.ms.perception > 0.0 && s.ms.simulation > 0.0);
+            assert_eq!(s.hand_q.len(), 12);
+        }
+        match method {
+            Method::Projection | Method::Both => {
+                assert!(a.steps.iter().all(|s| s.projection.is_some()))
+            }
+            _ => assert!(a.steps.iter().all(|s| s.projection.is_none())),
+        }
+        assert_eq!(a.plan.is_none(), method == Method::Expert);
+        assert_eq!(
+            without_times(a),
+            without_times(b),
+            "{method} is not reproducible"
+        );
+    }
+}

@@ -1,0 +1,52 @@
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+use hand_sim::{CameraConfig, DepthCamera, InitialState, Simulator};
+use screwdriver::{nearest_branch, roll_pitch_yaw, PoseTracker, TaskAssets};
+use sdf_contact::Sdf;
+
+#[test]
+fn segmented_cloud_lies_on_the_true_surface_and_the_first_estimate_is_close() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let mut world = assets.world().unwrap();
+    for seed in [3, 4] {
+        world
+            .reset(&InitialState::random(seed, &assets.grasp))
+            .unwrap();
+        let camera = CameraConfig::default();
+        let mut tracker = PoseTracker::new(&assets.composite, camera).unwrap();
+        let mut renderer = DepthCamera::new(camera).unwrap();
+        let (depth, seg) = renderer.render(&world.render_primitives());
+        let cloud = tracker.segmented_cloud(&depth, &seg).unwrap();
+        assert!(cloud.len() > 500, "{} points", cloud.len());
+        let object_from_world = world.object_pose().inverse();
+        let mut worst: f64 = 0.0;
+        for p in &cloud.points {
+            worst = worst.max(assets.composite.distance(&(object_from_world * p)).abs());
+        }
+        // 1 mm depth noise (about 4.5 sigma along a ray at most) plus the engine's cylinder.
+        assert!(
+            worst < 0.006,
+            "seed {seed}: a point {worst} m off the surface"
+        );
+        let (estimate, rpy) = tracker.register(&cloud).unwrap();
+        let (roll, pitch, yaw) = roll_pitch_yaw(&world.object_pose());
+        assert!(
+            (rpy[0] - roll).abs() < 1f64.to_radians(),
+            "roll {} vs {roll}",
+            rpy[0]
+        );
+        assert!(
+            (rpy[1] - pitch).abs() < 1f64.to_radians(),
+            "pitch {} vs {pitch}",
+            rpy[1]
+        );
+        let yaw_error = rpy[2] - nearest_branch(yaw, rpy[2], 2);
+        assert!(
+            yaw_error.abs() < 3f64.to_radians(),
+            "seed {seed}: yaw error {yaw_error}"
+        );
+        assert!(estimate.fitness > 0.8, "fitness {}", estimate.fitness);
+        // The first yaw is on the half-turn branch nearest 0.
+        assert!(rpy[2].abs() <= std::f64::consts::FRAC_PI_2 + 1e-9);
+    }
+}

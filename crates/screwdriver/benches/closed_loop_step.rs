@@ -1,12 +1,13 @@
 //! One closed-loop step's computation on a recorded step (simulation and rendering excluded):
 //! perception (back-projection + tracking registration), planning (16 candidates, DDIM 16),
 //! and each correction.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hand_sim::{CameraConfig, DepthCamera, InitialState, Simulator, TaskLayout, HAND_TASK_DOF};
 use screwdriver::{
-    default_model_dir, DiffusionPlanner, HandContactModel, LoopConfig, LpDsCorrector, Planner,
-    PlannerConfig, PoseTracker, ProjectionCorrector, TaskAssets,
+    default_model_dir, DiffusionPlanner, HandContactModel, LoopConfig, LpDsCorrector, LpDsInput,
+    Planner, PlannerConfig, PoseTracker, ProjectionCorrector, TaskAssets,
 };
 
 fn bench(c: &mut Criterion) {
@@ -42,6 +43,13 @@ fn bench(c: &mut Criterion) {
     let projector = ProjectionCorrector::new(config.projector.clone()).expect("projector");
     let mut lp_ds = LpDsCorrector::new(config.lp_ds.clone()).expect("lp-ds");
 
+    let input = LpDsInput {
+        q: &q,
+        planned: &planned,
+        report: &contacts,
+        reference_point: centroid,
+        duration_secs: 1.0,
+    };
     let mut g = c.benchmark_group("closed_loop_step");
     g.sample_size(20);
     g.bench_function("perception (cloud + tracking registration)", |b| {
@@ -59,15 +67,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("lp-ds correction (LP + attractors + 50 Hz DS)", |b| {
         b.iter(|| {
             lp_ds
-                .correct(
-                    &assets.model,
-                    &contact_model,
-                    &q,
-                    &planned,
-                    &contacts,
-                    centroid,
-                    1.0,
-                )
+                .correct(&assets.model, &contact_model, &input)
                 .expect("lp-ds")
         })
     });
@@ -83,15 +83,7 @@ fn bench(c: &mut Criterion) {
             let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");
             tracker.register(&cloud).expect("estimate");
             lp_ds
-                .correct(
-                    &assets.model,
-                    &contact_model,
-                    &q,
-                    &planned,
-                    &contacts,
-                    centroid,
-                    1.0,
-                )
+                .correct(&assets.model, &contact_model, &input)
                 .expect("lp-ds")
         })
     });

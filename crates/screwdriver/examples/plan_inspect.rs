@@ -24,8 +24,7 @@ fn main() -> anyhow::Result<()> {
             "demo seed {} (cost of plan {:.3}, candidate {})",
             e.seed, plan.cost, plan.candidate
         );
-        for k in 0..HORIZON {
-            let (d, p) = (&rows[k], &plan.rows[k]);
+        for (k, (d, p)) in rows.iter().zip(&plan.rows).enumerate() {
             let norm = |a: &[f64]| a.iter().map(|v| v * v).sum::<f64>().sqrt();
             println!(
                 "  {k:>2}: yaw demo {:>7.3} plan {:>7.3} | |a| demo {:.3} plan {:.3} | a0..3 demo {:?} plan {:?}",

@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::expert::{expert_step, ExpertConfig};
 use crate::hand_contact_model::HandContactModel;
 use crate::layout::EPISODE_STEPS;
-use crate::lp_ds_correction::{LpDsConfig, LpDsCorrector};
+use crate::lp_ds_correction::{LpDsConfig, LpDsCorrector, LpDsInput};
 use crate::method::Method;
 use crate::planner::{Plan, Planner};
 use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
@@ -139,15 +139,14 @@ impl<'a> ClosedLoop<'a> {
                         diag.projection = Some((p.iterations, p.max_residual));
                         q_from[..HAND_TASK_DOF].copy_from_slice(&q_star[..HAND_TASK_DOF]);
                     }
-                    let cmd = lp_ds.correct(
-                        &assets.model,
-                        &contact_model,
-                        &q_from,
-                        &add(&q_from, &action),
-                        &world.contacts(),
-                        obs.cloud_centroid,
-                        self.config.step_secs,
-                    )?;
+                    let input = LpDsInput {
+                        q: &q_from,
+                        planned: &add(&q_from, &action),
+                        report: &world.contacts(),
+                        reference_point: obs.cloud_centroid,
+                        duration_secs: self.config.step_secs,
+                    };
+                    let cmd = lp_ds.correct(&assets.model, &contact_model, &input)?;
                     diag.lp_eta = cmd.eta;
                     Command::Stream(cmd.targets)
                 }

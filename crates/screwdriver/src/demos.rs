@@ -85,8 +85,8 @@ pub fn expert_episode(
             action: [0.0; HAND_TASK_DOF],
             forces: [0.0; FORCE_DIM],
         };
-        for j in 0..HAND_TASK_DOF {
-            row.action[j] = step.targets[j] - q[j];
+        for ((a, t), q) in row.action.iter_mut().zip(&step.targets).zip(&q) {
+            *a = t - q;
         }
         for (f, force) in step.forces.iter().enumerate() {
             row.forces[3 * f..3 * f + 3].copy_from_slice(force.as_slice());

@@ -64,6 +64,21 @@ pub struct LpDsCommand {
     pub attractors: [Point3<f64>; 3],
 }
 
+/// What the correction of one step starts from.
+#[derive(Debug, Clone, Copy)]
+pub struct LpDsInput<'a> {
+    /// The measured-and-estimated state (encoders, estimated pose).
+    pub q: &'a [f64; TASK_DOF],
+    /// The 12 joint targets the plan asks for (q + a).
+    pub planned: &'a [f64; HAND_TASK_DOF],
+    /// The contact report; its largest normal force bounds the LP's n_f.
+    pub report: &'a [FingertipContact; 3],
+    /// Where torques are taken (the observed cloud's centroid, as the paper).
+    pub reference_point: Point3<f64>,
+    /// The step's length (s).
+    pub duration_secs: f64,
+}
+
 /// LP + DS correction of a planned action.
 #[derive(Debug)]
 pub struct LpDsCorrector {
@@ -91,19 +106,20 @@ impl LpDsCorrector {
         })
     }
 
-    /// Targets for one step of `duration_secs`. `q` is the measured-and-estimated state,
-    /// `planned` the 12 joint targets the plan asks for (q + a), `report` the contact report
-    /// (its normal forces bound the LP), `reference_point` the observed cloud's centroid.
+    /// Targets for one step (see [`LpDsInput`]).
     pub fn correct(
         &mut self,
         model: &HandScrewdriverModel,
         contact_model: &HandContactModel<'_>,
-        q: &[f64; TASK_DOF],
-        planned: &[f64; HAND_TASK_DOF],
-        report: &[FingertipContact; 3],
-        reference_point: Point3<f64>,
-        duration_secs: f64,
+        input: &LpDsInput<'_>,
     ) -> Result<LpDsCommand> {
+        let LpDsInput {
+            q,
+            planned,
+            report,
+            reference_point,
+            duration_secs,
+        } = *input;
         // Eq. 15-20: forces of the largest margin on the contacts as they are now.
         let gaps = contact_model.gaps(q)?;
         let (lo, hi) = self.config.normal_force_range;

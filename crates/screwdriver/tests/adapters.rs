@@ -116,16 +116,16 @@ fn gaps_agree_with_evaluate_and_put_contact_points_on_the_surface() {
         let eval = cm.evaluate(&DVector::from_column_slice(&q)).unwrap();
         let kin = a.model.kinematics(&q).unwrap();
         let object_from_world = a.model.world_from_object(&kin).inverse();
-        for f in 0..3 {
-            assert!((gaps[f].gap - eval.distances[f]).abs() < 1e-12);
+        for (gap, distance) in gaps.iter().zip(eval.distances.iter()) {
+            assert!((gap.gap - distance).abs() < 1e-12);
             // The nearest sphere point is `gap` from the surface.
             let d = a
                 .composite
-                .distance(&(object_from_world * gaps[f].contact_point));
+                .distance(&(object_from_world * gap.contact_point));
             assert!(
-                (d - gaps[f].gap).abs() < 1e-6 || gaps[f].gap < -0.005,
+                (d - gap.gap).abs() < 1e-6 || gap.gap < -0.005,
                 "{d} vs {}",
-                gaps[f].gap
+                gap.gap
             );
         }
     }

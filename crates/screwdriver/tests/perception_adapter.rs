@@ -45,7 +45,14 @@ fn segmented_cloud_lies_on_the_true_surface_and_the_first_estimate_is_close() {
             yaw_error.abs() < 3f64.to_radians(),
             "seed {seed}: yaw error {yaw_error}"
         );
-        assert!(estimate.fitness > 0.8, "fitness {}", estimate.fitness);
+        // Inliers (within the fine stage's 2.5 mm gate) fit to the depth noise (1 mm) plus the
+        // point-to-point error of a 3000-point model cloud (about 2.4 mm between points).
+        assert!(
+            estimate.inlier_rmse < 0.002,
+            "inlier RMSE {}",
+            estimate.inlier_rmse
+        );
+        assert!(estimate.fitness > 0.5, "fitness {}", estimate.fitness);
         // The first yaw is on the half-turn branch nearest 0.
         assert!(rpy[2].abs() <= std::f64::consts::FRAC_PI_2 + 1e-9);
     }

@@ -27,6 +27,9 @@ pub struct ModelConfig {
     /// the MLP's hidden width, which cannot pass x_t through at high noise levels.
     #[serde(default)]
     pub gaussian_skip: bool,
+    /// Seed of the initial weights (default 0).
+    #[serde(default)]
+    pub init_seed: u64,
 }
 
 impl Default for ModelConfig {
@@ -37,6 +40,7 @@ impl Default for ModelConfig {
             mlp: MlpConfig::default(),
             context_dropout: 0.1,
             gaussian_skip: false,
+            init_seed: 0,
         }
     }
 }

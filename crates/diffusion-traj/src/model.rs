@@ -77,6 +77,7 @@ impl DiffusionModel {
             meta.context_dim,
             VarBuilder::from_varmap(&ema, DType::F32, &device),
         )?;
+        seeded_init(&weights, meta.config.init_seed)?;
         copy_vars(&weights, &ema, 0.0)?;
         Ok(Self {
             meta,
@@ -179,6 +180,49 @@ impl DiffusionModel {
 }
 
 /// target = decay * target + (1 - decay) * source, variable by variable (same names).
+/// Re-draws every weight from `seed` with candle's `linear` initialisation (weights Kaiming
+/// normal, std sqrt(2 / fan_in); biases uniform within 1 / sqrt(fan_in)), in name order, so a
+/// fresh model, and so training, is reproducible (candle's own init draws from a thread RNG).
+fn seeded_init(weights: &VarMap, seed: u64) -> Result<()> {
+    use rand::{Rng, SeedableRng};
+    let vars = weights
+        .data()
+        .lock()
+        .map_err(|_| DiffusionError::Candle("poisoned weights lock".into()))?;
+    let mut names: Vec<&String> = vars.keys().collect();
+    names.sort();
+    let mut rng = StdRng::seed_from_u64(seed);
+    for name in names {
+        let var = &vars[name];
+        let dims = var.as_tensor().dims().to_vec();
+        let fan_in = match dims.as_slice() {
+            [_, fan_in] => *fan_in,
+            _ => vars
+                .get(&name.replace("bias", "weight"))
+                .and_then(|w| w.as_tensor().dims().get(1).copied())
+                .unwrap_or(dims.iter().product()),
+        }
+        .max(1) as f64;
+        let n: usize = dims.iter().product();
+        let values: Vec<f32> = if dims.len() == 2 {
+            let std = (2.0 / fan_in).sqrt();
+            (0..n)
+                .map(|_| {
+                    let z: f64 = StandardNormal.sample(&mut rng);
+                    (z * std) as f32
+                })
+                .collect()
+        } else {
+            let bound = 1.0 / fan_in.sqrt();
+            (0..n)
+                .map(|_| rng.gen_range(-bound..bound) as f32)
+                .collect()
+        };
+        Var::set(var, &Tensor::from_vec(values, dims, &Device::Cpu)?)?;
+    }
+    Ok(())
+}
+
 pub(crate) fn copy_vars(source: &VarMap, target: &VarMap, decay: f64) -> Result<()> {
     let src = source
         .data()

@@ -40,12 +40,14 @@ fn bench(c: &mut Criterion) {
     let contacts = world.contacts();
     let centroid = cloud.centroid().expect("centroid");
     let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+    let projection_model = HandContactModel::new(&assets.model, &assets.composite).one_sided();
     let projector = ProjectionCorrector::new(config.projector.clone()).expect("projector");
     let mut lp_ds = LpDsCorrector::new(config.lp_ds.clone()).expect("lp-ds");
 
     let input = LpDsInput {
         q: &q,
         planned: &planned,
+        commanded: &world.commanded_targets(),
         report: &contacts,
         reference_point: centroid,
         duration_secs: 1.0,
@@ -62,7 +64,11 @@ fn bench(c: &mut Criterion) {
         b.iter(|| planner.plan(&q, 0).expect("plan"))
     });
     g.bench_function("projection correction (gradient descent)", |b| {
-        b.iter(|| projector.correct(&contact_model, &q).expect("projection"))
+        b.iter(|| {
+            projector
+                .correct(&projection_model, &q)
+                .expect("projection")
+        })
     });
     g.bench_function("lp-ds correction (LP + attractors + 50 Hz DS)", |b| {
         b.iter(|| {
@@ -75,7 +81,9 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");
             tracker.register(&cloud).expect("estimate");
-            projector.correct(&contact_model, &q).expect("projection")
+            projector
+                .correct(&projection_model, &q)
+                .expect("projection")
         })
     });
     g.bench_function("lp-ds step (perception + LP + DS)", |b| {

@@ -102,6 +102,7 @@ impl<'a> ClosedLoop<'a> {
         };
         let mut tracker = PoseTracker::new(&assets.composite, camera)?;
         let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+        let projection_model = HandContactModel::new(&assets.model, &assets.composite).one_sided();
         let projector = ProjectionCorrector::new(self.config.projector.clone())?;
         let mut lp_ds = LpDsCorrector::new(self.config.lp_ds.clone())?;
         let mut expert_lp = MarginSolver::new(LpConfig::default())?;
@@ -128,20 +129,21 @@ impl<'a> ClosedLoop<'a> {
             let command = match method {
                 Method::Baseline => Command::Hold(add(&q, &action)),
                 Method::Projection => {
-                    let (q_star, p) = projector.correct(&contact_model, &q)?;
+                    let (q_star, p) = projector.correct(&projection_model, &q)?;
                     diag.projection = Some((p.iterations, p.max_residual));
                     Command::Hold(add(&q_star, &action))
                 }
                 Method::LpDs | Method::Both => {
                     let mut q_from = q;
                     if method == Method::Both {
-                        let (q_star, p) = projector.correct(&contact_model, &q)?;
+                        let (q_star, p) = projector.correct(&projection_model, &q)?;
                         diag.projection = Some((p.iterations, p.max_residual));
                         q_from[..HAND_TASK_DOF].copy_from_slice(&q_star[..HAND_TASK_DOF]);
                     }
                     let input = LpDsInput {
                         q: &q_from,
                         planned: &add(&q_from, &action),
+                        commanded: &world.commanded_targets(),
                         report: &world.contacts(),
                         reference_point: obs.cloud_centroid,
                         duration_secs: self.config.step_secs,

@@ -18,11 +18,18 @@ const OBJECT_DOFS: [usize; 4] = [
 /// the fingertip sphere and the surface; its row of the Jacobian is n^T (J_f - J_o) with n the
 /// world-frame SDF gradient, J_f the fingertip centre's Jacobian and J_o that of the object
 /// point at the same place (Eq. 12, with the object's coordinates in q).
+///
+/// With [`HandContactModel::one_sided`], a fingertip inside the surface counts as in contact
+/// (distance 0, zero Jacobian row), so a projection moves only the fingertips that are off it.
+/// The engine's contacts are compliant and its joints give under grip: a pressing fingertip
+/// sits 2-4 mm inside the surface by forward kinematics of the measured joints, and the
+/// two-sided model would pull it out of contact.
 #[derive(Debug)]
 pub struct HandContactModel<'a> {
     model: &'a HandScrewdriverModel,
     sdf: &'a Composite,
     limits: Vec<(f64, f64)>,
+    one_sided: bool,
 }
 
 /// A fingertip's nearest surface point, outward normal and gap at one q (world frame).
@@ -45,7 +52,14 @@ impl<'a> HandContactModel<'a> {
             model,
             sdf,
             limits: model.task_limits().to_vec(),
+            one_sided: false,
         }
+    }
+
+    /// The same model with penetrating fingertips counted as in contact (see the type's docs).
+    pub fn one_sided(mut self) -> Self {
+        self.one_sided = true;
+        self
     }
 
     /// The fingertip gaps at `q` (the fingertips' SDF values, Eq. 11, and their normals).
@@ -108,7 +122,11 @@ impl ContactModel for HandContactModel<'_> {
                 .map_err(sim_error)?;
             // Eq. 12: dSDF/dp . (dp_tip/dq - dp_object/dq).
             let row = n.transpose() * (tip_jacobians[f] - object_jacobian);
-            distances[f] = d - self.model.fingertip_radius;
+            let gap = d - self.model.fingertip_radius;
+            if self.one_sided && gap <= 0.0 {
+                continue;
+            }
+            distances[f] = gap;
             jacobian.row_mut(f).copy_from(&row);
         }
         Ok(ContactEval {

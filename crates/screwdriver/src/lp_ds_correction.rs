@@ -71,6 +71,9 @@ pub struct LpDsInput<'a> {
     pub q: &'a [f64; TASK_DOF],
     /// The 12 joint targets the plan asks for (q + a).
     pub planned: &'a [f64; HAND_TASK_DOF],
+    /// The joint targets in force now (the DS starts from their fingertips, so the grip they
+    /// hold is not released at the start of the step).
+    pub commanded: &'a [f64; HAND_TASK_DOF],
     /// The contact report; its largest normal force bounds the LP's n_f.
     pub report: &'a [FingertipContact; 3],
     /// Where torques are taken (the observed cloud's centroid, as the paper).
@@ -116,6 +119,7 @@ impl LpDsCorrector {
         let LpDsInput {
             q,
             planned,
+            commanded,
             report,
             reference_point,
             duration_secs,
@@ -155,7 +159,9 @@ impl LpDsCorrector {
                 &forces[f],
             )?;
         }
-        let targets = self.drive(model, q, &attractors, duration_secs)?;
+        let mut q_commanded = *q;
+        q_commanded[..HAND_TASK_DOF].copy_from_slice(commanded);
+        let targets = self.drive(model, &q_commanded, &attractors, duration_secs)?;
         Ok(LpDsCommand {
             targets,
             eta,
@@ -165,7 +171,7 @@ impl LpDsCorrector {
     }
 
     /// The DS x_dot = f(x) of each fingertip towards its attractor, integrated from the
-    /// current fingertips; joint targets follow by damped least squares (J of the commanded
+    /// fingertips of the commanded configuration `q`; joint targets follow by damped least squares (J of the commanded
     /// configuration), one target per update.
     fn drive(
         &self,

@@ -158,3 +158,31 @@ fn roll_pitch_yaw_round_trip_and_half_turn_unwrapping() {
     assert!((nearest_branch(0.1, -6.0, 2) - (0.1 - 2.0 * pi)).abs() < 1e-12);
     assert_eq!(nearest_branch(0.1, 0.2, 2), 0.1);
 }
+
+#[test]
+fn one_sided_model_counts_penetrating_fingertips_as_in_contact() {
+    let a = assets();
+    let two = HandContactModel::new(&a.model, &a.composite);
+    let one = HandContactModel::new(&a.model, &a.composite).one_sided();
+    let mut rng = StdRng::seed_from_u64(9);
+    let (mut inside, mut outside) = (0, 0);
+    for _ in 0..40 {
+        let q = DVector::from_column_slice(&random_q(&mut rng));
+        let (e2, e1) = (two.evaluate(&q).unwrap(), one.evaluate(&q).unwrap());
+        for f in 0..3 {
+            if e2.distances[f] <= 0.0 {
+                inside += 1;
+                assert_eq!(e1.distances[f], 0.0);
+                assert_eq!(e1.jacobian.row(f).norm(), 0.0);
+            } else {
+                outside += 1;
+                assert_eq!(e1.distances[f], e2.distances[f]);
+                assert_eq!(e1.jacobian.row(f), e2.jacobian.row(f));
+            }
+        }
+    }
+    assert!(
+        inside > 0 && outside > 0,
+        "{inside} inside, {outside} outside"
+    );
+}

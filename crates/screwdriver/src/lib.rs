@@ -13,11 +13,15 @@
 //!   perception), [`grasp_from_report`] / [`grasp_from_gaps`] (grasp-lp contacts).
 //! - [`expert_step`] and [`collect_demos`]: demonstrations; [`train_model`]: the shipped model.
 //! - [`ClosedLoop`] with a [`Method`]: baseline, projection, lp-ds, both, expert.
+//! - [`run_campaign`], [`summarise`] and [`write_figures`]: the paper's experiments (paired,
+//!   seeded, resumable), the summary table and the figures.
 
+mod campaign;
 mod closed_loop;
 mod demos;
 mod error;
 mod expert;
+mod figures;
 mod grasp_contacts;
 mod hand_contact_model;
 pub mod layout;
@@ -25,16 +29,20 @@ mod lp_ds_correction;
 mod method;
 mod object_geometry;
 mod planner;
+pub mod plot;
 mod pose_tracker;
 mod projection_correction;
 mod record;
+mod report;
 mod task_world;
 mod training;
 
+pub use campaign::{read_trials, run_campaign, trials_path, CampaignConfig, TrialRecord};
 pub use closed_loop::{ClosedLoop, LoopConfig};
 pub use demos::{collect_demos, expert_episode, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 pub use error::{Result, TaskError};
 pub use expert::{expert_step, ExpertConfig, ExpertStep};
+pub use figures::{colour, contacts_figure, paired_figure, pose_figure, write_figures};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
 pub use lp_ds_correction::{LpDsCommand, LpDsConfig, LpDsCorrector, LpDsInput};
@@ -48,6 +56,7 @@ pub use pose_tracker::{
 };
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
+pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 

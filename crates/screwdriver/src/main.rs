@@ -12,8 +12,10 @@ use anyhow::{bail, Context};
 use clap::{Parser, Subcommand};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, default_model_dir, median, task_model_config, train_model, ClosedLoop, DemoFile,
-    DiffusionPlanner, EpisodeRecord, ExpertConfig, LoopConfig, Method, PlannerConfig, TaskAssets,
+    collect_demos, default_model_dir, median, read_trials, run_campaign, summarise,
+    task_model_config, train_model, trials_path, write_figures, CampaignConfig, ClosedLoop,
+    DemoFile, DiffusionPlanner, EpisodeRecord, ExpertConfig, LoopConfig, Method, PlannerConfig,
+    TaskAssets, TrialRecord,
 };
 
 #[derive(Parser, Debug)]
@@ -64,6 +66,34 @@ enum Command {
         /// DDIM steps of the planner (0: DDPM over all 256 steps).
         #[arg(long, default_value_t = 16)]
         ddim_steps: usize,
+    },
+    /// The paper's experiments: paired seeded trials of several methods in parallel, each
+    /// appended to DIR/trials.jsonl as it finishes; then the report.
+    Experiment {
+        /// Comma-separated methods, the first being the reference (default
+        /// baseline,projection,lp-ds).
+        #[arg(long, default_value = "baseline,projection,lp-ds")]
+        methods: String,
+        /// Trials (default 120).
+        #[arg(long, default_value_t = 120)]
+        trials: usize,
+        /// Seed of trial 0 (trial i: seed + i).
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Worker threads (default 2).
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
+        /// Output directory.
+        #[arg(long, default_value = "out/experiment")]
+        out: PathBuf,
+        /// Continue the campaign in --out instead of refusing to overwrite it.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory.
+    Report {
+        /// The campaign's directory.
+        dir: PathBuf,
     },
     /// Run the expert from seeded random grasps and write the demonstrations.
     Demos {
@@ -118,6 +148,15 @@ fn main() -> anyhow::Result<()> {
             seed,
             ddim_steps,
         } => compare(&methods, trials, seed, ddim_steps),
+        Command::Experiment {
+            methods,
+            trials,
+            seed,
+            jobs,
+            out,
+            resume,
+        } => experiment(&methods, trials, seed, jobs, out, resume),
+        Command::Report { dir } => report(&dir),
         Command::Demos {
             episodes,
             seed,
@@ -253,6 +292,103 @@ fn compare(methods: &str, trials: u64, first: u64, ddim_steps: usize) -> anyhow:
             wins
         );
     }
+    Ok(())
+}
+
+fn experiment(
+    methods: &str,
+    trials: usize,
+    seed: u64,
+    jobs: usize,
+    out: PathBuf,
+    resume: bool,
+) -> anyhow::Result<()> {
+    let methods = parse_methods(methods)?;
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
+    let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
+    let config = CampaignConfig {
+        methods: methods.clone(),
+        trials,
+        seed,
+        jobs,
+        out: out.clone(),
+        resume,
+    };
+    let start = Instant::now();
+    let sums = std::sync::Mutex::new(vec![(0.0, 0usize); methods.len()]);
+    let fresh = AtomicUsize::new(0);
+    let on_trial = |done: usize, total: usize, t: &TrialRecord| {
+        let new = fresh.fetch_add(1, Ordering::Relaxed) + 1;
+        let Ok(mut sums) = sums.lock() else { return };
+        for e in &t.episodes {
+            if let Some(i) = methods.iter().position(|m| m.name() == e.method) {
+                sums[i].0 -= e.final_yaw_change;
+                sums[i].1 += 1;
+            }
+        }
+        let per = start.elapsed().as_secs_f64() / new as f64;
+        let means: Vec<String> = methods
+            .iter()
+            .zip(sums.iter())
+            .map(|(m, (s, n))| format!("{m} {:.3}", s / (*n).max(1) as f64))
+            .collect();
+        eprintln!(
+            "[{done}/{total}] {:.0} s, ETA {:.0} s | mean turned: {}{}",
+            start.elapsed().as_secs_f64(),
+            per * (total - done) as f64,
+            means.join(", "),
+            if t.failures.is_empty() {
+                String::new()
+            } else {
+                format!(" | failures {:?}", t.failures)
+            }
+        );
+    };
+    let all = run_campaign(&closed_loop, &config, &on_trial)?;
+    println!(
+        "{} trials ({} new) in {:.0} s, written to {}",
+        all.len(),
+        fresh.load(Ordering::Relaxed),
+        start.elapsed().as_secs_f64(),
+        trials_path(&out).display()
+    );
+    report(&out)
+}
+
+fn report(dir: &std::path::Path) -> anyhow::Result<()> {
+    let trials = read_trials(&trials_path(dir))?;
+    let mut methods: Vec<String> = Vec::new();
+    for t in &trials {
+        for e in &t.episodes {
+            if !methods.contains(&e.method) {
+                methods.push(e.method.clone());
+            }
+        }
+    }
+    if let Some(i) = methods.iter().position(|m| m == "baseline") {
+        let b = methods.remove(i);
+        methods.insert(0, b);
+    }
+    let summary = summarise(&trials, &methods);
+    let md = summary.markdown();
+    std::fs::write(dir.join("summary.md"), &md)
+        .with_context(|| format!("writing {}", dir.join("summary.md").display()))?;
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?,
+    )
+    .with_context(|| format!("writing {}", dir.join("summary.json").display()))?;
+    let figures = write_figures(&trials, &methods, dir)?;
+    print!("{md}");
+    for f in figures {
+        println!("wrote {}", f.display());
+    }
+    println!(
+        "wrote {} and {}",
+        dir.join("summary.md").display(),
+        dir.join("summary.json").display()
+    );
     Ok(())
 }
 

@@ -1,0 +1,167 @@
+//! The experiment campaign: paired, seeded trials of several methods, in parallel, each trial
+//! appended to a JSONL file the moment it finishes, resumable after an interruption.
+
+use std::collections::BTreeSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::closed_loop::ClosedLoop;
+use crate::error::{file_error, Result, TaskError};
+use crate::method::Method;
+use crate::record::EpisodeRecord;
+
+/// One trial: one initial state and one diffusion noise seed, every method run from them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// Trial index in the campaign.
+    pub trial: usize,
+    /// Seed of the initial state and the camera noise.
+    pub seed: u64,
+    /// Seed of the diffusion noise.
+    pub noise_seed: u64,
+    /// The episodes that ran, in the campaign's method order.
+    pub episodes: Vec<EpisodeRecord>,
+    /// Methods that failed with an error, and the error.
+    pub failures: Vec<(String, String)>,
+}
+
+/// What to run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CampaignConfig {
+    /// Methods, run in this order within each trial.
+    pub methods: Vec<Method>,
+    /// Trials.
+    pub trials: usize,
+    /// Trial i uses initial-state seed `seed + i` and noise seed `seed + i + 1_000_000`.
+    pub seed: u64,
+    /// Worker threads.
+    pub jobs: usize,
+    /// Output directory (`trials.jsonl` inside).
+    pub out: PathBuf,
+    /// Continue a campaign whose `trials.jsonl` exists (otherwise that is an error).
+    pub resume: bool,
+}
+
+/// The campaign's JSONL file in `dir`.
+pub fn trials_path(dir: &Path) -> PathBuf {
+    dir.join("trials.jsonl")
+}
+
+/// Reads the trials recorded in `path`; a last line cut by an interruption is skipped (that
+/// trial is run again). `Err` naming the file if an earlier line is not a trial.
+pub fn read_trials(path: &Path) -> Result<Vec<TrialRecord>> {
+    let text = std::fs::read_to_string(path).map_err(|e| file_error(path, e))?;
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    let mut out = Vec::with_capacity(lines.len());
+    for (i, line) in lines.iter().enumerate() {
+        match serde_json::from_str::<TrialRecord>(line) {
+            Ok(t) => out.push(t),
+            Err(_) if i + 1 == lines.len() && !text.ends_with('\n') => {}
+            Err(e) => return Err(file_error(path, format!("line {}: {e}", i + 1))),
+        }
+    }
+    Ok(out)
+}
+
+/// Runs the campaign; `on_trial(done, total, record)` after each trial (for progress).
+/// Returns every trial recorded, old and new, sorted by trial index.
+pub fn run_campaign(
+    closed_loop: &ClosedLoop<'_>,
+    config: &CampaignConfig,
+    on_trial: &(dyn Fn(usize, usize, &TrialRecord) + Sync),
+) -> Result<Vec<TrialRecord>> {
+    if config.methods.is_empty() || config.trials == 0 || config.jobs == 0 {
+        return Err(TaskError::Invalid {
+            name: "campaign",
+            reason: "need at least one method, one trial and one job".into(),
+        });
+    }
+    std::fs::create_dir_all(&config.out).map_err(|e| file_error(&config.out, e))?;
+    let path = trials_path(&config.out);
+    let mut done = Vec::new();
+    if path.exists() {
+        if !config.resume {
+            return Err(file_error(&path, "exists: pass --resume to continue it"));
+        }
+        done = read_trials(&path)?;
+        // Drop a partial last line so appends start on a fresh line.
+        let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
+        if !text.is_empty() && !text.ends_with('\n') {
+            let keep = text.rfind('\n').map_or(0, |i| i + 1);
+            std::fs::write(&path, &text[..keep]).map_err(|e| file_error(&path, e))?;
+        }
+    }
+    let finished: BTreeSet<usize> = done.iter().map(|t| t.trial).collect();
+    let todo: Vec<usize> = (0..config.trials)
+        .filter(|i| !finished.contains(i))
+        .collect();
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .map_err(|e| file_error(&path, e))?;
+    let sink = Mutex::new((file, finished.len()));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.jobs)
+        .build()
+        .map_err(|e| TaskError::Invalid {
+            name: "jobs",
+            reason: e.to_string(),
+        })?;
+    let new: Vec<TrialRecord> = pool.install(|| {
+        todo.par_iter()
+            .map(|&trial| {
+                let record = run_trial(closed_loop, &config.methods, trial, config.seed);
+                let line = serde_json::to_string(&record).map_err(|e| file_error(&path, e))?;
+                let mut guard = sink.lock().map_err(|_| TaskError::Invalid {
+                    name: "campaign",
+                    reason: "a worker panicked while writing".into(),
+                })?;
+                writeln!(guard.0, "{line}").map_err(|e| file_error(&path, e))?;
+                guard.0.flush().map_err(|e| file_error(&path, e))?;
+                guard.1 += 1;
+                on_trial(guard.1, config.trials, &record);
+                Ok(record)
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    done.extend(new);
+    done.sort_by_key(|t| t.trial);
+    Ok(done)
+}
+
+fn run_trial(
+    closed_loop: &ClosedLoop<'_>,
+    methods: &[Method],
+    trial: usize,
+    seed: u64,
+) -> TrialRecord {
+    let seed = seed + trial as u64;
+    let noise_seed = seed + 1_000_000;
+    let mut episodes = Vec::new();
+    let mut failures = Vec::new();
+    for &m in methods {
+        match closed_loop.run(m, seed, noise_seed) {
+            Ok(e)
+                if e.steps
+                    .iter()
+                    .any(|s| !s.truth_rpy.iter().all(|v| v.is_finite())) =>
+            {
+                failures.push((m.name().to_string(), "non-finite state".to_string()))
+            }
+            Ok(e) => episodes.push(e),
+            Err(e) => failures.push((m.name().to_string(), e.to_string())),
+        }
+    }
+    TrialRecord {
+        trial,
+        seed,
+        noise_seed,
+        episodes,
+        failures,
+    }
+}

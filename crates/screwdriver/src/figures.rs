@@ -1,0 +1,222 @@
+//! The report's figures (PNG): the paper's Fig. 7-8, 9-10, 11-12, and contact persistence.
+
+use std::path::{Path, PathBuf};
+
+use crate::campaign::TrialRecord;
+use crate::error::Result;
+use crate::plot::{Canvas, Panel, Rgb, PALETTE};
+use crate::pose_tracker::nearest_branch;
+use crate::record::EpisodeRecord;
+
+/// A method's colour in every figure: baseline blue, projection orange, lp-ds green, both
+/// red, expert purple.
+pub fn colour(method: &str) -> Rgb {
+    match method {
+        "baseline" => PALETTE[0],
+        "projection" => PALETTE[1],
+        "lp-ds" => PALETTE[2],
+        "both" => PALETTE[3],
+        "expert" => PALETTE[4],
+        _ => PALETTE[5],
+    }
+}
+
+fn episode<'a>(t: &'a TrialRecord, method: &str) -> Option<&'a EpisodeRecord> {
+    t.episodes.iter().find(|e| e.method == method)
+}
+
+/// Mean turned per step (minus the yaw change) over the episodes that reached each step.
+fn per_step_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64)> {
+    (0..steps)
+        .filter_map(|k| {
+            let v: Vec<f64> = trials
+                .iter()
+                .filter_map(|t| episode(t, method)?.steps.get(k).map(|s| -s.yaw_change))
+                .collect();
+            (!v.is_empty()).then(|| (k as f64, v.iter().sum::<f64>() / v.len() as f64))
+        })
+        .collect()
+}
+
+const W: usize = 900;
+const PANEL_H: usize = 260;
+const MARGIN: usize = 30;
+
+fn rect(row: usize) -> (usize, usize, usize, usize) {
+    (
+        MARGIN,
+        MARGIN + row * (PANEL_H + MARGIN),
+        W - 2 * MARGIN,
+        PANEL_H,
+    )
+}
+
+fn canvas(rows: usize) -> Canvas {
+    Canvas::new(W, MARGIN + rows * (PANEL_H + MARGIN))
+}
+
+/// Fig. 7-8: estimated (orange) and true (blue) roll, pitch, yaw (rad) over the steps of the
+/// first trial's `method` episode; yaw truth on the estimate's half-turn branch.
+pub fn pose_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<bool> {
+    let Some(e) = trials.first().and_then(|t| episode(t, method)) else {
+        return Ok(false);
+    };
+    let mut c = canvas(3);
+    let n = e.steps.len().max(2) as f64 - 1.0;
+    for axis in 0..3 {
+        let truth: Vec<(f64, f64)> = e
+            .steps
+            .iter()
+            .map(|s| {
+                let v = if axis == 2 {
+                    nearest_branch(s.truth_rpy[2], s.estimate_rpy[2], 2)
+                } else {
+                    s.truth_rpy[axis]
+                };
+                (s.step as f64, v)
+            })
+            .collect();
+        let est: Vec<(f64, f64)> = e
+            .steps
+            .iter()
+            .map(|s| (s.step as f64, s.estimate_rpy[axis]))
+            .collect();
+        let all: Vec<f64> = truth.iter().chain(&est).map(|p| p.1).collect();
+        let p = Panel::fitted(rect(axis), (0.0, n), &all, axis < 2);
+        c.axes(&p);
+        c.line(&p, &truth, PALETTE[0]);
+        c.points(&p, &truth, PALETTE[0]);
+        c.line(&p, &est, PALETTE[1]);
+        c.points(&p, &est, PALETTE[1]);
+    }
+    c.save(path)?;
+    Ok(true)
+}
+
+/// Fig. 9-10 or 11-12: per trial, turned(`method`) - turned(baseline) as bars (top), and the
+/// mean turned per step of the baseline and `method` (bottom).
+pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<bool> {
+    let diffs: Vec<(f64, f64)> = trials
+        .iter()
+        .filter_map(|t| {
+            let (m, b) = (episode(t, method)?, episode(t, "baseline")?);
+            Some((t.trial as f64, b.final_yaw_change - m.final_yaw_change))
+        })
+        .collect();
+    if diffs.is_empty() {
+        return Ok(false);
+    }
+    let mut c = canvas(2);
+    let n = trials.len() as f64;
+    let values: Vec<f64> = diffs.iter().map(|d| d.1).collect();
+    let top = Panel::fitted(rect(0), (-1.0, n), &values, true);
+    c.axes(&top);
+    let pos: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 >= 0.0).collect();
+    let neg: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 < 0.0).collect();
+    c.bars(&top, &pos, 0.7, PALETTE[2]);
+    c.bars(&top, &neg, 0.7, PALETTE[3]);
+    let steps = trials
+        .iter()
+        .flat_map(|t| &t.episodes)
+        .map(|e| e.steps.len())
+        .max()
+        .unwrap_or(1);
+    let base = per_step_turn(trials, "baseline", steps);
+    let other = per_step_turn(trials, method, steps);
+    let all: Vec<f64> = base.iter().chain(&other).map(|p| p.1).collect();
+    let bottom = Panel::fitted(rect(1), (0.0, steps.max(2) as f64 - 1.0), &all, true);
+    c.axes(&bottom);
+    for (series, m) in [(&base, "baseline"), (&other, method)] {
+        c.line(&bottom, series, colour(m));
+        c.points(&bottom, series, colour(m));
+    }
+    c.save(path)?;
+    Ok(true)
+}
+
+/// Contact persistence: the share of fingertips touching after each step, per method (top),
+/// and the mean turned so far per step (bottom).
+pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
+    let steps = trials
+        .iter()
+        .flat_map(|t| &t.episodes)
+        .map(|e| e.steps.len())
+        .max()
+        .unwrap_or(0);
+    if steps == 0 {
+        return Ok(false);
+    }
+    let mut c = canvas(2);
+    let top = Panel {
+        rect: rect(0),
+        x: (0.0, steps.max(2) as f64 - 1.0),
+        y: (0.0, 1.0),
+    };
+    c.axes(&top);
+    let mut cumulative = Vec::new();
+    for m in methods {
+        let share: Vec<(f64, f64)> = (0..steps)
+            .filter_map(|k| {
+                let v: Vec<f64> = trials
+                    .iter()
+                    .filter_map(|t| episode(t, m)?.steps.get(k))
+                    .map(|s| s.contacts_held.iter().filter(|&&x| x).count() as f64 / 3.0)
+                    .collect();
+                (!v.is_empty()).then(|| (k as f64, v.iter().sum::<f64>() / v.len() as f64))
+            })
+            .collect();
+        c.line(&top, &share, colour(m));
+        let mut total = 0.0;
+        let cum: Vec<(f64, f64)> = per_step_turn(trials, m, steps)
+            .into_iter()
+            .map(|(k, v)| {
+                total += v;
+                (k, total)
+            })
+            .collect();
+        cumulative.push((m.clone(), cum));
+    }
+    let all: Vec<f64> = cumulative
+        .iter()
+        .flat_map(|(_, v)| v.iter().map(|p| p.1))
+        .collect();
+    let bottom = Panel::fitted(rect(1), (0.0, steps.max(2) as f64 - 1.0), &all, true);
+    c.axes(&bottom);
+    for (m, series) in &cumulative {
+        c.line(&bottom, series, colour(m));
+    }
+    c.save(path)?;
+    Ok(true)
+}
+
+/// Writes every figure that the methods present allow into `dir`; returns the files written.
+pub fn write_figures(
+    trials: &[TrialRecord],
+    methods: &[String],
+    dir: &Path,
+) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    let pose_method = methods
+        .iter()
+        .find(|m| *m != "expert")
+        .cloned()
+        .unwrap_or_default();
+    let p = dir.join("fig7_8_pose.png");
+    if pose_figure(trials, &pose_method, &p)? {
+        out.push(p);
+    }
+    for (m, name) in [
+        ("projection", "fig9_10_projection.png"),
+        ("lp-ds", "fig11_12_lp_ds.png"),
+    ] {
+        let p = dir.join(name);
+        if methods.iter().any(|x| x == m) && paired_figure(trials, m, &p)? {
+            out.push(p);
+        }
+    }
+    let p = dir.join("contacts.png");
+    if contacts_figure(trials, methods, &p)? {
+        out.push(p);
+    }
+    Ok(out)
+}

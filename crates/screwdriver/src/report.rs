@@ -1,0 +1,257 @@
+//! The campaign's summary: per-method statistics against the baseline, as Markdown and JSON.
+
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use serde::Serialize;
+
+use crate::campaign::TrialRecord;
+use crate::record::{median, EpisodeRecord};
+
+/// One method's row of the summary table. "Turned" is minus the final yaw change, so that
+/// turning in the goal's direction (negative yaw) is positive.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodSummary {
+    /// Method name.
+    pub method: String,
+    /// Trials with an episode of this method.
+    pub trials: usize,
+    /// Mean turned (rad).
+    pub mean_turned: f64,
+    /// 95% bootstrap interval of the mean turned (rad).
+    pub turned_ci95: (f64, f64),
+    /// Mean turned minus the baseline's, over the trials both ran (rad).
+    pub improvement: f64,
+    /// `improvement` over the baseline's mean turned (%).
+    pub improvement_pct: f64,
+    /// Share of trials where it turned more than the baseline.
+    pub win_share: f64,
+    /// Share of episodes that dropped or tipped the screwdriver.
+    pub drop_rate: f64,
+    /// Share of (step, fingertip) pairs in contact after the step.
+    pub contacts_held: f64,
+    /// Mean |third difference| of the measured hand joints over steps (rad per step^3).
+    pub jerk: f64,
+    /// Median per-step time of perception, planning, correction, and their sum (ms).
+    pub median_ms: [f64; 4],
+    /// Median computation of a whole episode (perception + planning + correction, ms).
+    pub median_episode_ms: f64,
+    /// Episodes that failed with an error.
+    pub failures: usize,
+}
+
+/// Pose-estimation errors over every step of every episode (degrees).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PoseErrors {
+    /// Steps counted.
+    pub steps: usize,
+    /// Mean |roll error|.
+    pub roll_deg: f64,
+    /// Mean |pitch error|.
+    pub pitch_deg: f64,
+    /// Mean |yaw error| modulo the half-turn symmetry.
+    pub yaw_deg: f64,
+    /// 95th percentile of |yaw error|.
+    pub yaw_p95_deg: f64,
+}
+
+/// The whole summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Trials read.
+    pub trials: usize,
+    /// One row per method, the baseline first if present.
+    pub methods: Vec<MethodSummary>,
+    /// Pose estimation.
+    pub pose: PoseErrors,
+}
+
+fn turned(e: &EpisodeRecord) -> f64 {
+    -e.final_yaw_change
+}
+
+fn mean(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        f64::NAN
+    } else {
+        v.iter().sum::<f64>() / v.len() as f64
+    }
+}
+
+/// The 2.5% and 97.5% quantiles of the mean over 2000 seeded resamples.
+pub fn bootstrap_ci95(values: &[f64], seed: u64) -> (f64, f64) {
+    if values.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = StdRng::seed_from_u64(seed);
+    let n = values.len();
+    let mut means: Vec<f64> = (0..2000)
+        .map(|_| (0..n).map(|_| values[rng.gen_range(0..n)]).sum::<f64>() / n as f64)
+        .collect();
+    means.sort_by(f64::total_cmp);
+    (means[49], means[1949])
+}
+
+/// Mean |third difference| of the hand joints over an episode's steps.
+pub fn jerk(e: &EpisodeRecord) -> f64 {
+    let q: Vec<&Vec<f64>> = e.steps.iter().map(|s| &s.hand_q).collect();
+    let mut total = 0.0;
+    let mut count = 0usize;
+    for w in q.windows(4) {
+        let rows = w[0]
+            .iter()
+            .zip(w[1].iter())
+            .zip(w[2].iter())
+            .zip(w[3].iter());
+        for (((a, b), c), d) in rows {
+            total += (d - 3.0 * c + 3.0 * b - a).abs();
+            count += 1;
+        }
+    }
+    if count == 0 {
+        0.0
+    } else {
+        total / count as f64
+    }
+}
+
+fn episode_of<'a>(t: &'a TrialRecord, method: &str) -> Option<&'a EpisodeRecord> {
+    t.episodes.iter().find(|e| e.method == method)
+}
+
+/// Summarises trials for `methods` (names), the first being the reference for improvements.
+pub fn summarise(trials: &[TrialRecord], methods: &[String]) -> Summary {
+    let base = methods.first().cloned().unwrap_or_default();
+    let rows = methods
+        .iter()
+        .map(|m| method_summary(trials, m, &base))
+        .collect();
+    Summary {
+        trials: trials.len(),
+        methods: rows,
+        pose: pose_errors(trials),
+    }
+}
+
+fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSummary {
+    let eps: Vec<&EpisodeRecord> = trials
+        .iter()
+        .filter_map(|t| episode_of(t, method))
+        .collect();
+    let values: Vec<f64> = eps.iter().map(|e| turned(e)).collect();
+    let paired: Vec<(f64, f64)> = trials
+        .iter()
+        .filter_map(|t| Some((turned(episode_of(t, method)?), turned(episode_of(t, base)?))))
+        .collect();
+    let improvement = mean(&paired.iter().map(|(m, b)| m - b).collect::<Vec<_>>());
+    let base_mean = mean(&paired.iter().map(|p| p.1).collect::<Vec<_>>());
+    let wins = paired.iter().filter(|(m, b)| m > b).count();
+    let steps: Vec<&crate::record::StepRecord> = eps.iter().flat_map(|e| &e.steps).collect();
+    let stage = |f: &dyn Fn(&crate::record::StageMs) -> f64| {
+        median(steps.iter().map(|s| f(&s.ms)).collect())
+    };
+    MethodSummary {
+        method: method.to_string(),
+        trials: eps.len(),
+        mean_turned: mean(&values),
+        turned_ci95: bootstrap_ci95(&values, 7),
+        improvement,
+        improvement_pct: 100.0 * improvement / base_mean.abs(),
+        win_share: wins as f64 / paired.len().max(1) as f64,
+        drop_rate: eps.iter().filter(|e| e.dropped).count() as f64 / eps.len().max(1) as f64,
+        contacts_held: mean(&eps.iter().map(|e| e.contact_share()).collect::<Vec<_>>()),
+        jerk: mean(&eps.iter().map(|e| jerk(e)).collect::<Vec<_>>()),
+        median_ms: [
+            stage(&|m| m.perception),
+            stage(&|m| m.plan),
+            stage(&|m| m.correction),
+            stage(&|m| m.compute()),
+        ],
+        median_episode_ms: median(
+            eps.iter()
+                .map(|e| e.steps.iter().map(|s| s.ms.compute()).sum())
+                .collect(),
+        ),
+        failures: trials
+            .iter()
+            .map(|t| t.failures.iter().filter(|(m, _)| m == method).count())
+            .sum(),
+    }
+}
+
+fn pose_errors(trials: &[TrialRecord]) -> PoseErrors {
+    let steps: Vec<&crate::record::StepRecord> = trials
+        .iter()
+        .flat_map(|t| &t.episodes)
+        .filter(|e| e.method != "expert")
+        .flat_map(|e| &e.steps)
+        .collect();
+    let deg = |v: Vec<f64>| mean(&v).to_degrees();
+    let mut yaw: Vec<f64> = steps.iter().map(|s| s.yaw_error.abs()).collect();
+    yaw.sort_by(f64::total_cmp);
+    let p95 = yaw
+        .get(((yaw.len() as f64) * 0.95) as usize)
+        .copied()
+        .unwrap_or(f64::NAN);
+    PoseErrors {
+        steps: steps.len(),
+        roll_deg: deg(steps
+            .iter()
+            .map(|s| (s.estimate_rpy[0] - s.truth_rpy[0]).abs())
+            .collect()),
+        pitch_deg: deg(steps
+            .iter()
+            .map(|s| (s.estimate_rpy[1] - s.truth_rpy[1]).abs())
+            .collect()),
+        yaw_deg: deg(yaw.clone()),
+        yaw_p95_deg: p95.to_degrees(),
+    }
+}
+
+/// The paper's figure for a method, where it gives one.
+fn paper_column(method: &str) -> &'static str {
+    match method {
+        "projection" => "+18.6% rotation, wins 84.17% (120 trials), 166 ms/step",
+        "lp-ds" => "+0.284 rad (30 trials), 59.8 ms per 12-step trajectory",
+        _ => "",
+    }
+}
+
+impl Summary {
+    /// The table as Markdown.
+    pub fn markdown(&self) -> String {
+        let mut s = format!(
+            "{} trials. Turned = minus the final yaw change (rad; the goal is 1.571).\n\n",
+            self.trials
+        );
+        s.push_str("| method | turned (95% CI) | vs baseline | wins | drops | contacts held | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
+        s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+        for m in &self.methods {
+            s.push_str(&format!(
+                "| {} | {:.3} ({:.3}, {:.3}) | {:+.3} ({:+.1}%) | {:.1}% | {:.1}% | {:.1}% | {:.4} | {:.1}, {:.1}, {:.2}, {:.1} | {:.0} | {} | {} |\n",
+                m.method,
+                m.mean_turned,
+                m.turned_ci95.0,
+                m.turned_ci95.1,
+                m.improvement,
+                m.improvement_pct,
+                100.0 * m.win_share,
+                100.0 * m.drop_rate,
+                100.0 * m.contacts_held,
+                m.jerk,
+                m.median_ms[0],
+                m.median_ms[1],
+                m.median_ms[2],
+                m.median_ms[3],
+                m.median_episode_ms,
+                m.failures,
+                paper_column(&m.method)
+            ));
+        }
+        let p = &self.pose;
+        s.push_str(&format!(
+            "\nPose estimation over {} steps (perception methods): mean |roll error| {:.3} deg, |pitch error| {:.3} deg, |yaw error| (modulo the half turn) {:.2} deg, 95th percentile {:.2} deg.\n",
+            p.steps, p.roll_deg, p.pitch_deg, p.yaw_deg, p.yaw_p95_deg
+        ));
+        s
+    }
+}

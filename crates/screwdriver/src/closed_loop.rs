@@ -109,6 +109,7 @@ impl<'a> ClosedLoop<'a> {
         let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
         let yaw0 = start.q[TaskLayout::YAW];
         let mut plan: Option<Plan> = None;
+        let mut estimated_yaw0 = 0.0;
         let mut steps = Vec::with_capacity(self.config.steps);
         let mut dropped = false;
         for t in 0..self.config.steps {
@@ -116,6 +117,9 @@ impl<'a> ClosedLoop<'a> {
             let obs = tracker.observe(&world)?; // render depth + segmentation, estimate pose
             let q = measured_state(&before, &obs); // joint encoders + estimated pose
             let t_plan = Instant::now();
+            if t == 0 {
+                estimated_yaw0 = q[TaskLayout::YAW];
+            }
             if plan.is_none() && method != Method::Expert {
                 plan = Some(self.planner.plan(&q, noise_seed)?); // plan once, at the start
             }
@@ -151,6 +155,44 @@ impl<'a> ClosedLoop<'a> {
                     let cmd = lp_ds.correct(&assets.model, &contact_model, &input)?;
                     diag.lp_eta = cmd.eta;
                     Command::Stream(cmd.targets)
+                }
+                Method::PoseTracking => {
+                    // The plan's yaw (relative to its start) as the reference and its grip,
+                    // executed from the estimated pose by the expert's sticking-contact IK to an
+                    // upright target.
+                    let row = plan
+                        .as_ref()
+                        .and_then(|p| Some((p.rows.get(t)?, p.rows.get(t + 1)?)));
+                    let plan_yaw0 = plan
+                        .as_ref()
+                        .map_or(0.0, |p| p.rows[0].state[TaskLayout::YAW]);
+                    let (turn, grip) =
+                        row.map_or((0.0, self.config.expert.grip_force_n), |(a, b)| {
+                            let f = &a.forces;
+                            let grip = (0..3)
+                                .map(|k| {
+                                    (f[3 * k].powi(2) + f[3 * k + 1].powi(2) + f[3 * k + 2].powi(2))
+                                        .sqrt()
+                                })
+                                .sum::<f64>()
+                                / 3.0;
+                            (b.state[TaskLayout::YAW] - plan_yaw0, grip)
+                        });
+                    let config = ExpertConfig {
+                        grip_force_n: grip,
+                        ..self.config.expert
+                    };
+                    let step = expert_step(
+                        &assets.model,
+                        &contact_model,
+                        &q,
+                        estimated_yaw0 + turn,
+                        &config,
+                        assets.sim.joint_stiffness,
+                        &mut expert_lp,
+                    )?;
+                    diag.lp_eta = step.margin;
+                    Command::Hold(step.targets)
                 }
                 Method::Expert => {
                     let yaw_target = yaw0

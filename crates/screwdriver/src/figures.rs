@@ -9,7 +9,7 @@ use crate::pose_tracker::nearest_branch;
 use crate::record::EpisodeRecord;
 
 /// A method's colour in every figure: baseline blue, projection orange, lp-ds green, both
-/// red, expert purple.
+/// red, expert purple, others (tracking) grey.
 pub fn colour(method: &str) -> Rgb {
     match method {
         "baseline" => PALETTE[0],
@@ -18,6 +18,18 @@ pub fn colour(method: &str) -> Rgb {
         "both" => PALETTE[3],
         "expert" => PALETTE[4],
         _ => PALETTE[5],
+    }
+}
+
+/// The colour's name, for titles.
+pub fn colour_name(method: &str) -> &'static str {
+    match method {
+        "baseline" => "BLUE",
+        "projection" => "ORANGE",
+        "lp-ds" => "GREEN",
+        "both" => "RED",
+        "expert" => "PURPLE",
+        _ => "GREY",
     }
 }
 
@@ -38,27 +50,37 @@ fn per_step_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64
         .collect()
 }
 
-const W: usize = 900;
-const PANEL_H: usize = 260;
-const MARGIN: usize = 30;
+const W: usize = 1000;
+const PANEL_H: usize = 240;
+const LEFT: usize = 90;
+const GAP: usize = 60;
 
 fn rect(row: usize) -> (usize, usize, usize, usize) {
     (
-        MARGIN,
-        MARGIN + row * (PANEL_H + MARGIN),
-        W - 2 * MARGIN,
+        LEFT,
+        GAP / 2 + 10 + row * (PANEL_H + GAP),
+        W - LEFT - 20,
         PANEL_H,
     )
 }
 
 fn canvas(rows: usize) -> Canvas {
-    Canvas::new(W, MARGIN + rows * (PANEL_H + MARGIN))
+    Canvas::new(W, GAP / 2 + 10 + rows * (PANEL_H + GAP))
 }
 
 /// Fig. 7-8: estimated (orange) and true (blue) roll, pitch, yaw (rad) over the steps of the
-/// first trial's `method` episode; yaw truth on the estimate's half-turn branch.
+/// first `method` episode without a drop; yaw truth on the estimate's half-turn branch.
 pub fn pose_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<bool> {
-    let Some(e) = trials.first().and_then(|t| episode(t, method)) else {
+    let full = trials
+        .iter()
+        .filter_map(|t| episode(t, method).map(|e| (t.trial, e)))
+        .find(|(_, e)| !e.dropped)
+        .or_else(|| {
+            trials
+                .first()
+                .and_then(|t| episode(t, method).map(|e| (t.trial, e)))
+        });
+    let Some((trial, e)) = full else {
         return Ok(false);
     };
     let mut c = canvas(3);
@@ -84,6 +106,11 @@ pub fn pose_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<
         let all: Vec<f64> = truth.iter().chain(&est).map(|p| p.1).collect();
         let p = Panel::fitted(rect(axis), (0.0, n), &all, axis < 2);
         c.axes(&p);
+        let name = ["ROLL", "PITCH", "YAW"][axis];
+        c.labels(
+            &p,
+            &format!("{name} (RAD) VS STEP, {method} TRIAL {trial}: TRUTH BLUE, ESTIMATE ORANGE"),
+        );
         c.line(&p, &truth, PALETTE[0]);
         c.points(&p, &truth, PALETTE[0]);
         c.line(&p, &est, PALETTE[1]);
@@ -111,6 +138,10 @@ pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Resul
     let values: Vec<f64> = diffs.iter().map(|d| d.1).collect();
     let top = Panel::fitted(rect(0), (-1.0, n), &values, true);
     c.axes(&top);
+    c.labels(
+        &top,
+        &format!("TURNED {method} MINUS BASELINE (RAD) PER TRIAL: GREEN MORE, RED LESS"),
+    );
     let pos: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 >= 0.0).collect();
     let neg: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 < 0.0).collect();
     c.bars(&top, &pos, 0.7, PALETTE[2]);
@@ -126,6 +157,13 @@ pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Resul
     let all: Vec<f64> = base.iter().chain(&other).map(|p| p.1).collect();
     let bottom = Panel::fitted(rect(1), (0.0, steps.max(2) as f64 - 1.0), &all, true);
     c.axes(&bottom);
+    c.labels(
+        &bottom,
+        &format!(
+            "MEAN TURN PER STEP (RAD) VS STEP: BASELINE BLUE, {method} {}",
+            colour_name(method)
+        ),
+    );
     for (series, m) in [(&base, "baseline"), (&other, method)] {
         c.line(&bottom, series, colour(m));
         c.points(&bottom, series, colour(m));
@@ -153,6 +191,10 @@ pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) 
         y: (0.0, 1.0),
     };
     c.axes(&top);
+    c.labels(
+        &top,
+        "SHARE OF FINGERTIPS IN CONTACT AFTER EACH STEP, PER METHOD",
+    );
     let mut cumulative = Vec::new();
     for m in methods {
         let share: Vec<(f64, f64)> = (0..steps)
@@ -182,6 +224,7 @@ pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) 
         .collect();
     let bottom = Panel::fitted(rect(1), (0.0, steps.max(2) as f64 - 1.0), &all, true);
     c.axes(&bottom);
+    c.labels(&bottom, "MEAN TURNED SO FAR (RAD) VS STEP, PER METHOD");
     for (m, series) in &cumulative {
         c.line(&bottom, series, colour(m));
     }

@@ -30,6 +30,7 @@ mod method;
 mod object_geometry;
 mod planner;
 pub mod plot;
+mod plot_font;
 mod pose_tracker;
 mod projection_correction;
 mod record;

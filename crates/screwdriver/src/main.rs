@@ -318,6 +318,13 @@ fn experiment(
     let start = Instant::now();
     let sums = std::sync::Mutex::new(vec![(0.0, 0usize); methods.len()]);
     let fresh = AtomicUsize::new(0);
+    let bar = indicatif::ProgressBar::new(trials as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} trials [{elapsed_precise}, ETA {eta}] mean turned: {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
     let on_trial = |done: usize, total: usize, t: &TrialRecord| {
         let new = fresh.fetch_add(1, Ordering::Relaxed) + 1;
         let Ok(mut sums) = sums.lock() else { return };
@@ -333,6 +340,14 @@ fn experiment(
             .zip(sums.iter())
             .map(|(m, (s, n))| format!("{m} {:.3}", s / (*n).max(1) as f64))
             .collect();
+        if !bar.is_hidden() {
+            bar.set_position(done as u64);
+            bar.set_message(means.join(", "));
+            if !t.failures.is_empty() {
+                bar.println(format!("trial {}: failures {:?}", t.trial, t.failures));
+            }
+            return;
+        }
         eprintln!(
             "[{done}/{total}] {:.0} s, ETA {:.0} s | mean turned: {}{}",
             start.elapsed().as_secs_f64(),
@@ -346,6 +361,7 @@ fn experiment(
         );
     };
     let all = run_campaign(&closed_loop, &config, &on_trial)?;
+    bar.finish();
     println!(
         "{} trials ({} new) in {:.0} s, written to {}",
         all.len(),

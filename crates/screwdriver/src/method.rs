@@ -15,17 +15,22 @@ pub enum Method {
     LpDs,
     /// Projection, then LP + DS from the projected configuration.
     Both,
+    /// Beyond the paper: each step, the plan's yaw increment and grip executed from the
+    /// estimated pose by sticking-contact IK to an upright target (the expert's mechanism, on
+    /// perception instead of ground truth).
+    PoseTracking,
     /// The demonstrator with ground truth (the upper reference, not a perception method).
     Expert,
 }
 
 impl Method {
     /// Every method, in report order.
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Baseline,
         Method::Projection,
         Method::LpDs,
         Method::Both,
+        Method::PoseTracking,
         Method::Expert,
     ];
 
@@ -36,6 +41,7 @@ impl Method {
             Method::Projection => "projection",
             Method::LpDs => "lp-ds",
             Method::Both => "both",
+            Method::PoseTracking => "tracking",
             Method::Expert => "expert",
         }
     }
@@ -50,7 +56,9 @@ impl std::str::FromStr for Method {
             .find(|m| m.name() == s)
             .ok_or_else(|| TaskError::Invalid {
                 name: "method",
-                reason: format!("`{s}` is not one of baseline, projection, lp-ds, both, expert"),
+                reason: format!(
+                    "`{s}` is not one of baseline, projection, lp-ds, both, tracking, expert"
+                ),
             })
     }
 }

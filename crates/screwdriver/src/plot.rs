@@ -1,6 +1,6 @@
 //! A small raster plotter for the report's figures: panels with axes, grid lines at round
-//! values, lines, points and bars, written as PNG. No text: the figure captions in
-//! docs/RESULTS.md give titles, axes, ranges and colours.
+//! values with their labels, a title, lines, points and bars, written as PNG. Text uses a
+//! built-in 5 x 7 bitmap font (upper case), so no font files or system libraries are needed.
 
 use std::path::Path;
 
@@ -64,6 +64,48 @@ impl Canvas {
                     self.put(x.round() as i64 + dx, y.round() as i64 + dy, c);
                 }
             }
+        }
+    }
+
+    /// `text` with its top-left corner at (x, y), glyphs 5 x 7 scaled 2x.
+    pub fn text(&mut self, x: usize, y: usize, text: &str, c: Rgb) {
+        for (i, ch) in text.chars().enumerate() {
+            let rows = crate::plot_font::glyph(ch);
+            for (r, bits) in rows.iter().enumerate() {
+                for col in 0..5 {
+                    if bits & (0x10 >> col) != 0 {
+                        for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                            let px = (x + i * 12 + col * 2 + dx) as i64;
+                            let py = (y + r * 2 + dy) as i64;
+                            self.put(px, py, c);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Width of `text` in pixels.
+    pub fn text_width(text: &str) -> usize {
+        text.chars().count() * 12
+    }
+
+    /// The panel's title above it, and labels of its grid lines (y left, x below).
+    pub fn labels(&mut self, p: &Panel, title: &str) {
+        let (l, t, _, h) = p.rect;
+        let black = [0, 0, 0];
+        self.text(l, t.saturating_sub(20), title, black);
+        for v in round_steps(p.y.0, p.y.1) {
+            let (_, y) = p.to_px(p.x.0, v);
+            let s = tick(v, p.y.1 - p.y.0);
+            let x = l.saturating_sub(Self::text_width(&s) + 6);
+            self.text(x, (y as usize).saturating_sub(7), &s, black);
+        }
+        for v in round_steps(p.x.0, p.x.1) {
+            let (x, _) = p.to_px(v, p.y.0);
+            let s = tick(v, p.x.1 - p.x.0);
+            let x = (x as usize).saturating_sub(Self::text_width(&s) / 2);
+            self.text(x, t + h + 5, &s, black);
         }
     }
 
@@ -173,6 +215,28 @@ impl Panel {
             x,
             y: (lo - pad, hi + pad),
         }
+    }
+}
+
+/// A tick label with as many decimals as the range needs.
+fn tick(v: f64, span: f64) -> String {
+    let decimals = if span >= 10.0 {
+        0
+    } else if span >= 1.0 {
+        1
+    } else if span >= 0.1 {
+        2
+    } else {
+        3
+    };
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
+        "0".into()
+    } else {
+        s
     }
 }
 

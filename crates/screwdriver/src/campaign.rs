@@ -51,8 +51,8 @@ pub fn trials_path(dir: &Path) -> PathBuf {
     dir.join("trials.jsonl")
 }
 
-/// Reads the trials recorded in `path`; a last line cut by an interruption is skipped (that
-/// trial is run again). `Err` naming the file if an earlier line is not a trial.
+/// Reads the trials recorded in `path`, sorted by trial index (the file is in completion
+/// order); a last line cut by an interruption is skipped (that trial is run again). `Err` naming the file if an earlier line is not a trial.
 pub fn read_trials(path: &Path) -> Result<Vec<TrialRecord>> {
     let text = std::fs::read_to_string(path).map_err(|e| file_error(path, e))?;
     let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
@@ -64,6 +64,7 @@ pub fn read_trials(path: &Path) -> Result<Vec<TrialRecord>> {
             Err(e) => return Err(file_error(path, format!("line {}: {e}", i + 1))),
         }
     }
+    out.sort_by_key(|t| t.trial);
     Ok(out)
 }
 

@@ -37,6 +37,16 @@ fn episode<'a>(t: &'a TrialRecord, method: &str) -> Option<&'a EpisodeRecord> {
     t.episodes.iter().find(|e| e.method == method)
 }
 
+/// The longest episode's step count (0 without episodes).
+fn max_steps(trials: &[TrialRecord]) -> usize {
+    trials
+        .iter()
+        .flat_map(|t| &t.episodes)
+        .map(|e| e.steps.len())
+        .max()
+        .unwrap_or(0)
+}
+
 /// Mean turned per step (minus the yaw change) over the episodes that reached each step.
 fn per_step_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64)> {
     (0..steps)
@@ -146,12 +156,7 @@ pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Resul
     let neg: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 < 0.0).collect();
     c.bars(&top, &pos, 0.7, PALETTE[2]);
     c.bars(&top, &neg, 0.7, PALETTE[3]);
-    let steps = trials
-        .iter()
-        .flat_map(|t| &t.episodes)
-        .map(|e| e.steps.len())
-        .max()
-        .unwrap_or(1);
+    let steps = max_steps(trials).max(1);
     let base = per_step_turn(trials, "baseline", steps);
     let other = per_step_turn(trials, method, steps);
     let all: Vec<f64> = base.iter().chain(&other).map(|p| p.1).collect();
@@ -175,12 +180,7 @@ pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Resul
 /// Contact persistence: the share of fingertips touching after each step, per method (top),
 /// and the mean turned so far per step (bottom).
 pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
-    let steps = trials
-        .iter()
-        .flat_map(|t| &t.episodes)
-        .map(|e| e.steps.len())
-        .max()
-        .unwrap_or(0);
+    let steps = max_steps(trials);
     if steps == 0 {
         return Ok(false);
     }

@@ -61,7 +61,12 @@ pub fn model_cloud(composite: &Composite, count: usize, seed: u64) -> Result<Poi
     Ok(PointCloud::with_normals(points, normals)?)
 }
 
-/// The symmetry sweep about the screwdriver's axis (object z through the tip).
+/// The symmetry sweep about the screwdriver's axis (object z through the tip), without the
+/// upside-down hypotheses: the screwdriver stands on its tip, so a flipped pose is physically
+/// impossible (with them, 6 of 120 first frames of the campaign came out upside down).
 pub fn axis_sweep() -> AxisSweep {
-    AxisSweep::new(Point3::origin(), Unit::new_unchecked(Vector3::z()))
+    AxisSweep {
+        flips: false,
+        ..AxisSweep::new(Point3::origin(), Unit::new_unchecked(Vector3::z()))
+    }
 }

@@ -1,0 +1,120 @@
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+use screwdriver::{
+    default_model_dir, read_trials, run_campaign, summarise, trials_path, write_figures,
+    CampaignConfig, ClosedLoop, DiffusionPlanner, LoopConfig, Method, PlannerConfig, TaskAssets,
+};
+
+#[test]
+fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let closed_loop = ClosedLoop::new(
+        &assets,
+        &planner,
+        LoopConfig {
+            steps: 1,
+            ..LoopConfig::default()
+        },
+    );
+    let dir = std::env::temp_dir().join(format!("screwdriver-campaign-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut config = CampaignConfig {
+        methods: vec![Method::Baseline, Method::Projection],
+        trials: 2,
+        seed: 40,
+        jobs: 2,
+        out: dir.clone(),
+        resume: false,
+    };
+    let first = run_campaign(&closed_loop, &config, &|_, _, _| {}).unwrap();
+    assert_eq!(
+        first.iter().map(|t| t.trial).collect::<Vec<_>>(),
+        vec![0, 1]
+    );
+    for t in &first {
+        assert_eq!(t.seed, 40 + t.trial as u64);
+        assert_eq!(t.episodes.len(), 2, "{:?}", t.failures);
+        assert_eq!(t.episodes[0].method, "baseline");
+        assert_eq!(t.episodes[1].method, "projection");
+    }
+    // Without --resume an existing campaign is not overwritten.
+    let err = run_campaign(&closed_loop, &config, &|_, _, _| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("trials.jsonl") && err.contains("--resume"),
+        "{err}"
+    );
+    // An interruption that cut the last line: that trial alone is run again.
+    let path = trials_path(&dir);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let kept = lines[0].to_string();
+    let kept_trial: screwdriver::TrialRecord = serde_json::from_str(&kept).unwrap();
+    let cut_trial: screwdriver::TrialRecord = serde_json::from_str(lines[1]).unwrap();
+    std::fs::write(
+        &path,
+        format!("{kept}\n{}", &lines[1][..lines[1].len() / 2]),
+    )
+    .unwrap();
+    assert_eq!(read_trials(&path).unwrap().len(), 1);
+    config.resume = true;
+    config.trials = 3;
+    let ran = std::sync::atomic::AtomicUsize::new(0);
+    let all = run_campaign(&closed_loop, &config, &|_, _, _| {
+        ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    })
+    .unwrap();
+    assert_eq!(ran.into_inner(), 2, "the cut trial and the new third one");
+    assert_eq!(
+        all.iter().map(|t| t.trial).collect::<Vec<_>>(),
+        vec![0, 1, 2]
+    );
+    let reread = read_trials(&path).unwrap();
+    assert_eq!(reread, all);
+    let again = |trial: usize| reread.iter().find(|t| t.trial == trial).unwrap().clone();
+    assert_eq!(
+        serde_json::to_string(&again(kept_trial.trial)).unwrap(),
+        kept,
+        "the whole trial kept as written"
+    );
+    // The cut trial, run again, gives the same record as the first time (reproducible).
+    let strip = |mut t: screwdriver::TrialRecord| {
+        for e in &mut t.episodes {
+            for s in &mut e.steps {
+                s.ms = Default::default();
+            }
+        }
+        t
+    };
+    assert_eq!(strip(again(cut_trial.trial)), strip(cut_trial));
+    // The report: a row per method, the baseline's improvement 0, figures written.
+    let methods = vec!["baseline".to_string(), "projection".to_string()];
+    let summary = summarise(&all, &methods);
+    assert_eq!(summary.trials, 3);
+    assert_eq!(summary.methods.len(), 2);
+    assert_eq!(summary.methods[0].improvement, 0.0);
+    assert!(summary.markdown().contains("| projection |"));
+    let figures = write_figures(&all, &methods, &dir).unwrap();
+    assert!(figures
+        .iter()
+        .any(|f| f.ends_with("fig9_10_projection.png")));
+    for f in &figures {
+        assert!(
+            std::fs::metadata(f).unwrap().len() > 1000,
+            "{}",
+            f.display()
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn bootstrap_interval_brackets_the_mean_and_is_reproducible() {
+    let values: Vec<f64> = (0..50).map(|i| f64::from(i) * 0.1).collect();
+    let (lo, hi) = screwdriver::bootstrap_ci95(&values, 1);
+    let mean = values.iter().sum::<f64>() / 50.0;
+    assert!(lo < mean && mean < hi && hi - lo < 1.0, "{lo} {mean} {hi}");
+    assert_eq!(screwdriver::bootstrap_ci95(&values, 1), (lo, hi));
+}

@@ -20,8 +20,12 @@ fn bench(c: &mut Criterion) {
     world
         .reset(&InitialState::random(3, &assets.grasp))
         .expect("reset");
-    let mut tracker =
-        PoseTracker::new(&assets.composite, CameraConfig::default()).expect("tracker");
+    let mut tracker = PoseTracker::new(
+        &assets.composite,
+        CameraConfig::default(),
+        assets.model.mounting.world_from_screwdriver_base,
+    )
+    .expect("tracker");
     let mut camera = DepthCamera::new(CameraConfig::default()).expect("camera");
     let (depth, seg) = camera.render(&world.render_primitives());
     let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");

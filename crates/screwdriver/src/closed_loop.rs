@@ -100,7 +100,11 @@ impl<'a> ClosedLoop<'a> {
             noise_seed: seed,
             ..self.config.camera
         };
-        let mut tracker = PoseTracker::new(&assets.composite, camera)?;
+        let mut tracker = PoseTracker::new(
+            &assets.composite,
+            camera,
+            assets.model.mounting.world_from_screwdriver_base,
+        )?;
         let contact_model = HandContactModel::new(&assets.model, &assets.composite);
         let projection_model = HandContactModel::new(&assets.model, &assets.composite).one_sided();
         let projector = ProjectionCorrector::new(self.config.projector.clone())?;

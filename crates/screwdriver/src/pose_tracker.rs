@@ -65,14 +65,35 @@ pub struct PoseTracker {
     intrinsics: Intrinsics,
     initial: RegistrationPipeline,
     tracking: RegistrationPipeline,
+    upright: Isometry3<f64>,
     previous: Option<(Isometry3<f64>, f64)>,
+}
+
+/// Largest tilt of the axis from vertical (rad) a first estimate may have: the screwdriver
+/// stands on its tip and drops beyond about 0.1 rad, so a global registration tilted more
+/// than this is a wrong (upside-down) hypothesis.
+pub const MAX_TILT: f64 = 0.5;
+
+/// The angle between the object's axis and the world's vertical (rad).
+pub fn tilt(world_from_object: &Isometry3<f64>) -> f64 {
+    (world_from_object.rotation * nalgebra::Vector3::z())
+        .z
+        .clamp(-1.0, 1.0)
+        .acos()
 }
 
 impl PoseTracker {
     /// A tracker with the reference camera (`camera`) and a model cloud sampled from
     /// `composite`. The first estimate runs global registration with the symmetry sweep; later
-    /// ones start ICP from the previous estimate (alpha = 0) and sweep again.
-    pub fn new(composite: &Composite, camera: CameraConfig) -> Result<Self> {
+    /// ones start ICP from the previous estimate (alpha = 0) and sweep again. `upright` is the
+    /// screwdriver standing on its tip at yaw 0 (the task's fixed setup, not the state): the
+    /// prior of a first estimate whose global registration came out tilted beyond
+    /// [`MAX_TILT`].
+    pub fn new(
+        composite: &Composite,
+        camera: CameraConfig,
+        upright: Isometry3<f64>,
+    ) -> Result<Self> {
         let model = model_cloud(composite, MODEL_CLOUD_POINTS, 7)?;
         let camera = DepthCamera::new(camera)?;
         let k = camera.intrinsics();
@@ -90,6 +111,7 @@ impl PoseTracker {
             intrinsics,
             initial,
             tracking,
+            upright,
             previous: None,
         })
     }
@@ -147,10 +169,18 @@ impl PoseTracker {
         )?)
     }
 
-    /// Registers a segmented cloud with the previous estimate as the prior.
+    /// Registers a segmented cloud with the previous estimate as the prior (the first: global
+    /// registration, or the upright prior if that came out tilted beyond [`MAX_TILT`]).
     pub fn register(&mut self, cloud: &PointCloud) -> Result<(Estimate, [f64; 3])> {
         let estimate = match self.previous {
-            None => self.initial.estimate(cloud, None)?,
+            None => {
+                let global = self.initial.estimate(cloud, None)?;
+                if tilt(&global.world_from_object) > MAX_TILT {
+                    self.tracking.estimate(cloud, Some(self.upright))?
+                } else {
+                    global
+                }
+            }
             Some((prior, _)) => self.tracking.estimate(cloud, Some(prior))?,
         };
         let (roll, pitch, yaw) = roll_pitch_yaw(&estimate.world_from_object);

@@ -13,7 +13,12 @@ fn segmented_cloud_lies_on_the_true_surface_and_the_first_estimate_is_close() {
             .reset(&InitialState::random(seed, &assets.grasp))
             .unwrap();
         let camera = CameraConfig::default();
-        let mut tracker = PoseTracker::new(&assets.composite, camera).unwrap();
+        let mut tracker = PoseTracker::new(
+            &assets.composite,
+            camera,
+            assets.model.mounting.world_from_screwdriver_base,
+        )
+        .unwrap();
         let mut renderer = DepthCamera::new(camera).unwrap();
         let (depth, seg) = renderer.render(&world.render_primitives());
         let cloud = tracker.segmented_cloud(&depth, &seg).unwrap();

@@ -68,6 +68,9 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Save the EMA model here (atomically) at every best validation (default none).
     pub checkpoint: Option<std::path::PathBuf>,
+    /// Show a progress bar (indicatif, on stderr) with the loss and the best validation loss
+    /// (default false; hidden anyway when stderr is not a terminal).
+    pub progress: bool,
 }
 
 impl Default for TrainConfig {
@@ -83,6 +86,7 @@ impl Default for TrainConfig {
             validation_fraction: 0.1,
             seed: 0,
             checkpoint: None,
+            progress: false,
         }
     }
 }

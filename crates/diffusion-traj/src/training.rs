@@ -48,6 +48,17 @@ impl DiffusionModel {
         let (mut best, mut since_best, mut last_loss, mut stopped) =
             (None::<f64>, 0usize, f64::NAN, false);
         let mut steps_run = 0;
+        let bar = if config.progress {
+            let bar = indicatif::ProgressBar::new(config.steps as u64);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "{bar:30} {pos}/{len} steps [{elapsed_precise}, ETA {eta}] {msg}",
+            ) {
+                bar.set_style(style);
+            }
+            bar
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
         for step in 0..config.steps {
             opt.set_learning_rate(learning_rate(config, step));
             let idx: Vec<usize> = (0..config.batch)
@@ -58,6 +69,11 @@ impl DiffusionModel {
             copy_vars(&self.weights, &self.ema, config.ema_decay)?;
             last_loss = f64::from(loss.to_scalar::<f32>()?);
             steps_run = step + 1;
+            bar.set_position(steps_run as u64);
+            if step % 10 == 0 {
+                let best = best.map_or("-".to_string(), |b| format!("{b:.4}"));
+                bar.set_message(format!("loss {last_loss:.4}, best validation {best}"));
+            }
             if !validation.samples.is_empty() && (step + 1) % config.validate_every.max(1) == 0 {
                 let mut vrng = StdRng::seed_from_u64(config.seed ^ 0x5EED);
                 let all: Vec<usize> = (0..validation.samples.len()).collect();
@@ -80,6 +96,7 @@ impl DiffusionModel {
                 }
             }
         }
+        bar.finish();
         let summary = TrainSummary {
             steps: steps_run,
             final_loss: last_loss,

@@ -164,24 +164,10 @@ impl<'a> ClosedLoop<'a> {
                     // The plan's yaw (relative to its start) as the reference and its grip,
                     // executed from the estimated pose by the expert's sticking-contact IK to an
                     // upright target.
-                    let row = plan
+                    let (turn, grip) = plan
                         .as_ref()
-                        .and_then(|p| Some((p.rows.get(t)?, p.rows.get(t + 1)?)));
-                    let plan_yaw0 = plan
-                        .as_ref()
-                        .map_or(0.0, |p| p.rows[0].state[TaskLayout::YAW]);
-                    let (turn, grip) =
-                        row.map_or((0.0, self.config.expert.grip_force_n), |(a, b)| {
-                            let f = &a.forces;
-                            let grip = (0..3)
-                                .map(|k| {
-                                    (f[3 * k].powi(2) + f[3 * k + 1].powi(2) + f[3 * k + 2].powi(2))
-                                        .sqrt()
-                                })
-                                .sum::<f64>()
-                                / 3.0;
-                            (b.state[TaskLayout::YAW] - plan_yaw0, grip)
-                        });
+                        .and_then(|p| p.reference(t))
+                        .unwrap_or((0.0, self.config.expert.grip_force_n));
                     let config = ExpertConfig {
                         grip_force_n: grip,
                         ..self.config.expert

@@ -502,6 +502,7 @@ fn train(demos: &std::path::Path, out: PathBuf, steps: usize, seed: u64) -> anyh
         steps,
         seed,
         validate_every: 500,
+        progress: true,
         ..TrainConfig::default()
     };
     let (_, summary) = train_model(&file, task_model_config(), &config, &out)?;

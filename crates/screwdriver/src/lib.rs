@@ -47,7 +47,7 @@ pub use expert::{expert_step, ExpertConfig, ExpertStep};
 pub use figures::{colour, contacts_figure, paired_figure, pose_figure, write_figures};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
-pub use lp_ds_correction::{LpDsCommand, LpDsConfig, LpDsCorrector, LpDsInput};
+pub use lp_ds_correction::{GravityModel, LpDsCommand, LpDsConfig, LpDsCorrector, LpDsInput};
 pub use method::Method;
 pub use object_geometry::{
     axis_sweep, model_cloud, screwdriver_composite, BODY_LINK, CAP_LINK, MODEL_CLOUD_POINTS,

@@ -34,6 +34,31 @@ pub struct LpDsConfig {
     /// Bounds of n_f, the LP's normal-force limit, which is the largest measured normal force
     /// clamped into this range (default 0.5 to 10 N).
     pub normal_force_range: (f64, f64),
+    /// Beyond the paper (default none): balance gravity too. The LP becomes spatial, the tip
+    /// on the table an environment contact (friction 2.5, unbounded), and the screwdriver's
+    /// weight at its centre of mass the external wrench.
+    pub gravity: Option<GravityModel>,
+}
+
+/// The screwdriver's weight and support for [`LpDsConfig::gravity`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GravityModel {
+    /// Mass (kg; the URDF's body 0.36).
+    pub mass: f64,
+    /// Centre of mass in the object frame (m; the URDF's (0, 0, 0.135)).
+    pub com: Point3<f64>,
+    /// Friction coefficient at the tip (the reference's 2.5).
+    pub tip_mu: f64,
+}
+
+impl Default for GravityModel {
+    fn default() -> Self {
+        Self {
+            mass: 0.36,
+            com: Point3::new(0.0, 0.0, 0.1347),
+            tip_mu: 2.5,
+        }
+    }
 }
 
 impl Default for LpDsConfig {
@@ -47,6 +72,7 @@ impl Default for LpDsConfig {
             dls_damping: 0.01,
             contact_gap_m: 0.005,
             normal_force_range: (0.5, 10.0),
+            gravity: None,
         }
     }
 }
@@ -130,6 +156,9 @@ impl LpDsCorrector {
         let measured = report.iter().map(|c| c.normal_force).fold(0.0, f64::max);
         let mut lp_config = self.config.lp.clone();
         lp_config.max_normal_force = measured.clamp(lo, hi);
+        if self.config.gravity.is_some() {
+            lp_config.wrench_space = grasp_lp::WrenchSpace::Spatial;
+        }
         if lp_config.max_normal_force != self.lp.config().max_normal_force {
             self.lp = MarginSolver::new(lp_config)?;
         }
@@ -138,7 +167,12 @@ impl LpDsCorrector {
             .collect();
         let mut forces = [Vector3::zeros(); 3];
         let mut eta = None;
-        if let Some(grasp) = grasp_from_gaps(&gaps, self.config.contact_gap_m, reference_point) {
+        let grasp = grasp_from_gaps(&gaps, self.config.contact_gap_m, reference_point);
+        let grasp = match (grasp, self.config.gravity) {
+            (Some(g), Some(gravity)) => Some(with_gravity(g, model, q, &gravity)?),
+            (g, _) => g,
+        };
+        if let Some(grasp) = grasp {
             let solution = self.lp.solve(&grasp)?;
             if solution.status.is_solved() {
                 eta = Some(solution.eta);
@@ -213,4 +247,28 @@ impl LpDsCorrector {
         }
         Ok(out)
     }
+}
+
+/// The grasp with the tip's support and the weight (see [`LpDsConfig::gravity`]).
+fn with_gravity(
+    mut grasp: grasp_lp::Grasp,
+    model: &HandScrewdriverModel,
+    q: &[f64; TASK_DOF],
+    gravity: &GravityModel,
+) -> Result<grasp_lp::Grasp> {
+    let world_from_object = model.world_from_object(&model.kinematics(q)?);
+    let tip = world_from_object * Point3::origin();
+    let com = world_from_object * gravity.com;
+    grasp.environment.push(grasp_lp::EnvironmentContact {
+        position: tip,
+        normal: Vector3::z(),
+        mu: gravity.tip_mu,
+        max_normal_force: None,
+    });
+    let weight = Vector3::new(0.0, 0.0, -9.81 * gravity.mass);
+    let torque = (com - grasp.reference_point).cross(&weight);
+    grasp.external_wrench = Some(nalgebra::Vector6::new(
+        weight.x, weight.y, weight.z, torque.x, torque.y, torque.z,
+    ));
+    Ok(grasp)
 }

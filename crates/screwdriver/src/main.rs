@@ -66,6 +66,9 @@ enum Command {
         /// DDIM steps of the planner (0: DDPM over all 256 steps).
         #[arg(long, default_value_t = 16)]
         ddim_steps: usize,
+        /// LP + DS balances gravity with the tip as a support (beyond the paper).
+        #[arg(long)]
+        lp_gravity: bool,
     },
     /// The paper's experiments: paired seeded trials of several methods in parallel, each
     /// appended to DIR/trials.jsonl as it finishes; then the report.
@@ -147,7 +150,8 @@ fn main() -> anyhow::Result<()> {
             trials,
             seed,
             ddim_steps,
-        } => compare(&methods, trials, seed, ddim_steps),
+            lp_gravity,
+        } => compare(&methods, trials, seed, ddim_steps, lp_gravity),
         Command::Experiment {
             methods,
             trials,
@@ -237,7 +241,13 @@ fn run(
     Ok(())
 }
 
-fn compare(methods: &str, trials: u64, first: u64, ddim_steps: usize) -> anyhow::Result<()> {
+fn compare(
+    methods: &str,
+    trials: u64,
+    first: u64,
+    ddim_steps: usize,
+    lp_gravity: bool,
+) -> anyhow::Result<()> {
     use rayon::prelude::*;
     let methods = parse_methods(methods)?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
@@ -256,7 +266,11 @@ fn compare(methods: &str, trials: u64, first: u64, ddim_steps: usize) -> anyhow:
             ..PlannerConfig::default()
         },
     )?;
-    let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
+    let mut loop_config = LoopConfig::default();
+    if lp_gravity {
+        loop_config.lp_ds.gravity = Some(screwdriver::GravityModel::default());
+    }
+    let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
     let start = Instant::now();
     let results: Vec<Vec<EpisodeRecord>> = (first..first + trials)
         .into_par_iter()

@@ -13,7 +13,28 @@ impl DiffusionModel {
     /// `count` trajectories (data units, horizon * dim each) starting at `start` (the
     /// condition, exactly reproduced), with `context` if the model has one, guidance weight
     /// `guidance` (1: plain conditional), reproducible for `seed`.
+    ///
+    /// Runs on one thread: candle's multithreaded matrix products cost more than they gain on
+    /// a denoiser this small (measured: 16 candidates with DDIM 16 went from about 32 ms to
+    /// 22 ms on 2 cores, with identical samples), and a caller running samplers in parallel
+    /// keeps its cores.
     pub fn sample(
+        &self,
+        start: &[f64],
+        context: Option<&[f64]>,
+        count: usize,
+        sampler: Sampler,
+        guidance: f64,
+        seed: u64,
+    ) -> Result<Vec<Vec<f64>>> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .map_err(|e| DiffusionError::Candle(format!("sampling thread pool: {e}")))?;
+        pool.install(|| self.sample_on_this_thread(start, context, count, sampler, guidance, seed))
+    }
+
+    fn sample_on_this_thread(
         &self,
         start: &[f64],
         context: Option<&[f64]>,

@@ -186,3 +186,70 @@ fn one_sided_model_counts_penetrating_fingertips_as_in_contact() {
         "{inside} inside, {outside} outside"
     );
 }
+
+#[test]
+fn grasp_contacts_from_the_report_agree_with_kinematics_and_the_sdf() {
+    use hand_sim::{InitialState, Simulator};
+    use screwdriver::{grasp_from_gaps, grasp_from_report};
+    let a = assets();
+    let mut world = a.world().unwrap();
+    let q = world.reset(&InitialState::nominal()).unwrap().q;
+    let mut report = world.contacts();
+    let centre = Point3::new(0.0, 0.0, 1.355);
+    let touching: Vec<usize> = (0..3).filter(|&f| report[f].in_contact).collect();
+    assert!(touching.len() >= 2, "{report:?}");
+    let from_report = grasp_from_report(&report, centre).unwrap();
+    assert_eq!(from_report.contacts.len(), touching.len());
+    assert_eq!(from_report.reference_point, centre);
+    let gaps = HandContactModel::new(&a.model, &a.composite)
+        .gaps(&q)
+        .unwrap();
+    let from_gaps = grasp_from_gaps(&gaps, 0.005, centre).unwrap();
+    for (c, &f) in from_report.contacts.iter().zip(&touching) {
+        // The report's normal is the screwdriver's outward one: the LP's points inward.
+        assert_eq!(c.normal, -report[f].world_normal);
+        let g = &gaps[f];
+        let same = from_gaps
+            .contacts
+            .iter()
+            .find(|k| (k.position - g.contact_point).norm() < 1e-12);
+        let same = same.expect("a touching fingertip is within 5 mm by the SDF");
+        let (apart, dot) = (
+            (c.position - same.position).norm(),
+            c.normal.normalize().dot(&same.normal),
+        );
+        println!("finger {f}: {apart:.4} m apart, normals dot {dot:.4}");
+        if f == 0 {
+            // The index rests on the cap's rim, where the engine's contact point and normal
+            // and the SDF's nearest point part most (measured: 6.7 mm and 10 deg apart).
+            assert!(dot > 0.96, "index normals {dot}");
+        } else {
+            // On the handle's side: measured 0.4 mm (middle) and 2.2 mm (thumb).
+            assert!(apart < 0.003, "finger {f}: {apart} m apart");
+            assert!(dot > 0.999, "finger {f}: normals {dot}");
+        }
+    }
+    // No fingertip in contact: no grasp.
+    for c in &mut report {
+        c.in_contact = false;
+    }
+    assert!(grasp_from_report(&report, centre).is_none());
+}
+
+#[test]
+fn canonical_state_takes_yaw_to_the_half_turn_branch_nearest_zero() {
+    use screwdriver::{canonical_state, half_turn_shift};
+    let pi = std::f64::consts::PI;
+    for yaw in [-3.0, -1.6, -0.2, 0.0, 1.4, 2.0, 7.5] {
+        let shift = half_turn_shift(yaw);
+        assert!((yaw + shift).abs() <= pi / 2.0 + 1e-12, "{yaw}");
+        assert!(((shift / pi).round() * pi - shift).abs() < 1e-12);
+        let mut q = HandScrewdriverModel::default_task_q();
+        q[TaskLayout::YAW] = yaw;
+        q[TaskLayout::CAP] = 1.0;
+        let c = canonical_state(&q, shift);
+        assert_eq!(c[TaskLayout::YAW], yaw + shift);
+        assert_eq!(c[TaskLayout::CAP], 0.0);
+        assert_eq!(c[..TaskLayout::YAW], q[..TaskLayout::YAW]);
+    }
+}

@@ -38,6 +38,16 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    let mut out = Vec::with_capacity(pts.len());
+    c.bench_function(
+        "screwdriver composite: distance + gradient, 1024 points in one batch call",
+        |b| {
+            b.iter(|| {
+                shape.distance_and_gradient_batch(black_box(&pts), &mut out);
+                out.iter().map(|(d, g)| d + g.x).sum::<f64>()
+            })
+        },
+    );
     c.bench_function("screwdriver composite: distance only, 1024 points", |b| {
         b.iter(|| {
             let mut acc = 0.0;
@@ -63,6 +73,15 @@ fn bench(c: &mut Criterion) {
                     acc += d + g.x;
                 }
                 acc
+            })
+        },
+    );
+    c.bench_function(
+        "screwdriver composite: distance + gradient, 1024 points 5 mm in to 15 mm out, one batch call",
+        |b| {
+            b.iter(|| {
+                shape.distance_and_gradient_batch(black_box(&near), &mut out);
+                out.iter().map(|(d, g)| d + g.x).sum::<f64>()
             })
         },
     );

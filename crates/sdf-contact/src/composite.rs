@@ -3,7 +3,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::cylinder_batch::CylinderBatch;
+use crate::coaxial::{CoaxialGroups, CylinderHit, LANES};
 use crate::error::{Result, SdfError};
 use crate::primitives::{Capsule, Cuboid, Cylinder, Primitive, SignedSquare, Sphere};
 use crate::sdf::Sdf;
@@ -12,9 +12,9 @@ use crate::transformed::Transformed;
 /// A union of primitives, each placed in the object's frame.
 ///
 /// The value is the minimum over the parts and the gradient is the nearest part's. For speed
-/// the parts are also kept grouped by kind, and a query first picks the nearest part by
-/// sign(d) d^2 (one square root for a cylinder, none for a box), then evaluates only that
-/// part's distance and gradient.
+/// the parts are also kept grouped by kind (and cylinders by the line of their axis, which
+/// then share one change of frame and one square root), and a query first picks the nearest
+/// part by sign(d) d^2, then evaluates only that part's distance and gradient.
 #[derive(Debug, Clone)]
 pub struct Composite {
     parts: Vec<Transformed<Primitive>>,
@@ -22,7 +22,7 @@ pub struct Composite {
     capsules: Vec<Transformed<Capsule>>,
     cylinders: Vec<Transformed<Cylinder>>,
     cuboids: Vec<Transformed<Cuboid>>,
-    cylinder_batch: CylinderBatch,
+    coaxial: CoaxialGroups,
 }
 
 impl Composite {
@@ -38,7 +38,7 @@ impl Composite {
             capsules: Vec::new(),
             cylinders: Vec::new(),
             cuboids: Vec::new(),
-            cylinder_batch: CylinderBatch::default(),
+            coaxial: CoaxialGroups::default(),
         };
         for (shape, pose) in parts {
             out.parts.push(Transformed::new(shape, pose)?);
@@ -49,7 +49,7 @@ impl Composite {
                 Primitive::Cuboid(s) => out.cuboids.push(Transformed::new(s, pose)?),
             }
         }
-        out.cylinder_batch = CylinderBatch::new(&out.cylinders);
+        out.coaxial = CoaxialGroups::new(&out.cylinders);
         Ok(out)
     }
 
@@ -61,54 +61,64 @@ impl Composite {
 
 /// Which typed list and index holds the nearest part.
 #[derive(Clone, Copy)]
-enum Kind {
-    Sphere,
-    Capsule,
-    Cylinder,
-    Cuboid,
+enum Nearest {
+    None,
+    Sphere(usize),
+    Capsule(usize),
+    Cylinder(CylinderHit),
+    Cuboid(usize),
 }
 
 #[inline(always)]
 fn fold_nearest<S: SignedSquare>(
     parts: &[Transformed<S>],
-    kind: Kind,
     p: &Point3<f64>,
-    best: &mut (f64, Kind, usize),
-) {
+    best_s: &mut f64,
+) -> Option<usize> {
+    let mut best = None;
     for (i, part) in parts.iter().enumerate() {
         let s = part.signed_square(p);
-        if s < best.0 {
-            *best = (s, kind, i);
+        if s < *best_s {
+            *best_s = s;
+            best = Some(i);
         }
     }
+    best
 }
 
 impl Composite {
     /// The nearest part by sign(d) d^2 (cheap), in a fixed order so ties resolve the same way.
     #[inline(always)]
-    fn nearest(&self, p: &Point3<f64>) -> (f64, Kind, usize) {
-        let mut best = (f64::INFINITY, Kind::Cylinder, usize::MAX);
-        fold_nearest(&self.spheres, Kind::Sphere, p, &mut best);
-        fold_nearest(&self.capsules, Kind::Capsule, p, &mut best);
-        let mut cylinder = (best.0, usize::MAX);
-        if self.cylinder_batch.nearest(p, &mut cylinder) {
-            best = (cylinder.0, Kind::Cylinder, cylinder.1);
+    fn nearest(&self, p: &Point3<f64>) -> (f64, Nearest) {
+        let mut s = f64::INFINITY;
+        let mut best = Nearest::None;
+        if let Some(i) = fold_nearest(&self.spheres, p, &mut s) {
+            best = Nearest::Sphere(i);
         }
-        fold_nearest(&self.cuboids, Kind::Cuboid, p, &mut best);
-        best
+        if let Some(i) = fold_nearest(&self.capsules, p, &mut s) {
+            best = Nearest::Capsule(i);
+        }
+        if let Some(hit) = self.coaxial.nearest(p, s) {
+            s = hit.signed_square;
+            best = Nearest::Cylinder(hit);
+        }
+        if let Some(i) = fold_nearest(&self.cuboids, p, &mut s) {
+            best = Nearest::Cuboid(i);
+        }
+        (s, best)
     }
 
     fn winner_distance_and_gradient(
         &self,
-        kind: Kind,
-        i: usize,
+        nearest: Nearest,
         p: &Point3<f64>,
     ) -> (f64, Vector3<f64>) {
-        let part: Option<(f64, Vector3<f64>)> = match kind {
-            Kind::Sphere => self.spheres.get(i).map(|s| s.distance_and_gradient(p)),
-            Kind::Capsule => self.capsules.get(i).map(|s| s.distance_and_gradient(p)),
-            Kind::Cylinder => self.cylinders.get(i).map(|s| s.distance_and_gradient(p)),
-            Kind::Cuboid => self.cuboids.get(i).map(|s| s.distance_and_gradient(p)),
+        let part: Option<(f64, Vector3<f64>)> = match nearest {
+            Nearest::None => None,
+            Nearest::Sphere(i) => self.spheres.get(i).map(|s| s.distance_and_gradient(p)),
+            Nearest::Capsule(i) => self.capsules.get(i).map(|s| s.distance_and_gradient(p)),
+            Nearest::Cylinder(hit) => Some(self.coaxial.distance_and_gradient(&hit, p)),
+            Nearest::Cuboid(i) => self.cuboids.get(i).map(|s| s.distance_and_gradient(p)),
         };
         // Only a NaN point finds no nearest part.
         part.unwrap_or((f64::NAN, Vector3::repeat(f64::NAN)))
@@ -117,16 +127,43 @@ impl Composite {
 
 impl Sdf for Composite {
     fn distance(&self, p: &Point3<f64>) -> f64 {
-        let (s, _, i) = self.nearest(p);
-        if i == usize::MAX {
-            return f64::NAN;
+        match self.nearest(p) {
+            (_, Nearest::None) => f64::NAN,
+            (s, _) => s.abs().sqrt().copysign(s),
         }
-        s.abs().sqrt().copysign(s)
     }
 
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
-        let (_, kind, i) = self.nearest(p);
-        self.winner_distance_and_gradient(kind, i, p)
+        let (_, nearest) = self.nearest(p);
+        self.winner_distance_and_gradient(nearest, p)
+    }
+
+    /// Composites of cylinders only (the screwdriver) run the nearest-part search
+    /// [`LANES`] points at a time; others evaluate point by point.
+    fn distance_and_gradient_batch(
+        &self,
+        points: &[Point3<f64>],
+        out: &mut Vec<(f64, Vector3<f64>)>,
+    ) {
+        out.clear();
+        if !(self.spheres.is_empty() && self.capsules.is_empty() && self.cuboids.is_empty()) {
+            out.extend(points.iter().map(|p| self.distance_and_gradient(p)));
+            return;
+        }
+        out.reserve(points.len());
+        let mut chunks = points.chunks_exact(LANES);
+        for chunk in chunks.by_ref() {
+            let Ok(lanes) = <&[Point3<f64>; LANES]>::try_from(chunk) else {
+                continue;
+            };
+            out.extend(self.coaxial.distance_and_gradient_lanes(lanes));
+        }
+        out.extend(
+            chunks
+                .remainder()
+                .iter()
+                .map(|p| self.distance_and_gradient(p)),
+        );
     }
 
     fn lower_bound(&self, p: &Point3<f64>) -> f64 {

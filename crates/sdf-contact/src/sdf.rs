@@ -25,6 +25,18 @@ pub trait Sdf {
         f64::NEG_INFINITY
     }
 
+    /// [`Sdf::distance_and_gradient`] at each of `points`, written to `out` (cleared first).
+    /// Shapes may override it with a batch that evaluates several points at once (see
+    /// [`crate::Composite`]); the values are those of the one-point call.
+    fn distance_and_gradient_batch(
+        &self,
+        points: &[Point3<f64>],
+        out: &mut Vec<(f64, Vector3<f64>)>,
+    ) {
+        out.clear();
+        out.extend(points.iter().map(|p| self.distance_and_gradient(p)));
+    }
+
     /// As [`Sdf::distance_and_gradient`], with an `Err` if `p` is not finite.
     fn try_distance_and_gradient(&self, p: &Point3<f64>) -> Result<(f64, Vector3<f64>)> {
         check_finite("point", p.coords.as_slice())?;
@@ -42,6 +54,13 @@ impl<S: Sdf + ?Sized> Sdf for Box<S> {
     fn lower_bound(&self, p: &Point3<f64>) -> f64 {
         (**self).lower_bound(p)
     }
+    fn distance_and_gradient_batch(
+        &self,
+        points: &[Point3<f64>],
+        out: &mut Vec<(f64, Vector3<f64>)>,
+    ) {
+        (**self).distance_and_gradient_batch(points, out)
+    }
 }
 
 impl<S: Sdf + ?Sized> Sdf for &S {
@@ -53,6 +72,13 @@ impl<S: Sdf + ?Sized> Sdf for &S {
     }
     fn lower_bound(&self, p: &Point3<f64>) -> f64 {
         (**self).lower_bound(p)
+    }
+    fn distance_and_gradient_batch(
+        &self,
+        points: &[Point3<f64>],
+        out: &mut Vec<(f64, Vector3<f64>)>,
+    ) {
+        (**self).distance_and_gradient_batch(points, out)
     }
 }
 

@@ -150,6 +150,109 @@ fn screwdriver_composite_is_the_reference_shape() {
     assert!((g - Vector3::x()).norm() < 1e-12);
 }
 
+/// The composite's value and gradient against the nearest of its parts taken one by one.
+fn nearest_part(c: &Composite, p: &Point3<f64>) -> (f64, Vector3<f64>) {
+    c.parts()
+        .iter()
+        .map(|part| part.distance_and_gradient(p))
+        .fold((f64::INFINITY, Vector3::zeros()), |a, b| {
+            if b.0 < a.0 {
+                b
+            } else {
+                a
+            }
+        })
+}
+
+/// The screwdriver tilted and moved, so its coaxial parts share an axis that is not z.
+fn tilted_screwdriver() -> Composite {
+    let pose = Isometry3::from_parts(
+        Translation3::new(0.01, -0.02, 0.03),
+        UnitQuaternion::from_euler_angles(0.3, -0.5, 1.1),
+    );
+    let parts = common::screwdriver()
+        .parts()
+        .iter()
+        .map(|t| (t.shape, pose * t.parent_from_shape()))
+        .collect();
+    Composite::from_parts(parts).unwrap()
+}
+
+fn random_points(rng: &mut StdRng, n: usize, centre: Point3<f64>) -> Vec<Point3<f64>> {
+    (0..n)
+        .map(|_| {
+            centre
+                + Vector3::new(
+                    rng.gen_range(-0.06..0.06),
+                    rng.gen_range(-0.06..0.06),
+                    rng.gen_range(-0.13..0.13),
+                )
+        })
+        .collect()
+}
+
+#[test]
+fn composite_is_the_nearest_part_and_its_batch_matches_one_point_calls() {
+    let mut rng = StdRng::seed_from_u64(17);
+    let with_sphere = Composite::from_parts(vec![
+        (
+            Cylinder::new(0.05, 0.02).unwrap().into(),
+            Isometry3::identity(),
+        ),
+        (
+            Sphere::new(0.03).unwrap().into(),
+            Isometry3::translation(0.0, 0.0, 0.06),
+        ),
+    ])
+    .unwrap();
+    for (name, shape) in [
+        ("screwdriver", common::screwdriver()),
+        ("tilted screwdriver", tilted_screwdriver()),
+        ("cylinder and sphere", with_sphere),
+    ] {
+        let centre = shape.parts()[1]
+            .parent_from_shape()
+            .translation
+            .vector
+            .into();
+        // 1021 points: not a multiple of the batch's lanes; plus points on the shaft's axis,
+        // on the nub's axis, and a NaN.
+        let mut points = random_points(&mut rng, 1021, centre);
+        let axis_pose = shape.parts()[0].parent_from_shape();
+        points.push(axis_pose * Point3::new(0.0, 0.0, 0.01));
+        points.push(axis_pose * Point3::new(0.0, 0.0, 0.2));
+        points.push(
+            shape.parts()[3.min(shape.parts().len() - 1)].parent_from_shape() * Point3::origin(),
+        );
+        points.push(Point3::new(f64::NAN, 0.0, 0.0));
+        let mut batch = Vec::new();
+        shape.distance_and_gradient_batch(&points, &mut batch);
+        assert_eq!(batch.len(), points.len(), "{name}");
+        for (p, (bd, bg)) in points.iter().zip(&batch) {
+            let (d, g) = shape.distance_and_gradient(p);
+            if p.x.is_nan() {
+                assert!(
+                    d.is_nan() && bd.is_nan() && bg.x.is_nan(),
+                    "{name}: NaN point"
+                );
+                continue;
+            }
+            let (nd, _) = nearest_part(&shape, p);
+            assert!((d - nd).abs() < 1e-12, "{name} at {p:?}: {d} vs parts {nd}");
+            assert!((bd - d).abs() < 1e-12, "{name} at {p:?}: batch {bd} vs {d}");
+            assert!(
+                (bg - g).norm() < 1e-9,
+                "{name} at {p:?}: batch {bg:?} vs {g:?}"
+            );
+            assert!(
+                (g.norm() - 1.0).abs() < 1e-9,
+                "{name} at {p:?}: |g| = {}",
+                g.norm()
+            );
+        }
+    }
+}
+
 #[test]
 fn closure_sdf() {
     let plane = SdfFn(|p: &Point3<f64>| (p.z, Vector3::z()));

@@ -71,10 +71,7 @@ impl super::SignedSquare for Cylinder {
     #[inline(always)]
     fn signed_square(&self, p: &Point3<f64>) -> f64 {
         let dr = (p.x * p.x + p.y * p.y).sqrt() - self.radius;
-        let dz = p.z.abs() - self.half_height;
-        let (er, ez) = (dr.max(0.0), dz.max(0.0));
-        let inside = dr.max(dz).min(0.0);
-        er * er + ez * ez - inside * inside
+        signed_square_rz(dr, p.z.abs() - self.half_height)
     }
 }
 
@@ -97,34 +94,58 @@ impl Sdf for Cylinder {
     #[inline(always)]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         let rho = (p.x * p.x + p.y * p.y).sqrt();
-        let sz = if p.z >= 0.0 { 1.0 } else { -1.0 };
-        let dr = rho - self.radius;
-        let dz = p.z.abs() - self.half_height;
-        if dr <= 0.0 && dz <= 0.0 {
-            // Inside: the nearer of the side and the cap.
-            return if dr > dz && rho > 0.0 {
-                (dr, Vector3::new(p.x / rho, p.y / rho, 0.0))
-            } else if dr > dz {
-                (dr, Vector3::x())
-            } else {
-                (dz, Vector3::new(0.0, 0.0, sz))
-            };
+        let (dr, dz) = (rho - self.radius, p.z.abs() - self.half_height);
+        let (d, g_rho, g_z) = rz_distance_and_gradient(p.z, dr, dz);
+        if g_rho == 0.0 {
+            return (d, Vector3::new(0.0, 0.0, g_z));
         }
-        if dz <= 0.0 {
-            // Beside the side wall: no second square root.
-            let inv = 1.0 / rho;
-            return (dr, Vector3::new(p.x * inv, p.y * inv, 0.0));
-        }
-        if dr <= 0.0 {
-            // Above or below a cap.
-            return (dz, Vector3::new(0.0, 0.0, sz));
-        }
-        // Beyond the rim: towards the circle edge, with one division for both factors.
-        let d = (dr * dr + dz * dz).sqrt();
-        let inv = 1.0 / (d * rho);
-        (
-            d,
-            Vector3::new(p.x * dr * inv, p.y * dr * inv, sz * dz * rho * inv),
-        )
+        // On the axis any radial direction will do.
+        let (ux, uy) = if rho > 0.0 {
+            (p.x / rho, p.y / rho)
+        } else {
+            (1.0, 0.0)
+        };
+        (d, Vector3::new(g_rho * ux, g_rho * uy, g_z))
     }
+}
+
+/// sign(d) d^2 of a flat-capped cylinder from the radial excess dr = rho - radius and the axial
+/// excess dz = |z| - half_height (no square root).
+#[inline(always)]
+pub(crate) fn signed_square_rz(dr: f64, dz: f64) -> f64 {
+    // Plain comparisons (maxsd/minsd), not f64::max's NaN rules, ordered so that a NaN
+    // excess stays NaN (and no union picks a NaN).
+    let er = if dr < 0.0 { 0.0 } else { dr };
+    let ez = if dz < 0.0 { 0.0 } else { dz };
+    let larger = if dr > dz { dr } else { dz };
+    let inside = if larger < 0.0 { larger } else { 0.0 };
+    er * er + ez * ez - inside * inside
+}
+
+/// Distance and its derivatives (d/d rho, d/d z) of a flat-capped cylinder in its (rho, z)
+/// half-plane, given the radial excess dr = rho - radius and the axial excess
+/// dz = |z| - half_height.
+#[inline(always)]
+pub(crate) fn rz_distance_and_gradient(z: f64, dr: f64, dz: f64) -> (f64, f64, f64) {
+    let sz = if z >= 0.0 { 1.0 } else { -1.0 };
+    if dr <= 0.0 && dz <= 0.0 {
+        // Inside: the nearer of the side and the cap.
+        return if dr > dz {
+            (dr, 1.0, 0.0)
+        } else {
+            (dz, 0.0, sz)
+        };
+    }
+    if dz <= 0.0 {
+        // Beside the side wall: no square root.
+        return (dr, 1.0, 0.0);
+    }
+    if dr <= 0.0 {
+        // Above or below a cap.
+        return (dz, 0.0, sz);
+    }
+    // Beyond the rim: towards the circle edge.
+    let d = (dr * dr + dz * dz).sqrt();
+    let inv = 1.0 / d;
+    (d, dr * inv, sz * dz * inv)
 }

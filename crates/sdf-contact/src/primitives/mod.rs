@@ -2,7 +2,7 @@
 
 mod capsule;
 mod cuboid;
-mod cylinder;
+pub(crate) mod cylinder;
 mod sphere;
 
 pub use capsule::Capsule;

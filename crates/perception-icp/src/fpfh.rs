@@ -4,8 +4,9 @@ use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
-use crate::neighbours::Neighbours;
+use crate::pair_features::{for_each_pair_bins, PackedCloud};
 use crate::point_cloud::PointCloud;
+use crate::radius_grid::radius_neighbourhoods;
 
 /// One 33-bin descriptor.
 pub type Fpfh = [f32; 33];
@@ -28,44 +29,6 @@ impl Default for FpfhConfig {
     }
 }
 
-/// The Darboux-frame pair features (alpha, phi, theta, distance) of Rusu et al., with the
-/// source chosen as the point whose normal makes the smaller angle with the line (as in PCL
-/// and Open3D).
-fn pair_features(
-    p1: &Point3<f64>,
-    n1: &Vector3<f64>,
-    p2: &Point3<f64>,
-    n2: &Vector3<f64>,
-) -> Option<[f64; 3]> {
-    let mut d = p2 - p1;
-    let dist = d.norm();
-    if dist == 0.0 {
-        return None;
-    }
-    let a1 = n1.dot(&d) / dist;
-    let a2 = n2.dot(&d) / dist;
-    // acos is decreasing: acos|a1| > acos|a2| exactly when |a1| < |a2|.
-    let (u, n_t, phi) = if a1.abs() < a2.abs() {
-        d = -d;
-        (n2, n1, -a2)
-    } else {
-        (n1, n2, a1)
-    };
-    let v = d.cross(u);
-    let vn = v.norm();
-    if vn == 0.0 {
-        return None;
-    }
-    let v = v / vn;
-    let w = u.cross(&v);
-    let theta = w.dot(n_t).atan2(u.dot(n_t));
-    Some([theta, v.dot(n_t), phi])
-}
-
-fn bin(value: f64, lo: f64, hi: f64) -> usize {
-    (((value - lo) / (hi - lo) * 11.0).floor().max(0.0) as usize).min(10)
-}
-
 /// FPFH of every point; `Err` without normals, on an empty cloud or a bad config.
 pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>> {
     check_positive("fpfh radius", config.radius)?;
@@ -76,66 +39,113 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
     if cloud.is_empty() {
         return Err(PerceptionError::EmptyCloud("FPFH"));
     }
-    let tree = Neighbours::new(&cloud.points)?;
     let points = &cloud.points;
-    let neighbourhoods: Vec<Vec<(usize, f64)>> = points
-        .par_iter()
-        .map(|p| {
-            let mut buf = Vec::new();
-            tree.nearest_within(p, config.max_neighbours, config.radius, &mut buf);
-            buf
-        })
-        .collect();
-    // Simplified point feature histograms: each point with its neighbours.
-    let spfh: Vec<Fpfh> = (0..points.len())
-        .into_par_iter()
-        .map(|i| {
-            let mut h = [0f32; 33];
-            let others = neighbourhoods[i].iter().filter(|(j, _)| *j != i).count();
-            if others == 0 {
-                return h;
-            }
-            let incr = 100.0 / others as f32;
-            for &(j, _) in &neighbourhoods[i] {
-                if j == i {
-                    continue;
-                }
-                if let Some([t, phi_v, phi]) =
-                    pair_features(&points[i], &normals[i], &points[j], &normals[j])
-                {
-                    h[bin(t, -std::f64::consts::PI, std::f64::consts::PI)] += incr;
-                    h[11 + bin(phi_v, -1.0, 1.0)] += incr;
-                    h[22 + bin(phi, -1.0, 1.0)] += incr;
-                }
-            }
-            h
-        })
-        .collect();
+    let neighbourhoods = radius_neighbourhoods(points, config.radius, config.max_neighbours)?;
+    let spfh = simplified_histograms(points, normals, &neighbourhoods, config.max_neighbours);
     // FPFH: own SPFH plus the neighbours' weighted by 1 / squared distance, each third
     // normalised to 100.
     Ok((0..points.len())
         .into_par_iter()
         .map(|i| {
+            // Accumulate all 33 bins at once (this vectorises), then normalise each third.
             let mut f = [0f32; 33];
-            let mut sums = [0f32; 3];
             for &(j, d2) in &neighbourhoods[i] {
                 if j == i || d2 == 0.0 {
                     continue;
                 }
                 let w = 1.0 / d2 as f32;
-                for k in 0..33 {
-                    let v = spfh[j][k] * w;
-                    f[k] += v;
-                    sums[k / 11] += v;
+                for (fk, sk) in f.iter_mut().zip(&spfh[j]) {
+                    *fk += sk * w;
                 }
             }
-            for k in 0..33 {
-                if sums[k / 11] > 0.0 {
-                    f[k] *= 100.0 / sums[k / 11];
+            for third in 0..3 {
+                let bins = &mut f[11 * third..11 * third + 11];
+                let sum: f32 = bins.iter().sum();
+                let scale = if sum > 0.0 { 100.0 / sum } else { 0.0 };
+                for (k, b) in bins.iter_mut().enumerate() {
+                    *b = *b * scale + spfh[i][11 * third + k];
                 }
-                f[k] += spfh[i][k];
             }
             f
         })
         .collect())
+}
+
+/// Simplified point feature histograms: each point with its neighbours, every bin worth
+/// 100 / (number of neighbours). Each pair's features are computed once for both of its
+/// points when each is in the other's neighbourhood (the features are symmetric, see
+/// [`for_each_pair_bins`]); a neighbourhood cut at `max_neighbours` can hold a point that
+/// does not hold it back, and such pairs are computed for the one side only.
+fn simplified_histograms(
+    points: &[Point3<f64>],
+    normals: &[Vector3<f64>],
+    neighbourhoods: &[Vec<(usize, f64)>],
+    max_neighbours: usize,
+) -> Vec<Fpfh> {
+    let n = points.len();
+    let others: Vec<usize> = neighbourhoods
+        .iter()
+        .enumerate()
+        .map(|(i, nb)| nb.iter().filter(|(j, _)| *j != i).count())
+        .collect();
+    let incr: Vec<f32> = others
+        .iter()
+        .map(|&c| if c == 0 { 0.0 } else { 100.0 / c as f32 })
+        .collect();
+    // A neighbourhood that reached the cap holds exactly the points up to its farthest.
+    let farthest: Vec<Option<f64>> = neighbourhoods
+        .iter()
+        .map(|nb| (nb.len() >= max_neighbours).then(|| nb.iter().map(|x| x.1).fold(0.0, f64::max)))
+        .collect();
+    // Whether i is in j's neighbourhood, given that j is in i's (so within the radius).
+    let holds = |j: usize, i: usize, d2: f64| match farthest[j] {
+        None => true,
+        Some(far) if d2 < far => true,
+        Some(far) if d2 > far => false,
+        Some(_) => neighbourhoods[j].iter().any(|x| x.0 == i),
+    };
+    let packed = PackedCloud::new(points, normals);
+    let empty = || vec![[0f32; 33]; n];
+    (0..n)
+        .into_par_iter()
+        .with_min_len(n.div_ceil(8).max(1))
+        .fold(
+            || (empty(), Vec::new(), Vec::new()),
+            |(mut h, mut js, mut both), i| {
+                js.clear();
+                both.clear();
+                for &(j, d2) in &neighbourhoods[i] {
+                    if j == i {
+                        continue;
+                    }
+                    let mutual = holds(j, i, d2);
+                    // The smaller index computes a mutual pair for both.
+                    if j > i || !mutual {
+                        js.push(j);
+                        both.push(j > i && mutual);
+                    }
+                }
+                for_each_pair_bins(&packed, i, &js, |k, bins| {
+                    for b in bins {
+                        h[i][b] += incr[i];
+                    }
+                    if both[k] {
+                        let j = js[k];
+                        for b in bins {
+                            h[j][b] += incr[j];
+                        }
+                    }
+                });
+                (h, js, both)
+            },
+        )
+        .map(|(h, _, _)| h)
+        .reduce(empty, |mut a, b| {
+            for (x, y) in a.iter_mut().zip(&b) {
+                for (xk, yk) in x.iter_mut().zip(y) {
+                    *xk += yk;
+                }
+            }
+            a
+        })
 }

@@ -9,10 +9,12 @@ mod mesh_sampling;
 mod nearest_grid;
 mod neighbours;
 mod normals;
+mod pair_features;
 mod pipeline;
 mod ply;
 mod point_cloud;
 mod pose_blend;
+mod radius_grid;
 mod ransac;
 mod voxel;
 pub use camera::{
@@ -33,5 +35,6 @@ pub use pipeline::{
 pub use ply::{read_ply, write_ply, PlyFormat};
 pub use point_cloud::PointCloud;
 pub use pose_blend::blend_poses;
+pub use radius_grid::radius_neighbourhoods;
 pub use ransac::{match_features, ransac, RansacConfig, RansacResult, RansacStatus};
 pub use voxel::voxel_downsample;

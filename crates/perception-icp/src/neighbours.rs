@@ -57,6 +57,10 @@ impl Neighbours {
     }
 
     /// Up to `k` nearest points within `radius`, as (index, squared distance), unsorted.
+    ///
+    /// An unsorted radius query, then a selection of the `k` nearest only when more were
+    /// found: cheaper than a bounded k-nearest heap when the radius usually holds fewer than
+    /// `k` points (FPFH and normals).
     pub fn nearest_within(
         &self,
         p: &Point3<f64>,
@@ -65,14 +69,28 @@ impl Neighbours {
         out: &mut Vec<(usize, f64)>,
     ) {
         out.clear();
-        let Some(k) = NonZero::new(k) else { return };
-        let found = self
-            .tree
+        if k == 0 {
+            return;
+        }
+        if radius.is_infinite() {
+            let Some(k) = NonZero::new(k) else { return };
+            let found = self
+                .tree
+                .query(&[p.x, p.y, p.z])
+                .nearest_n::<SquaredEuclidean<f64>>(k)
+                .unsorted()
+                .execute();
+            out.extend(found.into_iter().map(|r| (r.item as usize, r.distance)));
+            return;
+        }
+        self.tree
             .query(&[p.x, p.y, p.z])
-            .nearest_n::<SquaredEuclidean<f64>>(k)
-            .within(radius * radius)
+            .within::<SquaredEuclidean<f64>>(radius * radius)
             .unsorted()
-            .execute();
-        out.extend(found.into_iter().map(|r| (r.item as usize, r.distance)));
+            .visit(|r| out.push((r.item as usize, r.distance)));
+        if out.len() > k {
+            out.select_nth_unstable_by(k - 1, |a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            out.truncate(k);
+        }
     }
 }

@@ -179,10 +179,12 @@ pub(crate) fn correspondences(
     max_distance: f64,
     out: &mut Vec<(usize, usize, f64)>,
 ) {
+    // A matrix product is cheaper than rotating by the quaternion point after point.
+    let (r, shift) = (t.rotation.to_rotation_matrix(), t.translation.vector);
     let one = |(i, p): (usize, &Point3<f64>)| {
         target
             .tree
-            .nearest_within(&(t * p), max_distance)
+            .nearest_within(&(r * p + shift), max_distance)
             .map(|(j, d2)| (i, j, d2))
     };
     out.clear();
@@ -221,8 +223,9 @@ fn point_to_plane_step(
     let normals = target.normals?;
     let mut jtj = Matrix6::zeros();
     let mut jtr = Vector6::zeros();
+    let (rot, shift) = (t.rotation.to_rotation_matrix(), t.translation.vector);
     for &(i, j, _) in pairs {
-        let p = t * source[i];
+        let p = rot * source[i] + shift;
         let n = normals[j];
         let r = n.dot(&(p - target.points[j]));
         let c = p.coords.cross(&n);

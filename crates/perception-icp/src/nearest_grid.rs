@@ -106,14 +106,12 @@ impl NearestGrid {
     #[inline]
     fn cell_of(&self, p: &Point3<f64>) -> Option<usize> {
         let g = (p - self.origin) / self.cell;
-        let (i, j, k) = (g.x.floor(), g.y.floor(), g.z.floor());
-        let inside = i >= 0.0
-            && j >= 0.0
-            && k >= 0.0
-            && (i as usize) < self.counts[0]
-            && (j as usize) < self.counts[1]
-            && (k as usize) < self.counts[2];
-        inside.then(|| i as usize + self.counts[0] * (j as usize + self.counts[1] * k as usize))
+        // Truncation is the floor for the non-negative coordinates inside the grid (and
+        // f64::floor is a libm call on baseline x86-64: it was 9% of an ICP iteration).
+        let inside = g.x >= 0.0 && g.y >= 0.0 && g.z >= 0.0;
+        let (i, j, k) = (g.x as usize, g.y as usize, g.z as usize);
+        let inside = inside && i < self.counts[0] && j < self.counts[1] && k < self.counts[2];
+        inside.then(|| i + self.counts[0] * (j + self.counts[1] * k))
     }
 
     #[inline]

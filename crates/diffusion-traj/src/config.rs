@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use crate::dataset::Normalizer;
 use crate::denoiser::MlpConfig;
 use crate::schedule::ScheduleKind;
+use crate::unet::UNetConfig;
 
 /// The metadata format version written by this crate.
 pub const FORMAT_VERSION: u32 = 1;
@@ -17,8 +18,11 @@ pub struct ModelConfig {
     pub schedule: ScheduleKind,
     /// Diffusion steps (default 256).
     pub steps: usize,
-    /// MLP sizes.
+    /// MLP sizes (the denoiser unless `unet` is set).
     pub mlp: MlpConfig,
+    /// Use the temporal U-Net denoiser with these sizes instead of the MLP (default none).
+    #[serde(default)]
+    pub unet: Option<UNetConfig>,
     /// Probability of dropping the context in training, for classifier-free guidance (0.1).
     pub context_dropout: f64,
     /// Add the Gaussian-data predictor sqrt(1 - alpha_bar_t) x_t to the network's output, so
@@ -38,6 +42,7 @@ impl Default for ModelConfig {
             schedule: ScheduleKind::Cosine,
             steps: 256,
             mlp: MlpConfig::default(),
+            unet: None,
             context_dropout: 0.1,
             gaussian_skip: false,
             init_seed: 0,

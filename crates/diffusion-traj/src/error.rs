@@ -34,6 +34,10 @@ pub enum DiffusionError {
         /// What it must be.
         reason: &'static str,
     },
+    /// A denoiser configuration that cannot be built (a U-Net whose group count does not
+    /// divide its width, say).
+    #[error("denoiser configuration: {0}")]
+    Config(String),
     /// A model file that is missing, unreadable, or of another shape or version.
     #[error("{path}: {message}")]
     File {

@@ -2,13 +2,11 @@
 //!
 //! Denoising diffusion over fixed-horizon trajectories, trained and sampled on a CPU with
 //! candle: cosine or linear noise schedules ([`NoiseSchedule`]), epsilon prediction, a
-//! [`Denoiser`] trait and an MLP denoiser ([`MlpDenoiser`]), conditioning on the start state by
+//! [`Denoiser`] trait with an MLP denoiser ([`MlpDenoiser`], the fast default) and a temporal
+//! U-Net ([`UNetDenoiser`], set [`ModelConfig::unet`]), conditioning on the start state by
 //! inpainting and on a context vector with classifier-free guidance, per-dimension
 //! normalisation ([`Normalizer`]), AdamW with warm-up and cosine decay and EMA weights, DDPM
 //! and DDIM sampling, safetensors weights with versioned JSON metadata.
-//!
-//! Work in progress (see the issue): the temporal U-Net denoiser and the progress bar are not
-//! here yet.
 
 mod config;
 mod dataset;
@@ -17,7 +15,9 @@ mod error;
 mod model;
 mod sampling;
 mod schedule;
+mod time_conv;
 mod training;
+mod unet;
 
 pub use config::{Metadata, ModelConfig, Sampler, TrainConfig, TrainSummary, FORMAT_VERSION};
 pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample};
@@ -25,3 +25,4 @@ pub use denoiser::{Denoiser, MlpConfig, MlpDenoiser};
 pub use error::{DiffusionError, Result};
 pub use model::DiffusionModel;
 pub use schedule::{NoiseSchedule, ScheduleKind};
+pub use unet::{UNetConfig, UNetDenoiser};

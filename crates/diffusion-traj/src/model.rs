@@ -10,9 +10,10 @@ use rand_distr::{Distribution, StandardNormal};
 
 use crate::config::{Metadata, ModelConfig, FORMAT_VERSION};
 use crate::dataset::{Normalizer, TrajectoryDataset};
-use crate::denoiser::MlpDenoiser;
+use crate::denoiser::{Denoiser, MlpDenoiser};
 use crate::error::{DiffusionError, Result};
 use crate::schedule::NoiseSchedule;
+use crate::unet::UNetDenoiser;
 
 /// A trajectory diffusion model with an MLP denoiser and EMA weights.
 pub struct DiffusionModel {
@@ -20,8 +21,44 @@ pub struct DiffusionModel {
     pub(crate) schedule: NoiseSchedule,
     pub(crate) weights: VarMap,
     pub(crate) ema: VarMap,
-    pub(crate) net: MlpDenoiser,
-    pub(crate) ema_net: MlpDenoiser,
+    pub(crate) net: Network,
+    pub(crate) ema_net: Network,
+}
+
+/// The denoiser a model was configured with.
+#[derive(Debug)]
+pub(crate) enum Network {
+    Mlp(MlpDenoiser),
+    UNet(Box<UNetDenoiser>),
+}
+
+impl Network {
+    fn new(meta: &Metadata, vb: VarBuilder<'_>) -> candle_core::Result<Self> {
+        Ok(match &meta.config.unet {
+            None => Network::Mlp(MlpDenoiser::new(
+                &meta.config.mlp,
+                meta.horizon * meta.dim,
+                meta.context_dim,
+                vb,
+            )?),
+            Some(unet) => Network::UNet(Box::new(UNetDenoiser::new(
+                unet,
+                meta.horizon,
+                meta.dim,
+                meta.context_dim,
+                vb,
+            )?)),
+        })
+    }
+}
+
+impl Denoiser for Network {
+    fn predict(&self, x: &Tensor, t: &Tensor, context: &Tensor) -> candle_core::Result<Tensor> {
+        match self {
+            Network::Mlp(net) => net.predict(x, t, context),
+            Network::UNet(net) => net.predict(x, t, context),
+        }
+    }
 }
 
 impl std::fmt::Debug for DiffusionModel {
@@ -61,22 +98,16 @@ impl DiffusionModel {
             });
         }
         let schedule = NoiseSchedule::new(meta.config.schedule, meta.config.steps)?;
-        let width = meta.horizon * meta.dim;
         let device = Device::Cpu;
         let weights = VarMap::new();
-        let net = MlpDenoiser::new(
-            &meta.config.mlp,
-            width,
-            meta.context_dim,
+        let net = Network::new(
+            &meta,
             VarBuilder::from_varmap(&weights, DType::F32, &device),
-        )?;
+        )
+        .map_err(|e| DiffusionError::Config(e.to_string()))?;
         let ema = VarMap::new();
-        let ema_net = MlpDenoiser::new(
-            &meta.config.mlp,
-            width,
-            meta.context_dim,
-            VarBuilder::from_varmap(&ema, DType::F32, &device),
-        )?;
+        let ema_net = Network::new(&meta, VarBuilder::from_varmap(&ema, DType::F32, &device))
+            .map_err(|e| DiffusionError::Config(e.to_string()))?;
         seeded_init(&weights, meta.config.init_seed)?;
         copy_vars(&weights, &ema, 0.0)?;
         Ok(Self {
@@ -180,9 +211,10 @@ impl DiffusionModel {
 }
 
 /// target = decay * target + (1 - decay) * source, variable by variable (same names).
-/// Re-draws every weight from `seed` with candle's `linear` initialisation (weights Kaiming
-/// normal, std sqrt(2 / fan_in); biases uniform within 1 / sqrt(fan_in)), in name order, so a
-/// fresh model, and so training, is reproducible (candle's own init draws from a thread RNG).
+/// Re-draws every weight from `seed` with candle's `linear` initialisation (weights, linear or
+/// convolution, Kaiming normal, std sqrt(2 / fan_in); biases uniform within 1 / sqrt(fan_in);
+/// group norms 1 and 0), in name order, so a fresh model, and so training, is reproducible
+/// (candle's own init draws from a thread RNG).
 fn seeded_init(weights: &VarMap, seed: u64) -> Result<()> {
     use rand::{Rng, SeedableRng};
     let vars = weights
@@ -195,17 +227,15 @@ fn seeded_init(weights: &VarMap, seed: u64) -> Result<()> {
     for name in names {
         let var = &vars[name];
         let dims = var.as_tensor().dims().to_vec();
-        let fan_in = match dims.as_slice() {
-            [_, fan_in] => *fan_in,
-            _ => vars
-                .get(&name.replace("bias", "weight"))
-                .and_then(|w| w.as_tensor().dims().get(1).copied())
-                .unwrap_or(dims.iter().product()),
-        }
-        .max(1) as f64;
         let n: usize = dims.iter().product();
-        let values: Vec<f32> = if dims.len() == 2 {
-            let std = (2.0 / fan_in).sqrt();
+        // A weight's fan-in: its dims after the first (linear: in; conv: in x kernel).
+        let fan_in_of = |d: &[usize]| d.iter().skip(1).product::<usize>().max(1) as f64;
+        let values: Vec<f32> = if name.ends_with("norm.weight") {
+            vec![1.0; n]
+        } else if name.ends_with("norm.bias") {
+            vec![0.0; n]
+        } else if dims.len() >= 2 {
+            let std = (2.0 / fan_in_of(&dims)).sqrt();
             (0..n)
                 .map(|_| {
                     let z: f64 = StandardNormal.sample(&mut rng);
@@ -213,6 +243,10 @@ fn seeded_init(weights: &VarMap, seed: u64) -> Result<()> {
                 })
                 .collect()
         } else {
+            let fan_in = vars
+                .get(&name.replace("bias", "weight"))
+                .map(|w| fan_in_of(w.as_tensor().dims()))
+                .unwrap_or(n.max(1) as f64);
             let bound = 1.0 / fan_in.sqrt();
             (0..n)
                 .map(|_| rng.gen_range(-bound..bound) as f32)

@@ -9,8 +9,9 @@ use rand::{Rng, SeedableRng};
 
 use crate::config::{TrainConfig, TrainSummary};
 use crate::dataset::TrajectoryDataset;
-use crate::denoiser::{Denoiser, MlpDenoiser};
+use crate::denoiser::Denoiser;
 use crate::error::{DiffusionError, Result};
+use crate::model::Network;
 use crate::model::{copy_vars, normal_vec, DiffusionModel};
 
 impl DiffusionModel {
@@ -111,7 +112,7 @@ impl DiffusionModel {
     /// The epsilon-prediction loss on the samples `idx`, conditioned entries excluded.
     fn loss(
         &self,
-        net: &MlpDenoiser,
+        net: &Network,
         data: &TrajectoryDataset,
         idx: &[usize],
         rng: &mut StdRng,

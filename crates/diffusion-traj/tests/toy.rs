@@ -88,9 +88,16 @@ fn stats(samples: &[Vec<f64>], tol: f64) -> (f64, f64) {
     (on, a)
 }
 
-/// The issue's bar. Not reached yet (issue 6 is open): on 3000 steps of a 128-wide MLP the
-/// context-free DDIM samples are 94% on a line within 0.15 and DDPM's mode split differs from
-/// DDIM's by 0.17; the context and inpainting checks pass. Run with `--ignored`.
+/// The issue's bar. Not reached in a test's time (issue 6 is open). Measured with this test's
+/// data, tolerance and seeds (DDIM 16 steps, 400 context-free samples):
+/// - MLP 128 x 2, 3000 steps (27 s): 90.0% on a line, goal A 53.5% (bar: 95%, 50 +- 10%);
+///   with `gaussian_skip` 88.7%, 55.0%, and DDPM 256 98.5%, 55.5%.
+/// - MLP 256 x 3, 3000 steps (78 s): 94.3%, 53.2%; context 99.5% and 99.5%; DDPM 99.3%, 49.5%.
+/// - U-Net d = 16, 1500 steps (322 s): 96.0%, 51.2%; context 99.0% and 99.5% (passes the
+///   DDIM bar, too slow for the suite; its DDPM run did not finish within the 600 s cap).
+/// - U-Net d = 8, 1000 steps of batch 128 (54 s): 59.0%, 47.5%.
+///
+/// The inpainting and context checks pass throughout. Run with `--ignored`.
 #[test]
 #[ignore = "diffusion-traj is work in progress (issue 6): sample quality below the bar, see doc comment"]
 fn learns_both_modes_follows_the_context_and_inpaints_the_start() {

@@ -35,7 +35,7 @@ pub struct NearestGrid {
     points: Vec<Point3<f64>>,
     tree: Neighbours,
     origin: Point3<f64>,
-    cell: f64,
+    inv_cell: f64,
     counts: [usize; 3],
     offsets: Vec<u32>,
     candidates: Vec<u32>,
@@ -92,7 +92,7 @@ impl NearestGrid {
             points: points.to_vec(),
             tree,
             origin,
-            cell,
+            inv_cell: 1.0 / cell,
             counts,
             offsets,
             candidates,
@@ -105,7 +105,7 @@ impl NearestGrid {
     /// The cell holding `p`, if inside the grid.
     #[inline]
     fn cell_of(&self, p: &Point3<f64>) -> Option<usize> {
-        let g = (p - self.origin) / self.cell;
+        let g = (p - self.origin) * self.inv_cell;
         // Truncation is the floor for the non-negative coordinates inside the grid (and
         // f64::floor is a libm call on baseline x86-64: it was 9% of an ICP iteration).
         let inside = g.x >= 0.0 && g.y >= 0.0 && g.z >= 0.0;

@@ -207,9 +207,17 @@ pub(crate) fn truncated_score(
     t: &Isometry3<f64>,
     tau: f64,
 ) -> f64 {
+    // Only distances up to tau matter, so a point whose cell has nothing that close (or that
+    // is outside the grid) costs no search; and a matrix product is cheaper than rotating
+    // each point by the quaternion.
+    let (r, shift) = (t.rotation.to_rotation_matrix(), t.translation.vector);
+    let tau2 = tau * tau;
     source
         .iter()
-        .map(|p| tree.nearest(&(t * p)).1.min(tau * tau))
+        .map(|p| {
+            tree.nearest_within(&(r * p + shift), tau)
+                .map_or(tau2, |(_, d2)| d2.min(tau2))
+        })
         .sum()
 }
 

@@ -17,7 +17,10 @@ impl DiffusionModel {
     /// Runs on one thread: candle's multithreaded matrix products cost more than they gain on
     /// a denoiser this small (measured: 16 candidates with DDIM 16 went from about 32 ms to
     /// 22 ms on 2 cores, with identical samples), and a caller running samplers in parallel
-    /// keeps its cores.
+    /// keeps its cores. The one-thread pool is entered from a plain scoped thread: a rayon
+    /// worker of another pool entering it directly would run its own pool's jobs while it
+    /// waits (rayon's cross-pool `install`), so a campaign's plan timings included whole
+    /// other episodes.
     pub fn sample(
         &self,
         start: &[f64],
@@ -27,11 +30,22 @@ impl DiffusionModel {
         guidance: f64,
         seed: u64,
     ) -> Result<Vec<Vec<f64>>> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .map_err(|e| DiffusionError::Candle(format!("sampling thread pool: {e}")))?;
-        pool.install(|| self.sample_on_this_thread(start, context, count, sampler, guidance, seed))
+        std::thread::scope(|scope| {
+            scope
+                .spawn(|| {
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .map_err(|e| {
+                            DiffusionError::Candle(format!("sampling thread pool: {e}"))
+                        })?;
+                    pool.install(|| {
+                        self.sample_on_this_thread(start, context, count, sampler, guidance, seed)
+                    })
+                })
+                .join()
+                .map_err(|_| DiffusionError::Candle("the sampling thread panicked".into()))?
+        })
     }
 
     fn sample_on_this_thread(

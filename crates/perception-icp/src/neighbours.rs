@@ -88,9 +88,18 @@ impl Neighbours {
             .within::<SquaredEuclidean<f64>>(radius * radius)
             .unsorted()
             .visit(|r| out.push((r.item as usize, r.distance)));
-        if out.len() > k {
-            out.select_nth_unstable_by(k - 1, |a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-            out.truncate(k);
+        keep_nearest(out, k);
+    }
+}
+
+/// Keeps the `k` nearest of `found` (index, squared distance), unordered; ties by index.
+pub(crate) fn keep_nearest(found: &mut Vec<(usize, f64)>, k: usize) {
+    if found.len() > k {
+        if k == 0 {
+            found.clear();
+            return;
         }
+        found.select_nth_unstable_by(k - 1, |a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        found.truncate(k);
     }
 }

@@ -9,7 +9,7 @@ use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::error::{check_positive, Result};
-use crate::neighbours::Neighbours;
+use crate::neighbours::{keep_nearest, Neighbours};
 
 /// Cells per radius: a query scans (2 REACH + 1)^3 cells, (2 + 1 / REACH)^3 radius-cubes
 /// in all. REACH 2 scans 58% of the candidates of REACH 1, in 25 rows of 5 cells, and was
@@ -50,18 +50,6 @@ pub fn radius_neighbourhoods(
             found
         })
         .collect())
-}
-
-/// Keeps the `k` nearest of `found` (unordered).
-fn keep_nearest(found: &mut Vec<(usize, f64)>, k: usize) {
-    if found.len() > k {
-        if k == 0 {
-            found.clear();
-            return;
-        }
-        found.select_nth_unstable_by(k - 1, |a, b| a.1.total_cmp(&b.1));
-        found.truncate(k);
-    }
 }
 
 /// Per-thread buffers of [`CellGrid::within`].

@@ -11,7 +11,7 @@ use nalgebra::{Point3, Vector3};
 
 pub(crate) use lanes::LANES;
 
-use crate::primitives::cylinder::signed_square_rz;
+use crate::primitives::cylinder::{fast_max, rz_distance_and_gradient, signed_square_rz};
 use crate::primitives::Cylinder;
 use crate::transformed::Transformed;
 
@@ -189,46 +189,4 @@ impl Winner {
         });
         (d, gradient)
     }
-}
-
-/// max without NaN handling (the query's NaN check is that no part is nearest).
-#[inline(always)]
-pub(crate) fn fast_max(a: f64, b: f64) -> f64 {
-    if a > b {
-        a
-    } else {
-        b
-    }
-}
-
-/// Distance and its derivatives (d/d rho, d/d z) of a flat-capped cylinder in its (rho, z)
-/// half-plane, without branches on the region the point is in: outside, towards the nearest
-/// point of the rim, side or cap; inside, the nearer of the side and the cap.
-#[inline(always)]
-fn rz_distance_and_gradient(rho: f64, z: f64, radius: f64, half_height: f64) -> (f64, f64, f64) {
-    let (dr, dz) = (rho - radius, z.abs() - half_height);
-    let sz = if z >= 0.0 { 1.0 } else { -1.0 };
-    let er = fast_max(dr, 0.0);
-    let ez = fast_max(dz, 0.0);
-    let outside = (er * er + ez * ez).sqrt();
-    let larger = fast_max(dr, dz);
-    let inside = if larger < 0.0 { larger } else { 0.0 };
-    let inv = 1.0 / fast_max(outside, f64::MIN_POSITIVE);
-    let is_outside = outside > 0.0;
-    let side_wins = dr > dz;
-    let g_rho = if is_outside {
-        er * inv
-    } else if side_wins {
-        1.0
-    } else {
-        0.0
-    };
-    let g_z = if is_outside {
-        sz * ez * inv
-    } else if side_wins {
-        0.0
-    } else {
-        sz
-    };
-    (outside + inside, g_rho, g_z)
 }

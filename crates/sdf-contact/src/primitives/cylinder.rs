@@ -94,8 +94,7 @@ impl Sdf for Cylinder {
     #[inline(always)]
     fn distance_and_gradient(&self, p: &Point3<f64>) -> (f64, Vector3<f64>) {
         let rho = (p.x * p.x + p.y * p.y).sqrt();
-        let (dr, dz) = (rho - self.radius, p.z.abs() - self.half_height);
-        let (d, g_rho, g_z) = rz_distance_and_gradient(p.z, dr, dz);
+        let (d, g_rho, g_z) = rz_distance_and_gradient(rho, p.z, self.radius, self.half_height);
         if g_rho == 0.0 {
             return (d, Vector3::new(0.0, 0.0, g_z));
         }
@@ -123,29 +122,48 @@ pub(crate) fn signed_square_rz(dr: f64, dz: f64) -> f64 {
 }
 
 /// Distance and its derivatives (d/d rho, d/d z) of a flat-capped cylinder in its (rho, z)
-/// half-plane, given the radial excess dr = rho - radius and the axial excess
-/// dz = |z| - half_height.
+/// half-plane, without branches on the region the point is in: outside, towards the nearest
+/// point of the rim, side or cap; inside, the nearer of the side and the cap.
 #[inline(always)]
-pub(crate) fn rz_distance_and_gradient(z: f64, dr: f64, dz: f64) -> (f64, f64, f64) {
+pub(crate) fn rz_distance_and_gradient(
+    rho: f64,
+    z: f64,
+    radius: f64,
+    half_height: f64,
+) -> (f64, f64, f64) {
+    let max = fast_max;
+    let (dr, dz) = (rho - radius, z.abs() - half_height);
     let sz = if z >= 0.0 { 1.0 } else { -1.0 };
-    if dr <= 0.0 && dz <= 0.0 {
-        // Inside: the nearer of the side and the cap.
-        return if dr > dz {
-            (dr, 1.0, 0.0)
-        } else {
-            (dz, 0.0, sz)
-        };
+    let (er, ez) = (max(dr, 0.0), max(dz, 0.0));
+    let outside = (er * er + ez * ez).sqrt();
+    let larger = max(dr, dz);
+    let inside = if larger < 0.0 { larger } else { 0.0 };
+    let inv = 1.0 / max(outside, f64::MIN_POSITIVE);
+    let is_outside = outside > 0.0;
+    let side_wins = dr > dz;
+    let g_rho = if is_outside {
+        er * inv
+    } else if side_wins {
+        1.0
+    } else {
+        0.0
+    };
+    let g_z = if is_outside {
+        sz * ez * inv
+    } else if side_wins {
+        0.0
+    } else {
+        sz
+    };
+    (outside + inside, g_rho, g_z)
+}
+
+/// max by a plain comparison (maxsd), without f64::max's NaN rules.
+#[inline(always)]
+pub(crate) fn fast_max(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
     }
-    if dz <= 0.0 {
-        // Beside the side wall: no square root.
-        return (dr, 1.0, 0.0);
-    }
-    if dr <= 0.0 {
-        // Above or below a cap.
-        return (dz, 0.0, sz);
-    }
-    // Beyond the rim: towards the circle edge.
-    let d = (dr * dr + dz * dz).sqrt();
-    let inv = 1.0 / d;
-    (d, dr * inv, sz * dz * inv)
 }

@@ -1,36 +1,10 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 //! The temporal U-Net denoiser: builds, trains, samples with inpainting, saves and loads.
 
+mod common;
+
+use common::{assert_rejects_weights_of, dataset, H};
 use diffusion_traj::*;
-use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
-
-const H: usize = 8;
-
-/// Straight lines from a random start to (2, +-1); context one-hot of the goal.
-fn lines(n: usize, seed: u64) -> TrajectoryDataset {
-    let mut rng = StdRng::seed_from_u64(seed);
-    let samples = (0..n)
-        .map(|i| {
-            let s = [rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5)];
-            let g = [2.0, if i % 2 == 0 { 1.0 } else { -1.0 }];
-            TrajectorySample {
-                trajectory: (0..H)
-                    .flat_map(|k| {
-                        let a = k as f64 / (H - 1) as f64;
-                        [s[0] + (g[0] - s[0]) * a, s[1] + (g[1] - s[1]) * a]
-                    })
-                    .collect(),
-                context: if i % 2 == 0 {
-                    vec![1.0, 0.0]
-                } else {
-                    vec![0.0, 1.0]
-                },
-            }
-        })
-        .collect();
-    TrajectoryDataset::new(H, 2, 2, 2, samples).unwrap()
-}
 
 fn small_unet() -> ModelConfig {
     ModelConfig {
@@ -64,7 +38,7 @@ fn train(model: &mut DiffusionModel, data: &TrajectoryDataset, steps: usize) -> 
 
 #[test]
 fn unet_learns_the_noise_samples_with_inpainting_and_round_trips() {
-    let data = lines(512, 1);
+    let data = dataset(512, 1);
     let mut model = DiffusionModel::new(&data, small_unet()).unwrap();
     let short = {
         let mut m = DiffusionModel::new(&data, small_unet()).unwrap();
@@ -116,13 +90,7 @@ fn unet_learns_the_noise_samples_with_inpainting_and_round_trips() {
         },
     )
     .unwrap();
-    mlp.save(&dir.join("mlp")).unwrap();
-    std::fs::copy(
-        dir.join("mlp").join("model.safetensors"),
-        dir.join("model.safetensors"),
-    )
-    .unwrap();
-    assert!(DiffusionModel::load(&dir).is_err());
+    assert_rejects_weights_of(&dir, &mlp);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -53,16 +53,28 @@ pub(crate) fn mish(x: &Tensor) -> candle_core::Result<Tensor> {
 
 /// The sinusoidal embedding of step t: sin and cos of t / 10000^(2i / size).
 pub(crate) fn sinusoidal(t: &Tensor, size: usize, device: &Device) -> candle_core::Result<Tensor> {
-    let half = size / 2;
-    let freqs: Vec<f32> = (0..half)
-        .map(|i| (-(10000f32.ln()) * i as f32 / half as f32).exp())
-        .collect();
+    let freqs = sinusoidal_frequencies(size);
+    let half = freqs.len();
     let freqs = Tensor::from_vec(freqs, (1, half), device)?;
     let args = t.unsqueeze(1)?.broadcast_mul(&freqs)?;
     Tensor::cat(&[args.sin()?, args.cos()?], D::Minus1)
 }
 
+/// The frequencies 1 / 10000^(2i / size), i < size / 2, of [`sinusoidal`].
+pub(crate) fn sinusoidal_frequencies(size: usize) -> Vec<f32> {
+    let half = size / 2;
+    (0..half)
+        .map(|i| (-(10000f32.ln()) * i as f32 / half as f32).exp())
+        .collect()
+}
+
 impl MlpDenoiser {
+    /// The input layer, the residual hidden layers, the output layer and the step-embedding
+    /// size (for the packed sampling copy).
+    pub(crate) fn layers(&self) -> (&Linear, &[Linear], &Linear, usize) {
+        (&self.input, &self.hidden, &self.output, self.time_embedding)
+    }
+
     /// Builds the layers under `vb` for trajectories of `width` values and contexts of
     /// `context_dim` values.
     pub fn new(

@@ -13,6 +13,7 @@ mod dataset;
 mod denoiser;
 mod error;
 mod model;
+mod packed_mlp;
 mod sampling;
 mod schedule;
 mod time_conv;

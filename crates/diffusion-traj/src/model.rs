@@ -2,6 +2,7 @@
 //! in `sampling.rs`).
 
 use std::path::Path;
+use std::sync::OnceLock;
 
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{VarBuilder, VarMap};
@@ -12,6 +13,7 @@ use crate::config::{Metadata, ModelConfig, FORMAT_VERSION};
 use crate::dataset::{Normalizer, TrajectoryDataset};
 use crate::denoiser::{Denoiser, MlpDenoiser};
 use crate::error::{DiffusionError, Result};
+use crate::packed_mlp::PackedMlp;
 use crate::schedule::NoiseSchedule;
 use crate::unet::UNetDenoiser;
 
@@ -23,6 +25,8 @@ pub struct DiffusionModel {
     pub(crate) ema: VarMap,
     pub(crate) net: Network,
     pub(crate) ema_net: Network,
+    /// The EMA MLP packed for sampling, made at the first sample after a change of weights.
+    pub(crate) packed: OnceLock<PackedMlp>,
 }
 
 /// The denoiser a model was configured with.
@@ -117,7 +121,20 @@ impl DiffusionModel {
             ema,
             net,
             ema_net,
+            packed: OnceLock::new(),
         })
+    }
+
+    /// The packed copy of the EMA MLP (None for a U-Net), made on first use.
+    pub(crate) fn packed_mlp(&self) -> Result<Option<&PackedMlp>> {
+        let Network::Mlp(net) = &self.ema_net else {
+            return Ok(None);
+        };
+        if self.packed.get().is_none() {
+            // Another thread may have set it meanwhile: the copies are equal.
+            let _ = self.packed.set(PackedMlp::new(net)?);
+        }
+        Ok(self.packed.get())
     }
 
     /// The metadata.
@@ -206,6 +223,7 @@ impl DiffusionModel {
             .load(&weights)
             .map_err(|e| bad(&weights, e.to_string()))?;
         copy_vars(&model.ema, &model.weights, 0.0)?;
+        model.packed = OnceLock::new();
         Ok(model)
     }
 }

@@ -1,23 +1,24 @@
 //! Sampling: DDPM or DDIM with inpainting of the start state and classifier-free guidance.
 
-use candle_core::{DType, Device, Tensor};
+use candle_core::{Device, Tensor};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
 use crate::config::Sampler;
 use crate::denoiser::Denoiser;
 use crate::error::{check_finite, DiffusionError, Result};
-use crate::model::{normal_vec, DiffusionModel};
+use crate::model::{normal_vec, DiffusionModel, Network};
 
 impl DiffusionModel {
     /// `count` trajectories (data units, horizon * dim each) starting at `start` (the
     /// condition, exactly reproduced), with `context` if the model has one, guidance weight
     /// `guidance` (1: plain conditional), reproducible for `seed`.
     ///
-    /// Runs on one thread: candle's multithreaded matrix products cost more than they gain on
-    /// a denoiser this small (measured: 16 candidates with DDIM 16 went from about 32 ms to
-    /// 22 ms on 2 cores, with identical samples), and a caller running samplers in parallel
-    /// keeps its cores. The one-thread pool is entered from a plain scoped thread: a rayon
+    /// Runs on the calling thread. The MLP runs from a packed copy of its EMA weights outside
+    /// candle (`packed_mlp.rs`). The U-Net runs in candle on a one-thread pool: candle's
+    /// multithreaded matrix products cost more than they gain on a network this small, and a
+    /// caller running samplers in parallel keeps its cores. The pool is entered from a plain
+    /// scoped thread: a rayon
     /// worker of another pool entering it directly would run its own pool's jobs while it
     /// waits (rayon's cross-pool `install`), so a campaign's plan timings included whole
     /// other episodes.
@@ -30,6 +31,10 @@ impl DiffusionModel {
         guidance: f64,
         seed: u64,
     ) -> Result<Vec<Vec<f64>>> {
+        if matches!(self.ema_net, Network::Mlp(_)) {
+            // The packed MLP runs on this thread without candle.
+            return self.sample_on_this_thread(start, context, count, sampler, guidance, seed);
+        }
         std::thread::scope(|scope| {
             scope
                 .spawn(|| {
@@ -46,6 +51,24 @@ impl DiffusionModel {
                 .join()
                 .map_err(|_| DiffusionError::Candle("the sampling thread panicked".into()))?
         })
+    }
+
+    /// The denoiser's noise prediction for `rows` trajectories at step `t` with context rows
+    /// `context`: the packed copy of an MLP, candle for the U-Net.
+    fn predict_noise(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Result<Vec<f32>> {
+        if let Some(mlp) = self.packed_mlp()? {
+            return Ok(mlp.predict(x, t, context, rows));
+        }
+        let device = Device::Cpu;
+        let w = x.len() / rows;
+        let xt = Tensor::from_slice(x, (rows, w), &device)?;
+        let ts = Tensor::from_vec(vec![t as f32; rows], rows, &device)?;
+        let ctx = Tensor::from_slice(context, (rows, context.len() / rows), &device)?;
+        Ok(self
+            .ema_net
+            .predict(&xt, &ts, &ctx)?
+            .flatten_all()?
+            .to_vec1::<f32>()?)
     }
 
     fn sample_on_this_thread(
@@ -90,15 +113,11 @@ impl DiffusionModel {
                 reason: "must be finite",
             });
         }
-        let device = Device::Cpu;
         let w = m.horizon * m.dim;
         let mut given = vec![0.0; w];
         given[..m.condition_dim].copy_from_slice(start);
         m.normalizer.normalize(&mut given);
-        let given: Vec<f32> = given.iter().map(|v| *v as f32).collect();
-        let given = Tensor::from_vec(given, (1, w), &device)?;
-        let mask = self.condition_mask(count)?;
-        let keep = mask.affine(-1.0, 1.0)?;
+        let given: Vec<f32> = given[..m.condition_dim].iter().map(|v| *v as f32).collect();
         let ctx_row = |with: bool| -> Vec<f32> {
             let mut row: Vec<f32> = match (context, with) {
                 (Some(c), true) => c.iter().map(|v| *v as f32).collect(),
@@ -107,36 +126,32 @@ impl DiffusionModel {
             row.push(if with && context.is_some() { 1.0 } else { 0.0 });
             row
         };
-        let ctx = Tensor::from_vec(
-            ctx_row(true).repeat(count),
-            (count, m.context_dim + 1),
-            &device,
-        )?;
-        let null = Tensor::from_vec(
-            ctx_row(false).repeat(count),
-            (count, m.context_dim + 1),
-            &device,
-        )?;
+        let ctx = ctx_row(true).repeat(count);
+        let null = ctx_row(false).repeat(count);
+        let guided = context.is_some() && guidance != 1.0;
         let mut rng = StdRng::seed_from_u64(seed);
-        let mut x = Tensor::from_vec(normal_vec(&mut rng, count * w), (count, w), &device)?;
-        let inpaint = |x: &Tensor| -> candle_core::Result<Tensor> {
-            x.broadcast_mul(&keep)?
-                .broadcast_add(&given.broadcast_mul(&mask)?)
-        };
-        let eps = |x: &Tensor, t: usize| -> candle_core::Result<Tensor> {
-            let ts = Tensor::from_vec(vec![t as f32; count], count, &device)?;
-            let e = self.ema_net.predict(x, &ts, &ctx)?;
-            let e = if context.is_none() || guidance == 1.0 {
-                e
-            } else {
-                let u = self.ema_net.predict(x, &ts, &null)?;
-                (&u + ((e - &u)? * guidance)?)?
-            };
-            if self.meta.config.gaussian_skip {
-                e + (x * (1.0 - self.schedule.alpha_bars[t]).sqrt())?
-            } else {
-                Ok(e)
+        let mut x = normal_vec(&mut rng, count * w);
+        // Inpainting: the start state written into every trajectory.
+        let inpaint = |x: &mut [f32]| {
+            for row in x.chunks_exact_mut(w) {
+                row[..given.len()].copy_from_slice(&given);
             }
+        };
+        let eps = |x: &[f32], t: usize| -> Result<Vec<f32>> {
+            let mut e = self.predict_noise(x, t, &ctx, count)?;
+            if guided {
+                // Classifier-free guidance: u + g (e - u).
+                let u = self.predict_noise(x, t, &null, count)?;
+                let g = guidance as f32;
+                e.iter_mut()
+                    .zip(&u)
+                    .for_each(|(e, u)| *e = u + (*e - u) * g);
+            }
+            if self.meta.config.gaussian_skip {
+                let s = (1.0 - self.schedule.alpha_bars[t]).sqrt() as f32;
+                e.iter_mut().zip(x).for_each(|(e, x)| *e += x * s);
+            }
+            Ok(e)
         };
         let steps: Vec<usize> = match sampler {
             Sampler::Ddpm => (0..self.schedule.steps()).rev().collect(),
@@ -148,47 +163,53 @@ impl DiffusionModel {
             }
         };
         for (k, &t) in steps.iter().enumerate() {
-            x = inpaint(&x)?;
+            inpaint(&mut x);
             let e = eps(&x, t)?;
             let ab = self.schedule.alpha_bars[t];
-            x = match sampler {
+            match sampler {
                 Sampler::Ddpm => {
+                    // x_{t-1} = (x_t - beta / sqrt(1 - abar) e) / sqrt(alpha) + sigma z.
                     let (beta, alpha) = (self.schedule.betas[t], self.schedule.alphas[t]);
-                    let mean = ((&x - (e * (beta / (1.0 - ab).sqrt()))?)? * (1.0 / alpha.sqrt()))?;
-                    if t == 0 {
-                        mean
-                    } else {
+                    let c = (beta / (1.0 - ab).sqrt()) as f32;
+                    let inv = (1.0 / alpha.sqrt()) as f32;
+                    x.iter_mut()
+                        .zip(&e)
+                        .for_each(|(x, e)| *x = (*x - e * c) * inv);
+                    if t > 0 {
                         let var = beta * (1.0 - self.schedule.alpha_bars[t - 1]) / (1.0 - ab);
-                        let z =
-                            Tensor::from_vec(normal_vec(&mut rng, count * w), (count, w), &device)?;
-                        (mean + (z * var.sqrt())?)?
+                        let sd = var.sqrt() as f32;
+                        let z = normal_vec(&mut rng, count * w);
+                        x.iter_mut().zip(z).for_each(|(x, z)| *x += z * sd);
                     }
                 }
                 Sampler::Ddim { eta, .. } => {
+                    // x0 = (x_t - sqrt(1 - abar) e) / sqrt(abar);
+                    // x_prev = sqrt(abar_prev) x0 + sqrt(1 - abar_prev - sigma^2) e + sigma z.
                     let prev = steps
                         .get(k + 1)
                         .map_or(1.0, |&p| self.schedule.alpha_bars[p]);
-                    let x0 = ((&x - (&e * (1.0 - ab).sqrt())?)? * (1.0 / ab.sqrt()))?;
                     let sigma = eta
                         * ((1.0 - prev) / (1.0 - ab) * (1.0 - ab / prev))
                             .max(0.0)
                             .sqrt();
-                    let dir = (&e * (1.0 - prev - sigma * sigma).max(0.0).sqrt())?;
-                    let mut next = ((x0 * prev.sqrt())? + dir)?;
+                    let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
+                    let sp = prev.sqrt() as f32;
+                    let dir = (1.0 - prev - sigma * sigma).max(0.0).sqrt() as f32;
+                    x.iter_mut()
+                        .zip(&e)
+                        .for_each(|(x, e)| *x = (*x - e * se) * inv * sp + e * dir);
                     if sigma > 0.0 {
-                        let z =
-                            Tensor::from_vec(normal_vec(&mut rng, count * w), (count, w), &device)?;
-                        next = (next + (z * sigma)?)?;
+                        let z = normal_vec(&mut rng, count * w);
+                        let s = sigma as f32;
+                        x.iter_mut().zip(z).for_each(|(x, z)| *x += z * s);
                     }
-                    next
                 }
-            };
+            }
         }
-        x = inpaint(&x)?;
-        let rows = x.to_dtype(DType::F64)?.to_vec2::<f64>()?;
-        Ok(rows
-            .into_iter()
-            .map(|mut r| {
+        inpaint(&mut x);
+        Ok(x.chunks_exact(w)
+            .map(|r| {
+                let mut r: Vec<f64> = r.iter().map(|v| f64::from(*v)).collect();
                 m.normalizer.denormalize(&mut r);
                 r[..m.condition_dim].copy_from_slice(start);
                 r

@@ -31,6 +31,8 @@ impl DiffusionModel {
             });
         }
         let start = Instant::now();
+        // The EMA weights change from the first step on: the packed sampling copy is stale.
+        self.packed = std::sync::OnceLock::new();
         let (train, validation) = data.split(config.validation_fraction, config.seed)?;
         if train.samples.is_empty() {
             return Err(DiffusionError::Data(

@@ -34,6 +34,11 @@ pub struct ModelConfig {
     /// Seed of the initial weights (default 0).
     #[serde(default)]
     pub init_seed: u64,
+    /// At every sampling step, clip the predicted clean trajectory x0 to the training data's
+    /// range, dimension by dimension (the normalised minimum and maximum stored in the
+    /// [`Normalizer`]; diffusers' `clip_sample`, per dimension instead of [-1, 1]).
+    #[serde(default)]
+    pub clip_denoised: bool,
 }
 
 impl Default for ModelConfig {
@@ -46,6 +51,7 @@ impl Default for ModelConfig {
             context_dropout: 0.1,
             gaussian_skip: false,
             init_seed: 0,
+            clip_denoised: false,
         }
     }
 }

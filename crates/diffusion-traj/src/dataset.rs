@@ -102,6 +102,13 @@ pub struct Normalizer {
     pub mean: Vec<f64>,
     /// Standard deviation per value of a step (dim), at least 1e-6.
     pub std: Vec<f64>,
+    /// Smallest normalised value per value of a step (dim) in the fitted data; empty in
+    /// metadata written before it was stored.
+    #[serde(default)]
+    pub low: Vec<f64>,
+    /// Largest normalised value per value of a step (dim); empty likewise.
+    #[serde(default)]
+    pub high: Vec<f64>,
 }
 
 impl Normalizer {
@@ -121,9 +128,20 @@ impl Normalizer {
                 var[k % d] += (v - mean[k % d]).powi(2) / n;
             }
         }
+        let std: Vec<f64> = var.iter().map(|v| v.sqrt().max(1e-6)).collect();
+        let (mut low, mut high) = (vec![f64::INFINITY; d], vec![f64::NEG_INFINITY; d]);
+        for s in &data.samples {
+            for (k, v) in s.trajectory.iter().enumerate() {
+                let z = (v - mean[k % d]) / std[k % d];
+                low[k % d] = low[k % d].min(z);
+                high[k % d] = high[k % d].max(z);
+            }
+        }
         Self {
             mean,
-            std: var.iter().map(|v| v.sqrt().max(1e-6)).collect(),
+            std,
+            low,
+            high,
         }
     }
 

@@ -129,6 +129,7 @@ impl DiffusionModel {
         let ctx = ctx_row(true).repeat(count);
         let null = ctx_row(false).repeat(count);
         let guided = context.is_some() && guidance != 1.0;
+        let clip = DataRange::of(self)?;
         let mut rng = StdRng::seed_from_u64(seed);
         let mut x = normal_vec(&mut rng, count * w);
         // Inpainting: the start state written into every trajectory.
@@ -170,11 +171,29 @@ impl DiffusionModel {
                 Sampler::Ddpm => {
                     // x_{t-1} = (x_t - beta / sqrt(1 - abar) e) / sqrt(alpha) + sigma z.
                     let (beta, alpha) = (self.schedule.betas[t], self.schedule.alphas[t]);
-                    let c = (beta / (1.0 - ab).sqrt()) as f32;
-                    let inv = (1.0 / alpha.sqrt()) as f32;
-                    x.iter_mut()
-                        .zip(&e)
-                        .for_each(|(x, e)| *x = (*x - e * c) * inv);
+                    if let Some(range) = &clip {
+                        // The same mean from the clipped x0: the posterior
+                        // c0 x0 + ct x_t, c0 = sqrt(abar_prev) beta / (1 - abar),
+                        // ct = sqrt(alpha) (1 - abar_prev) / (1 - abar).
+                        let ab_prev = if t > 0 {
+                            self.schedule.alpha_bars[t - 1]
+                        } else {
+                            1.0
+                        };
+                        let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
+                        let c0 = (ab_prev.sqrt() * beta / (1.0 - ab)) as f32;
+                        let ct = (alpha.sqrt() * (1.0 - ab_prev) / (1.0 - ab)) as f32;
+                        for (i, (x, e)) in x.iter_mut().zip(&e).enumerate() {
+                            let x0 = range.clip(i, (*x - e * se) * inv);
+                            *x = c0 * x0 + ct * *x;
+                        }
+                    } else {
+                        let c = (beta / (1.0 - ab).sqrt()) as f32;
+                        let inv = (1.0 / alpha.sqrt()) as f32;
+                        x.iter_mut()
+                            .zip(&e)
+                            .for_each(|(x, e)| *x = (*x - e * c) * inv);
+                    }
                     if t > 0 {
                         let var = beta * (1.0 - self.schedule.alpha_bars[t - 1]) / (1.0 - ab);
                         let sd = var.sqrt() as f32;
@@ -195,9 +214,20 @@ impl DiffusionModel {
                     let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
                     let sp = prev.sqrt() as f32;
                     let dir = (1.0 - prev - sigma * sigma).max(0.0).sqrt() as f32;
-                    x.iter_mut()
-                        .zip(&e)
-                        .for_each(|(x, e)| *x = (*x - e * se) * inv * sp + e * dir);
+                    if let Some(range) = &clip {
+                        // The noise re-derived from the clipped x0 keeps the DDIM step
+                        // consistent: e' = (x_t - sqrt(abar) x0) / sqrt(1 - abar).
+                        let (sa, inv_se) = (ab.sqrt() as f32, (1.0 / (1.0 - ab).sqrt()) as f32);
+                        for (i, (x, e)) in x.iter_mut().zip(&e).enumerate() {
+                            let x0 = range.clip(i, (*x - e * se) * inv);
+                            let e = (*x - sa * x0) * inv_se;
+                            *x = x0 * sp + e * dir;
+                        }
+                    } else {
+                        x.iter_mut()
+                            .zip(&e)
+                            .for_each(|(x, e)| *x = (*x - e * se) * inv * sp + e * dir);
+                    }
                     if sigma > 0.0 {
                         let z = normal_vec(&mut rng, count * w);
                         let s = sigma as f32;
@@ -215,5 +245,42 @@ impl DiffusionModel {
                 r
             })
             .collect())
+    }
+}
+
+/// The normalised data range x0 is clipped to, per value of a step.
+struct DataRange {
+    low: Vec<f32>,
+    high: Vec<f32>,
+}
+
+impl DataRange {
+    /// The model's range if it clips; `Err` if it clips but its normaliser stores no range
+    /// (metadata written before the range was stored).
+    fn of(model: &DiffusionModel) -> Result<Option<Self>> {
+        let m = &model.meta;
+        if !m.config.clip_denoised {
+            return Ok(None);
+        }
+        let n = &m.normalizer;
+        if n.low.len() != m.dim || n.high.len() != m.dim {
+            return Err(DiffusionError::InvalidParameter {
+                name: "clip_denoised",
+                value: 1.0,
+                reason: "the normaliser stores no data range (fit before it was stored)",
+            });
+        }
+        let f = |v: &[f64]| v.iter().map(|v| *v as f32).collect();
+        Ok(Some(Self {
+            low: f(&n.low),
+            high: f(&n.high),
+        }))
+    }
+
+    /// Entry `i` of a flattened trajectory, clipped.
+    #[inline]
+    fn clip(&self, i: usize, v: f32) -> f32 {
+        let d = i % self.low.len();
+        v.clamp(self.low[d], self.high[d])
     }
 }

@@ -3,6 +3,8 @@
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
+use rayon::prelude::*;
+
 use crate::error::Result;
 use crate::icp::{icp, IcpConfig, IcpMetric};
 use crate::pipeline::{truncated_score, RegistrationPipeline};
@@ -101,17 +103,26 @@ impl RegistrationPipeline {
             }
         }
         // Score every candidate as it is (cheap), then refine the most promising few.
+        // Candidates are independent, so both passes run across the cores; the order of
+        // the results, and so the choice, is the sequential one.
         let mut scored: Vec<(f64, Isometry3<f64>)> = candidates
-            .into_iter()
+            .into_par_iter()
             .map(|(pivot, rotation)| {
                 let t = about(pivot, rotation) * start;
                 (score(&t), t)
             })
             .collect();
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (_, t) in scored.into_iter().take(sweep.refine_best.max(1)) {
-            let candidate = icp(source, &target, &t, IcpMetric::PointToPoint, &refine)?.transform;
-            let s = score(&candidate);
+        scored.truncate(sweep.refine_best.max(1));
+        let refined: Vec<(f64, Isometry3<f64>)> = scored
+            .into_par_iter()
+            .map(|(_, t)| {
+                let candidate =
+                    icp(source, &target, &t, IcpMetric::PointToPoint, &refine)?.transform;
+                Ok((score(&candidate), candidate))
+            })
+            .collect::<Result<_>>()?;
+        for (s, candidate) in refined {
             if s < best.0 {
                 best = (s, candidate);
             }

@@ -2,6 +2,7 @@
 mod axis_sweep;
 mod camera;
 mod error;
+mod feature_matching;
 mod fpfh;
 mod icp;
 mod kabsch;
@@ -21,6 +22,7 @@ pub use camera::{
     depth_to_cloud, DepthImage, DepthMask, Intrinsics, PaperIntrinsics, SegmentationImage,
 };
 pub use error::{PerceptionError, Result};
+pub use feature_matching::match_features;
 pub use fpfh::{compute_fpfh, Fpfh, FpfhConfig};
 pub use icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
 pub use kabsch::kabsch;
@@ -36,5 +38,5 @@ pub use ply::{read_ply, write_ply, PlyFormat};
 pub use point_cloud::PointCloud;
 pub use pose_blend::blend_poses;
 pub use radius_grid::radius_neighbourhoods;
-pub use ransac::{match_features, ransac, RansacConfig, RansacResult, RansacStatus};
+pub use ransac::{ransac, RansacConfig, RansacResult, RansacStatus};
 pub use voxel::voxel_downsample;

@@ -67,6 +67,7 @@ impl NearestGrid {
             });
         }
         let half_diagonal = cell * 3f64.sqrt() / 2.0;
+        let half = cell / 2.0;
         let mut offsets = Vec::with_capacity(total + 1);
         let mut candidates = Vec::new();
         let mut found = Vec::new();
@@ -83,7 +84,14 @@ impl NearestGrid {
                         d0.sqrt() + 2.0 * half_diagonal,
                         &mut found,
                     );
-                    candidates.extend(found.iter().map(|(idx, _)| *idx as u32));
+                    found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                    let references = &found[..found.len().min(REFERENCES)];
+                    candidates.extend(
+                        found
+                            .iter()
+                            .filter(|(idx, d2)| can_be_nearest(points, half, *idx, *d2, references))
+                            .map(|(idx, _)| *idx as u32),
+                    );
                     offsets.push(candidates.len() as u32);
                 }
             }
@@ -99,6 +107,33 @@ impl NearestGrid {
             margin,
         })
     }
+}
+
+/// Points of a cell's candidate list that each other candidate is tested against.
+const REFERENCES: usize = 4;
+
+/// Whether point `idx` (squared distance `d2` from the cell centre c) can be the nearest
+/// point to some q of the cell (half side `h`): for each reference point r it must be at
+/// least as close as r somewhere in the cell. |q - p|^2 - |q - r|^2 is linear in q, so its
+/// minimum over the cell, at q = c + u with |u_a| <= h, is
+/// |c - p|^2 - |c - r|^2 - 2 h sum_a |r_a - p_a|. Failing one reference means never nearest
+/// in the cell, so the lists stay exact; they shrink to the points whose Voronoi regions
+/// can meet the cell. A slack of 1e-12 m^2 keeps ties and rounding on the safe side.
+fn can_be_nearest(
+    points: &[Point3<f64>],
+    h: f64,
+    idx: usize,
+    d2: f64,
+    references: &[(usize, f64)],
+) -> bool {
+    let p = points[idx];
+    references.iter().all(|&(r, r2)| {
+        if r == idx {
+            return true;
+        }
+        let spread = (points[r] - p).abs().sum();
+        d2 - r2 - 2.0 * h * spread <= 1e-12
+    })
 }
 
 impl NearestGrid {

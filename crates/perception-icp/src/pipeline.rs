@@ -3,17 +3,19 @@
 use std::time::Instant;
 
 use nalgebra::{Isometry3, Point3, Vector3};
+use rayon::prelude::*;
 
 pub use crate::axis_sweep::AxisSweep;
 
 use crate::error::{check_positive, PerceptionError, Result};
+use crate::feature_matching::match_features;
 use crate::fpfh::{compute_fpfh, Fpfh, FpfhConfig};
 use crate::icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
 use crate::nearest_grid::{NearestGrid, NearestPoint};
 use crate::normals::{estimate_normals, NormalConfig, NormalOrientation};
 use crate::point_cloud::PointCloud;
 use crate::pose_blend::blend_poses;
-use crate::ransac::{match_features, ransac, RansacConfig, RansacStatus};
+use crate::ransac::{ransac, RansacConfig, RansacStatus};
 use crate::voxel::voxel_downsample;
 
 /// The pipeline's parameters. `Default` is the paper's (Section II-A 2 d and the reference code).
@@ -283,18 +285,27 @@ impl PoseEstimator for RegistrationPipeline {
                 max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
                 ..cfg.coarse
             };
+            // The hypotheses are independent: one per core, then the first lowest score.
+            let hypotheses: Vec<&Isometry3<f64>> =
+                std::iter::once(&init).chain(&alternatives).collect();
+            let runs: Vec<(f64, Isometry3<f64>)> = hypotheses
+                .par_iter()
+                .map(|hypothesis| {
+                    let run = icp(
+                        &down.points,
+                        &target,
+                        hypothesis,
+                        IcpMetric::PointToPoint,
+                        &short,
+                    )?;
+                    let s = truncated_score(&self.model.tree, &down.points, &run.transform, 0.004);
+                    Ok((s, run.transform))
+                })
+                .collect::<Result<_>>()?;
             let mut best = f64::INFINITY;
-            for hypothesis in std::iter::once(&init).chain(&alternatives) {
-                let run = icp(
-                    &down.points,
-                    &target,
-                    hypothesis,
-                    IcpMetric::PointToPoint,
-                    &short,
-                )?;
-                let s = truncated_score(&self.model.tree, &down.points, &run.transform, 0.004);
+            for (s, t) in runs {
                 if s < best {
-                    (best, start_pose) = (s, run.transform);
+                    (best, start_pose) = (s, t);
                 }
             }
         }

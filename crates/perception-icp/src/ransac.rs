@@ -6,7 +6,6 @@ use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
-use crate::fpfh::Fpfh;
 use crate::icp::{correspondences, IcpTarget};
 use crate::kabsch::kabsch;
 
@@ -77,38 +76,6 @@ pub struct RansacResult {
     pub status: RansacStatus,
     /// Runner-up hypotheses (target_from_source), best first, unrefined.
     pub alternatives: Vec<Isometry3<f64>>,
-}
-
-/// For each source descriptor its nearest target descriptor (brute force, squared L2), as
-/// (source, target) pairs; with `mutual`, only pairs that are each other's nearest.
-pub fn match_features(source: &[Fpfh], target: &[Fpfh], mutual: bool) -> Vec<(usize, usize)> {
-    let nearest = |a: &Fpfh, set: &[Fpfh]| -> usize {
-        let mut best = (f32::INFINITY, 0);
-        for (j, b) in set.iter().enumerate() {
-            let mut d = 0f32;
-            for k in 0..33 {
-                let e = a[k] - b[k];
-                d += e * e;
-            }
-            if d < best.0 {
-                best = (d, j);
-            }
-        }
-        best.1
-    };
-    if target.is_empty() {
-        return Vec::new();
-    }
-    let forward: Vec<usize> = source.par_iter().map(|a| nearest(a, target)).collect();
-    if !mutual {
-        return forward.into_iter().enumerate().collect();
-    }
-    let backward: Vec<usize> = target.par_iter().map(|b| nearest(b, source)).collect();
-    forward
-        .into_iter()
-        .enumerate()
-        .filter(|&(i, j)| backward[j] == i)
-        .collect()
 }
 
 /// Hypotheses per generator per round, and generators per round (fixed, so the result does

@@ -8,8 +8,11 @@ Needs `pip install open3d` (and `apt-get install libusb-1.0-0`). Open3D gets the
 parameters (voxel 5 mm, normals 10 mm / 30, FPFH 25 mm / 100, RANSAC 15 mm, 3 points, edge 0.9,
 distance checker, 50,000 iterations, 0.999; point-to-point ICP 10 mm / 200, point-to-plane 2.5 mm
 / 500), the scan registered onto the model, scan normals towards the camera. Our side runs the
-`register` example with the screwdriver's symmetry axis. Times are the medians of each stage;
-errors are modulo the model's half-turn symmetry about its axis.
+`register` example with the screwdriver's symmetry axis. Both sides are timed warm: Open3D runs
+every case in this one interpreter, and `register` (a fresh process per case) runs each estimate
+5 times and reports its median run, since a process's first estimate also pays for starting
+rayon's thread pool and first-touch page faults. Times are the medians over the cases of each
+stage; errors are modulo the model's half-turn symmetry about its axis.
 """
 import json
 import math
@@ -95,7 +98,8 @@ def main():
         T, t = open3d_register(scan, (model, mf), np.array(case["viewpoint"]))
         rows["open3d"].append((errors(truth, T), t))
         out = subprocess.run([register, os.path.join(d, case["scan"]), os.path.join(d, "model.ply"),
-                              "--viewpoint", ",".join(map(str, case["viewpoint"])), "--axis", "0,0,0,0,0,1"],
+                              "--viewpoint", ",".join(map(str, case["viewpoint"])), "--axis", "0,0,0,0,0,1",
+                              "--repeat", "5"],
                              capture_output=True, text=True, check=True)
         j = json.loads(out.stdout)
         ours_t = {k: v / 1e3 for k, v in j["stage_ms"].items()}

@@ -99,6 +99,23 @@ fn bench(c: &mut Criterion) {
     c.bench_function("one point-to-plane ICP iteration", |b| {
         b.iter(|| icp(&down.points, &target, &init, IcpMetric::PointToPlane, &one).unwrap())
     });
+    // An icp() call ends with one more correspondence pass that scores the returned pose, so
+    // the call above holds two passes and one solve. Ten iterations that never stop early
+    // (zero tolerances) hold eleven passes and ten solves: a tenth of it is the cost of an
+    // iteration within a run.
+    let ten = IcpConfig {
+        max_iterations: 10,
+        relative_fitness: 0.0,
+        relative_rmse: 0.0,
+        ..IcpConfig::fine()
+    };
+    c.bench_function("ten point-to-plane ICP iterations", |b| {
+        b.iter(|| {
+            let r = icp(&down.points, &target, &init, IcpMetric::PointToPlane, &ten).unwrap();
+            assert_eq!(r.iterations, 10);
+            r
+        })
+    });
     for (name, stages) in [("paper defaults", &stages), ("tuned preset", &tuned_stages)] {
         let median = |f: &dyn Fn(&StageTimes) -> f64| {
             let mut v: Vec<f64> = stages.iter().map(f).collect();

@@ -1,11 +1,15 @@
 //! Registers a scan onto a model and prints the result as JSON.
 //!
 //! `cargo run --release -p perception-icp --example register -- SCAN.ply MODEL.ply
-//!  [--prior x,y,z,qx,qy,qz,qw] [--voxel M] [--viewpoint x,y,z] [--axis px,py,pz,ax,ay,az]`
+//!  [--prior x,y,z,qx,qy,qz,qw] [--voxel M] [--viewpoint x,y,z] [--axis px,py,pz,ax,ay,az]
+//!  [--repeat N]`
 //!
 //! `--prior` is world_from_object (translation, unit quaternion); `--viewpoint` the sensor
 //! position for orienting scan normals (default: outward from the scan's centre); `--axis` a
-//! symmetry axis of the model (point and direction) to search rotations about. Prints
+//! symmetry axis of the model (point and direction) to search rotations about; `--repeat`
+//! runs the estimate N times (default 1) and reports the run of median total time (the
+//! first run of a process also pays for starting the thread pool and first-touch page
+//! faults; the estimates are identical). Prints
 //! `model_from_scan` (row-major 4 x 4), `fitness`, `inlier_rmse`, `status`, `stage_ms`.
 //! Exit code 2 on bad arguments or files.
 
@@ -35,6 +39,7 @@ fn run(args: &[String]) -> Result<String, String> {
     let mut positional = Vec::new();
     let mut config = RegistrationConfig::default();
     let (mut prior, mut viewpoint) = (None, None);
+    let mut repeat = 1usize;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let mut value = |name: &str| it.next().cloned().ok_or(format!("{name} needs a value"));
@@ -62,18 +67,30 @@ fn run(args: &[String]) -> Result<String, String> {
                     .ok_or("--axis: zero direction")?;
                 config.axis_sweep = Some(AxisSweep::new(Point3::new(v[0], v[1], v[2]), axis));
             }
+            "--repeat" => {
+                repeat = value("--repeat")?
+                    .parse()
+                    .ok()
+                    .filter(|n| *n >= 1)
+                    .ok_or_else(|| "--repeat: not a whole number >= 1".to_string())?
+            }
             flag if flag.starts_with("--") => return Err(format!("unknown option {flag}")),
             file => positional.push(file.to_string()),
         }
     }
     let [scan_path, model_path] = positional.as_slice() else {
-        return Err("usage: register SCAN.ply MODEL.ply [--prior x,y,z,qx,qy,qz,qw] [--voxel M] [--viewpoint x,y,z] [--axis px,py,pz,ax,ay,az]".into());
+        return Err("usage: register SCAN.ply MODEL.ply [--prior x,y,z,qx,qy,qz,qw] [--voxel M] [--viewpoint x,y,z] [--axis px,py,pz,ax,ay,az] [--repeat N]".into());
     };
     let mut scan = read_ply(scan_path).map_err(|e| e.to_string())?;
     scan.sensor_origin = viewpoint;
     let model = read_ply(model_path).map_err(|e| e.to_string())?;
     let pipeline = RegistrationPipeline::new(&model, config).map_err(|e| e.to_string())?;
-    let e = pipeline.estimate(&scan, prior).map_err(|e| e.to_string())?;
+    let mut runs = (0..repeat)
+        .map(|_| pipeline.estimate(&scan, prior))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    runs.sort_by(|a, b| a.stage_ms.total_ms.total_cmp(&b.stage_ms.total_ms));
+    let e = runs[runs.len() / 2];
     let m = e.model_from_scan.to_homogeneous();
     let rows: Vec<String> = (0..4)
         .map(|r| {

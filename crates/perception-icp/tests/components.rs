@@ -370,3 +370,36 @@ fn ply_round_trips_in_both_encodings_and_mesh_sampling() {
         .iter()
         .all(|n| (n - Vector3::z()).norm() < 1e-12));
 }
+
+#[test]
+fn nearest_grid_answers_exactly_as_brute_force() {
+    let model = voxel_downsample(&common::model(), 0.005).unwrap();
+    let grid = NearestGrid::new(&model.points, 0.002, 0.015).unwrap();
+    let mut rng = StdRng::seed_from_u64(11);
+    let (mut lo, mut hi) = (model.points[0], model.points[0]);
+    for p in &model.points {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    for _ in 0..20_000 {
+        // Queries over the box grown by 25 mm: inside the grid, in its margin and beyond.
+        let q = Point3::new(
+            rng.gen_range(lo.x - 0.025..hi.x + 0.025),
+            rng.gen_range(lo.y - 0.025..hi.y + 0.025),
+            rng.gen_range(lo.z - 0.025..hi.z + 0.025),
+        );
+        let truth = model
+            .points
+            .iter()
+            .map(|p| (p - q).norm_squared())
+            .fold(f64::INFINITY, f64::min);
+        let (i, d2) = grid.nearest(&q);
+        assert_eq!(d2, truth, "nearest to {q}");
+        assert_eq!((model.points[i] - q).norm_squared(), d2);
+        for gate in [0.0025, 0.004, 0.010, 0.015, 0.03] {
+            let within = grid.nearest_within(&q, gate).map(|(_, d2)| d2);
+            let expected = (truth <= gate * gate).then_some(truth);
+            assert_eq!(within, expected, "nearest to {q} within {gate}");
+        }
+    }
+}

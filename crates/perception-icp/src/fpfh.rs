@@ -76,6 +76,10 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
 /// points when each is in the other's neighbourhood (the features are symmetric, see
 /// [`for_each_pair_bins`]); a neighbourhood cut at `max_neighbours` can hold a point that
 /// does not hold it back, and such pairs are computed for the one side only.
+/// Pieces the SPFH pass is cut into: each holds a zeroed histogram of the whole cloud,
+/// summed at the end.
+const PIECES: usize = 4;
+
 fn simplified_histograms(
     points: &[Point3<f64>],
     normals: &[Vector3<f64>],
@@ -108,7 +112,7 @@ fn simplified_histograms(
     let empty = || vec![[0f32; 33]; n];
     (0..n)
         .into_par_iter()
-        .with_min_len(n.div_ceil(8).max(1))
+        .with_min_len(n.div_ceil(PIECES).max(1))
         .fold(
             || (empty(), Vec::new(), Vec::new()),
             |(mut h, mut js, mut both), i| {
@@ -119,10 +123,14 @@ fn simplified_histograms(
                         continue;
                     }
                     let mutual = holds(j, i, d2);
-                    // The smaller index computes a mutual pair for both.
-                    if j > i || !mutual {
+                    // One of the two computes a mutual pair for both: the smaller index when
+                    // i + j is even, the larger when odd, so every point owns about half of
+                    // its pairs and equal index ranges hold equal work (with "the smaller
+                    // index" the first half of the cloud held three quarters of it).
+                    let owns = (i < j) == ((i + j) % 2 == 0);
+                    if owns || !mutual {
                         js.push(j);
-                        both.push(j > i && mutual);
+                        both.push(owns && mutual);
                     }
                 }
                 for_each_pair_bins(&packed, i, &js, |k, bins| {

@@ -44,10 +44,15 @@ pub fn radius_neighbourhoods(
     Ok((0..points.len())
         .into_par_iter()
         .map_init(Scratch::default, |scratch, i| {
-            let mut found = Vec::new();
+            // Found into a reused buffer, kept into an exact-size list: lists sized for all
+            // the points found (half again as many as kept) cost a page fault per 4 KiB.
+            let mut found = std::mem::take(&mut scratch.found);
+            found.clear();
             grid.within(&points[i], r2, scratch, &mut found);
             keep_nearest(&mut found, max_neighbours);
-            found
+            let kept = found.to_vec();
+            scratch.found = found;
+            kept
         })
         .collect())
 }
@@ -57,6 +62,7 @@ pub fn radius_neighbourhoods(
 struct Scratch {
     d2s: Vec<f64>,
     slots: Vec<(u32, f64)>,
+    found: Vec<(usize, f64)>,
 }
 
 struct CellGrid {

@@ -11,39 +11,38 @@ const LANES: usize = 4;
 /// Bins per feature.
 pub(crate) const BINS: usize = 11;
 
-/// A cloud with normals in f32 structure-of-arrays form, positions relative to its first
-/// point (so f32 keeps micrometres however far the cloud is from the origin).
+/// A cloud with normals in f32, two SSE registers per point, [x, y, z, nx] and
+/// [ny, nz, 0, 0], positions relative to its first point (so f32 keeps micrometres however
+/// far the cloud is from the origin). Four points load as eight registers and two 4 x 4
+/// transposes give their coordinates lane by lane (scalar gathers were most of a pair's cost).
 #[derive(Debug)]
 pub(crate) struct PackedCloud {
-    coords: [Vec<f32>; 6],
+    points: Vec<[f32x4; 2]>,
 }
 
 impl PackedCloud {
     pub fn new(points: &[Point3<f64>], normals: &[Vector3<f64>]) -> Self {
         let origin = points.first().map_or_else(Vector3::zeros, |p| p.coords);
-        let mut coords: [Vec<f32>; 6] = std::array::from_fn(|_| Vec::with_capacity(points.len()));
-        for (p, n) in points.iter().zip(normals) {
-            let q = p.coords - origin;
-            for k in 0..3 {
-                coords[k].push(q[k] as f32);
-                coords[3 + k].push(n[k] as f32);
-            }
-        }
-        Self { coords }
-    }
-
-    fn len(&self) -> usize {
-        self.coords[0].len()
+        let points = points
+            .iter()
+            .zip(normals)
+            .map(|(p, n)| {
+                let q = p.coords - origin;
+                [
+                    f32x4::new([q.x as f32, q.y as f32, q.z as f32, n.x as f32]),
+                    f32x4::new([n.y as f32, n.z as f32, 0.0, 0.0]),
+                ]
+            })
+            .collect();
+        Self { points }
     }
 
     /// Point j's position and normal.
     #[inline(always)]
     fn get(&self, j: usize) -> Option<[f32; 6]> {
-        let mut out = [0f32; 6];
-        for (o, c) in out.iter_mut().zip(&self.coords) {
-            *o = *c.get(j)?;
-        }
-        Some(out)
+        let [a, b] = self.points.get(j)?;
+        let (a, b) = (a.to_array(), b.to_array());
+        Some([a[0], a[1], a[2], a[3], b[0], b[1]])
     }
 }
 
@@ -66,20 +65,23 @@ pub(crate) fn for_each_pair_bins(
     };
     let pi: V3 = std::array::from_fn(|k| f32x4::splat(own[k]));
     let ni: V3 = std::array::from_fn(|k| f32x4::splat(own[3 + k]));
-    let n = cloud.len();
     for (c, chunk) in others.chunks(LANES).enumerate() {
         // Padding lanes repeat the chunk's first pair and are not reported.
-        let mut lanes = [[0f32; LANES]; 6];
+        let mut first = [f32x4::splat(0.0); LANES];
+        let mut second = [f32x4::splat(0.0); LANES];
         for l in 0..LANES {
-            let j = chunk.get(l).or(chunk.first()).copied().unwrap_or(n);
-            let Some(other) = cloud.get(j) else {
+            let j = chunk
+                .get(l)
+                .or(chunk.first())
+                .copied()
+                .unwrap_or(usize::MAX);
+            let Some([a, b]) = cloud.points.get(j) else {
                 return;
             };
-            for (row, v) in lanes.iter_mut().zip(other) {
-                row[l] = v;
-            }
+            (first[l], second[l]) = (*a, *b);
         }
-        let [x, y, z, nx, ny, nz] = lanes.map(f32x4::new);
+        let [x, y, z, nx] = f32x4::transpose(first);
+        let [ny, nz, _, _] = f32x4::transpose(second);
         let d = [x - pi[0], y - pi[1], z - pi[2]];
         let (bins, skip) = lanes_bins(&ni, &d, &[nx, ny, nz]);
         for l in 0..chunk.len().min(LANES) {

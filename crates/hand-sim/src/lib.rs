@@ -50,7 +50,14 @@
 //!   rest on the thumb tip); the finger links do not collide with each other;
 //! - the index fingertip rests on the free-spinning cap and, from some random starts, loses
 //!   contact for moments while holding (measured: 7 of 20 seeds over 5 s); the middle finger
-//!   and thumb on the handle held in all 20.
+//!   and thumb on the handle held in all 20. The cause, seen with
+//!   [`HandWorld::link_contacts`]: the index's distal link lies almost flat across the cap,
+//!   and the box of that link (`link_3.0`, 0.0196 x 0.0275 x 0.016 m) presses on the cap's
+//!   top instead of the fingertip sphere: 15.1 N against 0 N after the nominal reset (the tip
+//!   then hovers within the 0.5 mm that counts as contact), 6-16 N in the 5 of 20 random
+//!   starts whose index tip is out of contact after the reset. With that box removed every
+//!   index tip is in contact after the reset. In some of those starts the index's `link_0.0`
+//!   also sits 3-6 deg off its joint axis (the impulse joint gives under the PD torques).
 
 pub mod camera;
 pub mod error;

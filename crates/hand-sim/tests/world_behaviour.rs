@@ -2,8 +2,8 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    turn_targets, GraspConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig, Simulator,
-    TaskLayout, WorldStatus,
+    segment, turn_targets, GraspConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig,
+    Simulator, TaskLayout, WorldStatus,
 };
 
 fn world(grasp: GraspConfig) -> HandWorld {
@@ -135,4 +135,45 @@ fn scripted_turn_turns_the_commanded_way_without_dropping() {
     }
     let turned = w.state().q[TaskLayout::YAW] - start;
     assert!(turned < -0.5, "turned only {turned} rad");
+}
+
+#[test]
+fn link_contacts_agree_with_the_fingertip_report_and_show_the_other_links() {
+    let mut w = world(GraspConfig::default());
+    w.reset(&InitialState::nominal()).expect("reset");
+    let links = w.link_contacts();
+    let model = w.model();
+    let name = |link: usize| model.hand.links[link].name.as_str();
+    // The fingertip spheres' forces are the fingertip report's.
+    for c in w.contacts() {
+        let tip = ["index_ee", "middle_ee", "thumb_ee"][c.finger.index()];
+        let listed: f64 = links
+            .iter()
+            .filter(|(link, other, _)| name(*link) == tip && *other == segment::SCREWDRIVER)
+            .map(|e| e.2)
+            .sum();
+        assert!(
+            (listed - c.normal_force).abs() < 1e-9,
+            "{tip}: {listed} vs {}",
+            c.normal_force
+        );
+    }
+    // The middle finger and thumb press with their tips.
+    for tip in ["middle_ee", "thumb_ee"] {
+        assert!(
+            links
+                .iter()
+                .any(|(l, o, f)| name(*l) == tip && *o == segment::SCREWDRIVER && *f > 0.5),
+            "{tip}: {links:?}"
+        );
+    }
+    // The known defect of issue 3 (see the crate docs): in the nominal grasp the index's
+    // distal-link box, not its fingertip, carries the index's load on the cap. This asserts
+    // the defect so that a fix shows up here.
+    let knuckle: f64 = links
+        .iter()
+        .filter(|(l, o, _)| name(*l) == "link_3.0" && *o == segment::SCREWDRIVER)
+        .map(|e| e.2)
+        .sum();
+    assert!(knuckle > 1.0, "link_3.0 carries {knuckle} N: {links:?}");
 }

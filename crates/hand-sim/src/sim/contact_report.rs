@@ -89,3 +89,41 @@ pub(crate) fn fingertip_contacts(
         report
     })
 }
+
+/// Every hand link touching the screwdriver or the table, as (hand link index, the other
+/// body's segment id, normal force over the last step in N), fingertips included.
+pub(crate) fn link_contacts(physics: &Physics) -> Vec<(usize, u16, f64)> {
+    let inv_dt = physics.params.inv_dt();
+    let mut out: Vec<(usize, u16, f64)> = Vec::new();
+    for pair in physics.narrow_phase.contact_pairs() {
+        let (Some(a), Some(b)) = (
+            physics.colliders.get(pair.collider1),
+            physics.colliders.get(pair.collider2),
+        ) else {
+            continue;
+        };
+        let (ida, idb) = (a.user_data as u16, b.user_data as u16);
+        let (link, other) = if segment::is_hand(ida) && !segment::is_hand(idb) {
+            (ida, idb)
+        } else if segment::is_hand(idb) && !segment::is_hand(ida) {
+            (idb, ida)
+        } else {
+            continue;
+        };
+        let force: f64 = pair
+            .manifolds
+            .iter()
+            .flat_map(|m| m.points.iter())
+            .map(|p| p.data.impulse * inv_dt)
+            .sum();
+        if pair.has_any_active_contact || force > 0.0 {
+            let link = usize::from(link - segment::HAND_LINK_BASE);
+            match out.iter_mut().find(|e| e.0 == link && e.1 == other) {
+                Some(e) => e.2 += force,
+                None => out.push((link, other, force)),
+            }
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.cmp(&b.1)));
+    out
+}

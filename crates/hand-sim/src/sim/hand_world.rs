@@ -5,7 +5,7 @@ use std::time::Instant;
 use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d_f64::prelude::*;
 
-use super::contact_report::fingertip_contacts;
+use super::contact_report::{fingertip_contacts, link_contacts};
 use super::grasp_closing::{closed_grasp, GraspConfig};
 use super::joint_readout::{
     apply_pd_torques, finger_joints, object_joints, task_vectors, unwrap_angle,
@@ -106,6 +106,14 @@ impl HandWorld {
     /// The joint targets the motors track at this instant (task order).
     pub fn commanded_targets(&self) -> [f64; HAND_TASK_DOF] {
         self.ramp.current()
+    }
+
+    /// Every hand link in contact with the screwdriver or the table: (link index in the hand
+    /// model, the other body's [`crate::segment`] id, normal force over the last step in N).
+    /// [`Simulator::contacts`] reports only the fingertip spheres; this also shows a finger
+    /// resting on a body with another of its links.
+    pub fn link_contacts(&self) -> Vec<(usize, u16, f64)> {
+        link_contacts(&self.physics)
     }
 
     /// `world_from_link` of hand link `link` as the engine has it (merged links included).

@@ -2,6 +2,7 @@
 //! O(1) cell lookup and a handful of distance checks, for the inner loops of ICP and RANSAC.
 
 use nalgebra::{Point3, Vector3};
+use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
 use crate::neighbours::Neighbours;
@@ -68,33 +69,50 @@ impl NearestGrid {
         }
         let half_diagonal = cell * 3f64.sqrt() / 2.0;
         let half = cell / 2.0;
-        let mut offsets = Vec::with_capacity(total + 1);
-        let mut candidates = Vec::new();
-        let mut found = Vec::new();
-        offsets.push(0);
-        for k in 0..counts[2] {
-            for j in 0..counts[1] {
-                for i in 0..counts[0] {
-                    let centre = origin
-                        + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * cell;
-                    let (_, d0) = tree.nearest(&centre);
-                    tree.nearest_within(
-                        &centre,
-                        points.len(),
-                        d0.sqrt() + 2.0 * half_diagonal,
-                        &mut found,
-                    );
-                    found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-                    let references = &found[..found.len().min(REFERENCES)];
-                    candidates.extend(
-                        found
-                            .iter()
-                            .filter(|(idx, d2)| can_be_nearest(points, half, *idx, *d2, references))
-                            .map(|(idx, _)| *idx as u32),
-                    );
-                    offsets.push(candidates.len() as u32);
+        // One z-layer of cells per task, across the cores (about 0.3 s on one for the
+        // reference model): each layer's lists and their lengths, joined in layer order.
+        let layers: Vec<(Vec<u32>, Vec<u32>)> = (0..counts[2])
+            .into_par_iter()
+            .map_init(Vec::new, |found, k| {
+                let (mut list, mut lengths) =
+                    (Vec::new(), Vec::with_capacity(counts[0] * counts[1]));
+                for j in 0..counts[1] {
+                    for i in 0..counts[0] {
+                        let centre = origin
+                            + Vector3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * cell;
+                        let (_, d0) = tree.nearest(&centre);
+                        tree.nearest_within(
+                            &centre,
+                            points.len(),
+                            d0.sqrt() + 2.0 * half_diagonal,
+                            found,
+                        );
+                        found.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+                        let references = &found[..found.len().min(REFERENCES)];
+                        let before = list.len();
+                        list.extend(
+                            found
+                                .iter()
+                                .filter(|(idx, d2)| {
+                                    can_be_nearest(points, half, *idx, *d2, references)
+                                })
+                                .map(|(idx, _)| *idx as u32),
+                        );
+                        lengths.push((list.len() - before) as u32);
+                    }
                 }
+                (list, lengths)
+            })
+            .collect();
+        let mut offsets = Vec::with_capacity(total + 1);
+        let mut candidates = Vec::with_capacity(layers.iter().map(|l| l.0.len()).sum());
+        offsets.push(0);
+        for (list, lengths) in layers {
+            for n in lengths {
+                let last = offsets.last().copied().unwrap_or(0);
+                offsets.push(last + n);
             }
+            candidates.extend(list);
         }
         Ok(Self {
             points: points.to_vec(),

@@ -100,8 +100,8 @@ impl<'a> ClosedLoop<'a> {
             noise_seed: seed,
             ..self.config.camera
         };
-        let mut tracker = PoseTracker::new(
-            &assets.composite,
+        let mut tracker = PoseTracker::sharing(
+            assets.registration()?,
             camera,
             assets.model.mounting.world_from_screwdriver_base,
         )?;

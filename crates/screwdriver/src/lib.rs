@@ -54,7 +54,8 @@ pub use object_geometry::{
 };
 pub use planner::{DiffusionPlanner, Plan, Planner, PlannerConfig};
 pub use pose_tracker::{
-    nearest_branch, roll_pitch_yaw, rotation_from_rpy, tilt, Observation, PoseTracker, MAX_TILT,
+    nearest_branch, roll_pitch_yaw, rotation_from_rpy, tilt, Observation, PoseTracker,
+    TrackerRegistration, MAX_TILT,
 };
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};

@@ -1,6 +1,7 @@
 //! From the simulator's depth camera to the screwdriver's roll, pitch and yaw, with the
 //! previous estimate as the prior (never ground truth).
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use hand_sim::{segment, CameraConfig, DepthCamera, HandWorld};
@@ -63,10 +64,36 @@ pub struct Observation {
 pub struct PoseTracker {
     camera: DepthCamera,
     intrinsics: Intrinsics,
-    initial: RegistrationPipeline,
-    tracking: RegistrationPipeline,
+    registration: Arc<TrackerRegistration>,
     upright: Isometry3<f64>,
     previous: Option<(Isometry3<f64>, f64)>,
+}
+
+/// The tracker's two registration pipelines, prepared once from the screwdriver's model
+/// cloud (each builds its model's nearest-point grid, about 0.3 s) and shared by every
+/// episode: the estimates depend only on the model, which is sampled with a fixed seed.
+#[derive(Debug)]
+pub struct TrackerRegistration {
+    /// Global registration with the symmetry sweep (the first estimate).
+    initial: RegistrationPipeline,
+    /// ICP from the previous estimate (alpha = 0) with the sweep (later estimates).
+    tracking: RegistrationPipeline,
+}
+
+impl TrackerRegistration {
+    /// Both pipelines over a model cloud sampled from `composite`.
+    pub fn new(composite: &Composite) -> Result<Self> {
+        let model = model_cloud(composite, MODEL_CLOUD_POINTS, 7)?;
+        let initial = RegistrationPipeline::new(&model, RegistrationConfig::tuned(axis_sweep()))?;
+        let tracking = RegistrationPipeline::new(
+            &model,
+            RegistrationConfig {
+                alpha: 0.0,
+                ..RegistrationConfig::tuned(axis_sweep())
+            },
+        )?;
+        Ok(Self { initial, tracking })
+    }
 }
 
 /// Largest tilt of the axis from vertical (rad) a first estimate may have: the screwdriver
@@ -94,23 +121,26 @@ impl PoseTracker {
         camera: CameraConfig,
         upright: Isometry3<f64>,
     ) -> Result<Self> {
-        let model = model_cloud(composite, MODEL_CLOUD_POINTS, 7)?;
+        Self::sharing(
+            Arc::new(TrackerRegistration::new(composite)?),
+            camera,
+            upright,
+        )
+    }
+
+    /// A tracker on registration pipelines prepared before (see [`TrackerRegistration`]).
+    pub fn sharing(
+        registration: Arc<TrackerRegistration>,
+        camera: CameraConfig,
+        upright: Isometry3<f64>,
+    ) -> Result<Self> {
         let camera = DepthCamera::new(camera)?;
         let k = camera.intrinsics();
         let intrinsics = Intrinsics::new(k.fx, k.fy, k.cx, k.cy)?;
-        let initial = RegistrationPipeline::new(&model, RegistrationConfig::tuned(axis_sweep()))?;
-        let tracking = RegistrationPipeline::new(
-            &model,
-            RegistrationConfig {
-                alpha: 0.0,
-                ..RegistrationConfig::tuned(axis_sweep())
-            },
-        )?;
         Ok(Self {
             camera,
             intrinsics,
-            initial,
-            tracking,
+            registration,
             upright,
             previous: None,
         })
@@ -174,14 +204,16 @@ impl PoseTracker {
     pub fn register(&mut self, cloud: &PointCloud) -> Result<(Estimate, [f64; 3])> {
         let estimate = match self.previous {
             None => {
-                let global = self.initial.estimate(cloud, None)?;
+                let global = self.registration.initial.estimate(cloud, None)?;
                 if tilt(&global.world_from_object) > MAX_TILT {
-                    self.tracking.estimate(cloud, Some(self.upright))?
+                    self.registration
+                        .tracking
+                        .estimate(cloud, Some(self.upright))?
                 } else {
                     global
                 }
             }
-            Some((prior, _)) => self.tracking.estimate(cloud, Some(prior))?,
+            Some((prior, _)) => self.registration.tracking.estimate(cloud, Some(prior))?,
         };
         let (roll, pitch, yaw) = roll_pitch_yaw(&estimate.world_from_object);
         let reference = self.previous.map_or(0.0, |(_, y)| y);

@@ -2,12 +2,14 @@
 //! SDF composite (from the same URDF), and the simulator's configuration.
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 use hand_sim::{GraspConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF};
 use sdf_contact::Composite;
 
 use crate::error::{file_error, Result};
 use crate::object_geometry::screwdriver_composite;
+use crate::pose_tracker::TrackerRegistration;
 
 /// The loaded task description, shared (read-only) by every episode.
 #[derive(Debug, Clone)]
@@ -22,6 +24,8 @@ pub struct TaskAssets {
     pub grasp: GraspConfig,
     /// Where the URDFs were read from.
     pub dir: PathBuf,
+    /// The pose tracker's registration pipelines, prepared at first use and shared.
+    registration: OnceLock<Arc<TrackerRegistration>>,
 }
 
 impl TaskAssets {
@@ -46,7 +50,19 @@ impl TaskAssets {
             sim: SimConfig::default(),
             grasp: GraspConfig::default(),
             dir: dir.to_path_buf(),
+            registration: OnceLock::new(),
         })
+    }
+
+    /// The pose tracker's registration pipelines over the screwdriver's model cloud, built
+    /// at the first call (about 0.6 s) and shared by every episode after.
+    pub fn registration(&self) -> Result<Arc<TrackerRegistration>> {
+        if let Some(r) = self.registration.get() {
+            return Ok(r.clone());
+        }
+        let built = Arc::new(TrackerRegistration::new(&self.composite)?);
+        // Two threads may race to build it: the copies are equal, either is kept.
+        Ok(self.registration.get_or_init(|| built).clone())
     }
 
     /// A fresh simulated world.

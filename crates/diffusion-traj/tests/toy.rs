@@ -43,7 +43,7 @@ fn trained() -> DiffusionModel {
         .train(
             &data,
             &TrainConfig {
-                steps: 3000,
+                steps: 9000,
                 batch: 256,
                 learning_rate: 2e-3,
                 ..Default::default()
@@ -61,18 +61,16 @@ fn stats(samples: &[Vec<f64>], tol: f64) -> (f64, f64) {
     (on, a)
 }
 
-/// The bar, checked with the model's full sampler (DDPM over its 256 steps, x0
-/// clipped to the data range): at least 95% of samples on a true line within `tol`, the two
-/// modes 50% +- 10%, and with context at least 95% on the asked-for mode. DDIM with 16 steps
-/// is checked against DDPM: statistically similar mode shares (within 0.12) and at least 85%
-/// on a line; it does not reach 95% with a network this small (measured with this test's data
-/// and seeds, MLP 128 x 2 trained 3000 steps, 400 context-free samples):
-/// - DDPM 256: 99.3% on a line, goal A 51.0%; context 100% and 99.5%. With the noise seed
-///   3 of the DDIM run: 98.0%, 53.0%, and without clipping 91.5%, 31.5%.
-/// - DDIM 16: 89.2%, 53.7% (without clipping 90.0%, 53.5%); DDIM 16 with eta 1: 91.5%;
-///   DDIM 64 with eta 1: 96.0%.
-/// - Earlier, without clipping: MLP 256 x 3 (78 s of training) DDIM 16 94.3%; U-Net d = 16
-///   (322 s) DDIM 16 96.0%.
+/// The bar: at least 95% of samples on a true line within `tol` and the two modes
+/// at 50% +- 10%, with DDIM over 16 steps and with DDPM over the 256; with context at least
+/// 95% on the asked-for mode; DDIM and DDPM within 5 points of each other on both rates. The
+/// model is an MLP 128 x 2 trained 9000 steps with x0 clipping (about 90 s). Measured with
+/// this test's data and seeds, 400 context-free samples (DDIM noise seed 3):
+/// - 9000 steps: DDIM 16 97.0% on a line, goal A 55.0%; DDPM 256 (noise seed 5) 99.8%,
+///   52.2%, context 100% and 100% (103 s in the dev profile).
+/// - 6000 steps: DDIM 94.0%; 3000 steps: DDIM 89.2% (DDIM 16 with eta 1 91.5%, DDIM 64
+///   with eta 1 96.0%), DDPM 98.0%, 53.0%; without clipping DDPM 91.5%, 31.5%.
+/// - MLP 256 x 2, 3000 steps: DDIM 95.5%, 54.0%; DDPM 99.3%, 52.0%.
 #[test]
 fn learns_both_modes_follows_the_context_and_inpaints_the_start() {
     let model = trained();
@@ -116,8 +114,10 @@ fn learns_both_modes_follows_the_context_and_inpaints_the_start() {
         ddim.iter().all(|t| t[0] == start[0] && t[1] == start[1]),
         "inpainting"
     );
+    assert!(on_i >= 0.95, "DDIM: {on_i} on a line");
+    assert!((a_i - 0.5).abs() <= 0.1, "DDIM: goal A {a_i}");
     assert!(
-        on_i >= 0.85 && (a_i - a).abs() <= 0.12,
+        (on_i - on).abs() <= 0.05 && (a_i - a).abs() <= 0.05,
         "DDIM {on_i} {a_i} vs DDPM {on} {a}"
     );
 }

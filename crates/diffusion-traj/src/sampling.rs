@@ -18,10 +18,9 @@ impl DiffusionModel {
     /// candle (`packed_mlp.rs`). The U-Net runs in candle on a one-thread pool: candle's
     /// multithreaded matrix products cost more than they gain on a network this small, and a
     /// caller running samplers in parallel keeps its cores. The pool is entered from a plain
-    /// scoped thread: a rayon
-    /// worker of another pool entering it directly would run its own pool's jobs while it
-    /// waits (rayon's cross-pool `install`), so a campaign's plan timings included whole
-    /// other episodes.
+    /// scoped thread: a rayon worker of another pool entering it directly would run its own
+    /// pool's jobs while it waits (rayon's cross-pool `install`), so a campaign's plan timings
+    /// included whole other episodes.
     pub fn sample(
         &self,
         start: &[f64],

@@ -71,15 +71,15 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
         .collect())
 }
 
+/// Pieces the SPFH pass is cut into: each holds a zeroed histogram of the whole cloud,
+/// summed at the end.
+const PIECES: usize = 4;
+
 /// Simplified point feature histograms: each point with its neighbours, every bin worth
 /// 100 / (number of neighbours). Each pair's features are computed once for both of its
 /// points when each is in the other's neighbourhood (the features are symmetric, see
 /// [`for_each_pair_bins`]); a neighbourhood cut at `max_neighbours` can hold a point that
 /// does not hold it back, and such pairs are computed for the one side only.
-/// Pieces the SPFH pass is cut into: each holds a zeroed histogram of the whole cloud,
-/// summed at the end.
-const PIECES: usize = 4;
-
 fn simplified_histograms(
     points: &[Point3<f64>],
     normals: &[Vector3<f64>],

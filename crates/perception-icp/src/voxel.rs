@@ -58,7 +58,7 @@ pub fn voxel_downsample(cloud: &PointCloud, voxel: f64) -> Result<PointCloud> {
 fn floor_i64(x: f64) -> i64 {
     let t = x as i64;
     if (t as f64) > x {
-        t - 1
+        t.saturating_sub(1)
     } else {
         t
     }
@@ -109,6 +109,9 @@ mod tests {
             2.9999999,
             1e15 + 0.5,
             -1e15 - 0.5,
+            -1e300,
+            f64::MIN,
+            1e300,
         ] {
             assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
         }

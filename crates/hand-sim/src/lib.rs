@@ -45,19 +45,20 @@
 //! Limitations:
 //! - collision geometry must be primitives (box, sphere, cylinder, capsule); URDF floating,
 //!   planar and spherical joints are rejected;
-//! - the finger joints are rapier impulse joints, solved iteratively: under grip loads a link
-//!   sits up to about 1.3 mm from forward kinematics of the measured joint angles (1.2 mm at
-//!   rest on the thumb tip); the finger links do not collide with each other;
-//! - the index fingertip rests on the free-spinning cap and, from some random starts, loses
-//!   contact for moments while holding (measured: 7 of 20 seeds over 5 s); the middle finger
-//!   and thumb on the handle held in all 20. The cause, seen with
-//!   [`HandWorld::link_contacts`]: the index's distal link lies almost flat across the cap,
-//!   and the box of that link (`link_3.0`, 0.0196 x 0.0275 x 0.016 m) presses on the cap's
-//!   top instead of the fingertip sphere: 15.1 N against 0 N after the nominal reset (the tip
-//!   then hovers within the 0.5 mm that counts as contact), 6-16 N in the 5 of 20 random
-//!   starts whose index tip is out of contact after the reset. With that box removed every
-//!   index tip is in contact after the reset. In some of those starts the index's `link_0.0`
-//!   also sits 3-6 deg off its joint axis (the impulse joint gives under the PD torques).
+//! - the finger joints are rapier impulse joints, solved iteratively; each finger link gets
+//!   the armature about its axis and the same inertia about the other directions
+//!   ([`SimConfig::joint_off_axis_inertia`]), which keeps the links within about 0.15 mm of
+//!   forward kinematics of the measured joints under grip (about 2 mm without it); the finger
+//!   links do not collide with each other;
+//! - the fingertip spheres are the fingers' only contact surfaces with the screwdriver: the
+//!   distal-link boxes collide with the table only ([`SimConfig::distal_links_touch_object`]).
+//!   The sphere stands in for the real sensor-covered fingertip and leaves the 16 mm between
+//!   the box's end and the sphere uncovered; with the boxes on, in the reference default pose
+//!   the index box's back corner digs into the cap top and carries the index's load (15.1 N
+//!   against 0 N on its tip, measured with [`HandWorld::link_contacts`]); with the boxes on
+//!   and without the off-axis inertia, the index tip lost contact while holding from 7 of 20
+//!   random starts. With both changes, 200 random starts held 5 s with no fingertip losing
+//!   contact (worst drift 0.0069 rad).
 
 pub mod camera;
 pub mod error;

@@ -38,8 +38,8 @@ fn engine_link_poses_match_forward_kinematics_at_rest() {
 }
 
 /// Joint PD brings every finger joint within 0.01 rad of its target through free space in 1.5 s.
-/// (The engine's links then sit up to about 1.2 mm from forward kinematics of the measured
-/// joints: rapier's iterative impulse joints keep a residual separation; see the crate docs.)
+/// (The engine's links then sit within about 1 um of forward kinematics of the measured joints;
+/// 1.2 mm on the thumb tip before `SimConfig::joint_off_axis_inertia`.)
 #[test]
 fn pd_brings_joints_to_targets_in_free_space() {
     let mut w = world(GraspConfig {
@@ -63,10 +63,35 @@ fn pd_brings_joints_to_targets_in_free_space() {
     }
 }
 
+/// Under grip the engine's links stay where forward kinematics of the measured joints puts
+/// them: within 0.5 mm after a settled grasp (measured: 0.14-0.16 mm; about 2 mm on the thumb
+/// before `joint_off_axis_inertia`).
+#[test]
+fn gripping_links_stay_on_forward_kinematics() {
+    let mut w = world(GraspConfig::default());
+    for seed in 0..3 {
+        let state = w
+            .reset(&InitialState::random(seed, &GraspConfig::default()))
+            .expect("reset");
+        let kin = w.model().kinematics(&state.q).expect("fk");
+        for link in 0..w.model().hand.links.len() {
+            let engine = w.hand_link_pose(link).expect("link");
+            let offset = (engine.translation.vector
+                - kin.hand.world_from_link[link].translation.vector)
+                .norm();
+            assert!(
+                offset < 5e-4,
+                "seed {seed}: {} sits {offset} m from forward kinematics",
+                w.model().hand.links[link].name
+            );
+        }
+        assert!(w.contacts().iter().all(|c| c.in_contact), "seed {seed}");
+    }
+}
+
 /// Holds for 5 s; returns the orientation drift (rad) and, per finger, whether it ever lost
 /// contact (sampled every 0.1 s).
-fn hold_five_seconds(start: &InitialState) -> (f64, [bool; 3]) {
-    let mut w = world(GraspConfig::default());
+fn hold_five_seconds(w: &mut HandWorld, start: &InitialState) -> (f64, [bool; 3]) {
     w.reset(start).expect("reset");
     let before = w.object_pose();
     let mut lost = w.contacts().map(|c| !c.in_contact);
@@ -82,7 +107,8 @@ fn hold_five_seconds(start: &InitialState) -> (f64, [bool; 3]) {
 
 #[test]
 fn nominal_grasp_holds_for_five_seconds() {
-    let (drift, lost) = hold_five_seconds(&InitialState::nominal());
+    let mut w = world(GraspConfig::default());
+    let (drift, lost) = hold_five_seconds(&mut w, &InitialState::nominal());
     assert!(drift < 0.02, "orientation drifted {drift} rad in 5 s");
     assert_eq!(
         lost, [false; 3],
@@ -90,23 +116,21 @@ fn nominal_grasp_holds_for_five_seconds() {
     );
 }
 
-/// Random starts: the handle fingers (middle, thumb) never let go and the median drift stays
-/// under 0.02 rad. The index fingertip on the free-spinning cap does lose contact in some
-/// starts (7 of 20 seeds when measured); see the crate docs.
+/// Random starts: every fingertip, the index's on the free-spinning cap included, stays in
+/// contact and the orientation drifts under 0.02 rad. (Measured over 200 seeds: no contact
+/// lost, worst drift 0.0086 rad.)
 #[test]
-fn random_grasps_hold_the_handle_for_five_seconds() {
-    let mut drifts = Vec::new();
-    for seed in 0..8 {
-        let (drift, lost) = hold_five_seconds(&InitialState::random(seed, &GraspConfig::default()));
-        assert!(
-            !lost[1] && !lost[2],
-            "seed {seed}: middle or thumb lost contact"
+fn random_grasps_hold_for_five_seconds() {
+    let mut w = world(GraspConfig::default());
+    for seed in 0..10 {
+        let (drift, lost) =
+            hold_five_seconds(&mut w, &InitialState::random(seed, &GraspConfig::default()));
+        assert_eq!(
+            lost, [false; 3],
+            "seed {seed}: a fingertip lost contact (index, middle, thumb)"
         );
-        drifts.push(drift);
+        assert!(drift < 0.02, "seed {seed}: orientation drifted {drift} rad");
     }
-    drifts.sort_by(f64::total_cmp);
-    let median = drifts[drifts.len() / 2];
-    assert!(median < 0.02, "median drift {median} rad; all {drifts:?}");
 }
 
 #[test]
@@ -167,13 +191,46 @@ fn link_contacts_agree_with_the_fingertip_report_and_show_the_other_links() {
             "{tip}: {links:?}"
         );
     }
-    // The known defect of issue 3 (see the crate docs): in the nominal grasp the index's
-    // distal-link box, not its fingertip, carries the index's load on the cap. This asserts
-    // the defect so that a fix shows up here.
-    let knuckle: f64 = links
-        .iter()
-        .filter(|(l, o, _)| name(*l) == "link_3.0" && *o == segment::SCREWDRIVER)
-        .map(|e| e.2)
-        .sum();
-    assert!(knuckle > 1.0, "link_3.0 carries {knuckle} N: {links:?}");
+    // The index presses with its tip too, and no distal-link box touches the screwdriver.
+    assert!(
+        links
+            .iter()
+            .any(|(l, o, f)| name(*l) == "index_ee" && *o == segment::SCREWDRIVER && *f > 0.5),
+        "index_ee: {links:?}"
+    );
+    for (l, o, f) in &links {
+        assert!(
+            !(["link_3.0", "link_7.0", "link_15.0"].contains(&name(*l))
+                && *o == segment::SCREWDRIVER),
+            "{} touches the screwdriver with {f} N",
+            name(*l)
+        );
+    }
+}
+
+/// With `distal_links_touch_object` on, the index's distal-link box digs into the cap top in
+/// the reference default pose and carries the index's load: the reason it is off by default.
+#[test]
+fn distal_boxes_on_the_object_take_the_index_load_from_its_tip() {
+    let model =
+        HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
+    let config = SimConfig {
+        distal_links_touch_object: true,
+        ..SimConfig::default()
+    };
+    let mut w = HandWorld::new(model, config, GraspConfig::default()).expect("world");
+    w.reset(&InitialState::nominal()).expect("reset");
+    let model = w.model();
+    let force_on = |link: &str| -> f64 {
+        w.link_contacts()
+            .iter()
+            .filter(|(l, o, _)| model.hand.links[*l].name == link && *o == segment::SCREWDRIVER)
+            .map(|e| e.2)
+            .sum()
+    };
+    let (knuckle, tip) = (force_on("link_3.0"), force_on("index_ee"));
+    assert!(
+        knuckle > 1.0 && knuckle > 5.0 * tip,
+        "box {knuckle} N, tip {tip} N"
+    );
 }

@@ -26,6 +26,13 @@ pub struct SimConfig {
     /// Rotor inertia added about each finger joint's axis (default: 0.001 kg m^2, the
     /// reference's armature; it dominates the links' own inertia and keeps the chain stable).
     pub joint_armature: f64,
+    /// Inertia added to each finger link about the directions perpendicular to its joint's
+    /// axis (default: 0.001 kg m^2, as the armature). It leaves the joint's own dynamics
+    /// alone: the joint takes those directions away. It conditions rapier's iterative joint
+    /// solve: a light link with the armature only along its axis let the joints give under
+    /// grip, so that a settled grasp put the thumb tip about 2 mm from forward kinematics of
+    /// the measured joints (0.15 mm with it).
+    pub joint_off_axis_inertia: f64,
     /// Largest joint torque (default: 10 N m, the Allegro's effort limit).
     pub max_joint_torque: f64,
     /// Viscous damping of the screwdriver's roll and pitch about the tip (default: 2.5 N m s/rad).
@@ -45,6 +52,14 @@ pub struct SimConfig {
     pub drop_threshold: f64,
     /// A body farther than this from the screwdriver's tip has left the workspace (default: 1 m).
     pub workspace_radius: f64,
+    /// Whether the box of each finger's distal link collides with the screwdriver (default:
+    /// false; it always collides with the table). The fingertip sphere is then each finger's
+    /// only contact surface with the object, as in the planners' contact models. With the
+    /// box on, in the reference default pose the box's back corner digs into the cap top and
+    /// carries the index's load (15.1 N, the tip 0 N), because the sphere that stands in for
+    /// the real sensor-covered fingertip leaves the 16 mm between the box's end and the
+    /// sphere uncovered.
+    pub distal_links_touch_object: bool,
 }
 
 impl Default for SimConfig {
@@ -57,6 +72,7 @@ impl Default for SimConfig {
             joint_stiffness: 30.0,
             joint_damping: 0.1,
             joint_armature: 0.001,
+            joint_off_axis_inertia: 0.001,
             max_joint_torque: 10.0,
             object_tilt_damping: 2.5,
             object_yaw_damping: 0.1,
@@ -65,6 +81,7 @@ impl Default for SimConfig {
             target_ramp_fraction: Some(0.75),
             drop_threshold: 0.02,
             workspace_radius: 1.0,
+            distal_links_touch_object: false,
         }
     }
 }
@@ -115,6 +132,7 @@ impl SimConfig {
         non_negative("joint_damping", self.joint_damping)?;
         positive("max_joint_torque", self.max_joint_torque)?;
         non_negative("joint_armature", self.joint_armature)?;
+        non_negative("joint_off_axis_inertia", self.joint_off_axis_inertia)?;
         non_negative("object_tilt_damping", self.object_tilt_damping)?;
         non_negative("object_yaw_damping", self.object_yaw_damping)?;
         if !self.gravity_z.is_finite() {

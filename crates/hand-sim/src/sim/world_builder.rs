@@ -13,14 +13,14 @@
 
 use std::collections::HashMap;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
 
 use super::physics::Physics;
 use super::sim_config::SimConfig;
 use super::simulator::segment;
 use crate::error::Result;
-use crate::model::hand_screwdriver::{HandScrewdriverModel, TaskLayout, HAND_TASK_DOF};
+use crate::model::hand_screwdriver::{Finger, HandScrewdriverModel, TaskLayout, HAND_TASK_DOF};
 use crate::model::robot_model::{Geometry, JointKind, Link, RobotModel};
 
 /// Mass properties gathered per body (in the body frame) while the world is built; rapier
@@ -114,6 +114,17 @@ fn is_ring_link(model: &HandScrewdriverModel, link: usize) -> bool {
     false
 }
 
+/// The link a fingertip is fixed to: up from `link` through fixed joints.
+fn distal_link(model: &HandScrewdriverModel, mut link: usize) -> usize {
+    while let Some(j) = model.hand.links[link].parent_joint {
+        if model.hand.joints[j].kind != JointKind::Fixed {
+            break;
+        }
+        link = model.hand.joints[j].parent_link;
+    }
+    link
+}
+
 fn add_hand(
     physics: &mut Physics,
     masses: &mut MassAccumulator,
@@ -144,9 +155,18 @@ fn add_hand(
             (physics.bodies.insert(body), Isometry3::identity())
         };
     }
+    let distal: Vec<usize> = Finger::ALL
+        .iter()
+        .map(|&f| distal_link(model, model.fingertip_link(f)))
+        .collect();
     for (link, &(body, body_from_link)) in link_bodies.iter().enumerate() {
         let id = segment::HAND_LINK_BASE + link as u16;
-        let groups = InteractionGroups::new(HAND_GROUP, OBJECT_GROUP | TABLE_GROUP);
+        let filter = if distal.contains(&link) && !config.distal_links_touch_object {
+            TABLE_GROUP
+        } else {
+            OBJECT_GROUP | TABLE_GROUP
+        };
+        let groups = InteractionGroups::new(HAND_GROUP, filter);
         attach_link(
             physics,
             masses,
@@ -246,21 +266,29 @@ fn add_finger_joints(
             .insert(parent_body, child_body, data, true);
         out[t] = j;
         let axis = body_from_child.rotation * joint.axis.into_inner();
-        add_armature(masses, child_body, &axis, config.joint_armature);
+        add_armature(
+            masses,
+            child_body,
+            &axis,
+            (config.joint_armature, config.joint_off_axis_inertia),
+        );
     }
     out
 }
 
-/// Rotor inertia about the joint axis, added to the child body (same increase about every
-/// parallel axis, so it can be added at the centre of mass).
+/// Rotor inertia `armature` about the joint axis and `off_axis` about every direction
+/// perpendicular to it, added to the child body (same increase about every parallel axis, so
+/// it can be added at the centre of mass).
 fn add_armature(
     masses: &mut MassAccumulator,
     body: RigidBodyHandle,
     axis: &Vector3<f64>,
-    armature: f64,
+    (armature, off_axis): (f64, f64),
 ) {
     if let Some(props) = masses.get_mut(&body) {
-        let inertia = props.reconstruct_inertia_matrix() + axis * axis.transpose() * armature;
+        let along = axis * axis.transpose();
+        let across = Matrix3::identity() - along;
+        let inertia = props.reconstruct_inertia_matrix() + along * armature + across * off_axis;
         *props = MassProperties::with_inertia_matrix(props.local_com, props.mass(), inertia);
     }
 }

@@ -72,8 +72,9 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
 }
 
 /// Pieces the SPFH pass is cut into: each holds a zeroed histogram of the whole cloud,
-/// summed at the end.
-const PIECES: usize = 4;
+/// summed at the end (2: 3.10 ms on the reference scan, 4: 3.20, 8: 3.30; the parity split
+/// of the pairs already balances the work).
+const PIECES: usize = 2;
 
 /// Simplified point feature histograms: each point with its neighbours, every bin worth
 /// 100 / (number of neighbours). Each pair's features are computed once for both of its
@@ -96,17 +97,23 @@ fn simplified_histograms(
         .iter()
         .map(|&c| if c == 0 { 0.0 } else { 100.0 / c as f32 })
         .collect();
-    // A neighbourhood that reached the cap holds exactly the points up to its farthest.
-    let farthest: Vec<Option<f64>> = neighbourhoods
+    // A neighbourhood that reached the cap holds exactly the points up to its farthest; one
+    // below the cap holds every point within the radius (infinity here).
+    let farthest: Vec<f64> = neighbourhoods
         .iter()
-        .map(|nb| (nb.len() >= max_neighbours).then(|| nb.iter().map(|x| x.1).fold(0.0, f64::max)))
+        .map(|nb| {
+            if nb.len() >= max_neighbours {
+                nb.iter().map(|x| x.1).fold(0.0, f64::max)
+            } else {
+                f64::INFINITY
+            }
+        })
         .collect();
-    // Whether i is in j's neighbourhood, given that j is in i's (so within the radius).
-    let holds = |j: usize, i: usize, d2: f64| match farthest[j] {
-        None => true,
-        Some(far) if d2 < far => true,
-        Some(far) if d2 > far => false,
-        Some(_) => neighbourhoods[j].iter().any(|x| x.0 == i),
+    // Whether i is in j's neighbourhood, given that j is in i's (so within the radius). The
+    // common outcomes take no branch; only an exact tie with j's farthest scans j's list.
+    let holds = |j: usize, i: usize, d2: f64| {
+        let far = farthest.get(j).copied().unwrap_or(f64::INFINITY);
+        (d2 < far) | (d2 == far && neighbourhoods[j].iter().any(|x| x.0 == i))
     };
     let packed = PackedCloud::new(points, normals);
     let empty = || vec![[0f32; 33]; n];
@@ -116,34 +123,52 @@ fn simplified_histograms(
         .fold(
             || (empty(), Vec::new(), Vec::new()),
             |(mut h, mut js, mut both), i| {
-                js.clear();
-                both.clear();
-                for &(j, d2) in &neighbourhoods[i] {
-                    if j == i {
-                        continue;
-                    }
+                let neighbours = &neighbourhoods[i];
+                js.resize(neighbours.len(), 0);
+                both.resize(neighbours.len(), false);
+                // A branch-free compaction: which pairs this point computes is a coin toss per
+                // neighbour, and a branch on it mispredicted half the time.
+                let mut len = 0;
+                for &(j, d2) in neighbours {
                     let mutual = holds(j, i, d2);
                     // One of the two computes a mutual pair for both: the smaller index when
                     // i + j is even, the larger when odd, so every point owns about half of
                     // its pairs and equal index ranges hold equal work (with "the smaller
                     // index" the first half of the cloud held three quarters of it).
                     let owns = (i < j) == ((i + j) % 2 == 0);
-                    if owns || !mutual {
-                        js.push(j);
-                        both.push(owns && mutual);
+                    if let (Some(js), Some(both)) = (js.get_mut(len), both.get_mut(len)) {
+                        (*js, *both) = (j, owns & mutual);
                     }
+                    len += usize::from((owns | !mutual) & (j != i));
                 }
+                js.truncate(len);
+                both.truncate(len);
+                // Point i's own histogram is counted locally; a pair it computes for both
+                // also adds to j's, with weight 0 when not (no branch to mispredict).
+                let mut own = [0u32; 33];
                 for_each_pair_bins(&packed, i, &js, |k, bins| {
                     for b in bins {
-                        h[i][b] += incr[i];
+                        if let Some(c) = own.get_mut(b) {
+                            *c += 1;
+                        }
                     }
-                    if both[k] {
-                        let j = js[k];
+                    let j = js.get(k).copied().unwrap_or(i);
+                    let w = if both.get(k).copied().unwrap_or(false) {
+                        incr[j]
+                    } else {
+                        0.0
+                    };
+                    if let Some(hj) = h.get_mut(j) {
                         for b in bins {
-                            h[j][b] += incr[j];
+                            if let Some(x) = hj.get_mut(b) {
+                                *x += w;
+                            }
                         }
                     }
                 });
+                for (x, c) in h[i].iter_mut().zip(own) {
+                    *x += c as f32 * incr[i];
+                }
                 (h, js, both)
             },
         )

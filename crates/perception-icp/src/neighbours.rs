@@ -103,3 +103,49 @@ pub(crate) fn keep_nearest(found: &mut Vec<(usize, f64)>, k: usize) {
         found.truncate(k);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::keep_nearest;
+    use rand::{Rng, SeedableRng};
+
+    /// The k smallest by (squared distance, index), as a sorted list of indices.
+    fn by_sorting(found: &[(usize, f64)], k: usize) -> Vec<usize> {
+        let mut all = found.to_vec();
+        all.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        let mut kept: Vec<usize> = all.iter().take(k).map(|x| x.0).collect();
+        kept.sort_unstable();
+        kept
+    }
+
+    #[test]
+    fn keep_nearest_keeps_the_k_smallest_with_ties_by_index() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        for case in 0..400 {
+            let n = rng.gen_range(0..300);
+            let k = rng.gen_range(0..120);
+            // Coarse values make ties (also across the histogram's buckets), and some cases
+            // are all equal or all zero.
+            let levels = [1, 3, 50, 100_000][case % 4];
+            let found: Vec<(usize, f64)> = (0..n)
+                .map(|i| {
+                    let d2 = match case % 7 {
+                        5 => 0.0,
+                        6 => 4e-4,
+                        _ => f64::from(rng.gen_range(0..levels)) * 6.25e-4 / f64::from(levels),
+                    };
+                    (i * 7 % 1009, d2)
+                })
+                .collect();
+            let mut kept = found.clone();
+            keep_nearest(&mut kept, k);
+            let mut got: Vec<usize> = kept.iter().map(|x| x.0).collect();
+            got.sort_unstable();
+            assert_eq!(got, by_sorting(&found, k), "case {case}: n {n}, k {k}");
+            // Each kept entry keeps its own distance.
+            for x in &kept {
+                assert!(found.contains(x), "case {case}: {x:?} is not an input");
+            }
+        }
+    }
+}

@@ -19,7 +19,12 @@ use crate::hand_contact_model::HandContactModel;
 pub struct LpDsConfig {
     /// The LP (default: the paper's, mu 0.3, 4 facets, planar balance).
     pub lp: LpConfig,
-    /// K_x of Eq. 21 (default 300, 600 N/m).
+    /// K_x of Eq. 21 (default 3000, 6000 N/m: the paper's 300, 600 times 10, the ratio of
+    /// our joint PD stiffness, 30, to the reference's 3.0). K_x is the fingertip stiffness the
+    /// attractor offset is divided by, so it has to be the stiffness the hand's PD gives the
+    /// fingertip for the offset to press with the LP's force; with the paper's values our
+    /// 10x stiffer hand pressed about 10x harder. Over 120 trials (seed 0) the paper's values
+    /// gave lp-ds 0.372 rad turned with 91.7% drops, x3 gave 0.478 (69.2%), x10 0.481 (65.8%).
     pub stiffness: ContactStiffness,
     /// The DS (default: the reference's k 1, d_max 0.05 m, k_rbf 15).
     pub ds: PassiveDsConfig,
@@ -65,7 +70,10 @@ impl Default for LpDsConfig {
     fn default() -> Self {
         Self {
             lp: LpConfig::default(),
-            stiffness: ContactStiffness::default(),
+            stiffness: ContactStiffness {
+                tangential: 3000.0,
+                normal: 6000.0,
+            },
             ds: PassiveDsConfig::default(),
             rate_hz: 50.0,
             ds_substeps: 4,

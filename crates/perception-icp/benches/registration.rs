@@ -82,6 +82,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("FPFH of one scan", |b| {
         b.iter(|| compute_fpfh(&down, &FpfhConfig::default()).unwrap())
     });
+    c.bench_function("FPFH's neighbourhoods of one scan (25 mm, 100)", |b| {
+        b.iter(|| radius_neighbourhoods(&down.points, 0.025, 100).unwrap())
+    });
     let model = common::model();
     let mut model_down = voxel_downsample(&model, 0.005).unwrap();
     model_down.normals = model_down.normals.take();

@@ -32,6 +32,11 @@ pub struct AxisSweep {
     pub flip_shifts: [f64; 3],
     /// Candidates (by their unrefined score) that are refined and rescored (default 6).
     pub refine_best: usize,
+    /// A candidate replaces the sweep's start only if its score is below (1 - keep_margin)
+    /// times the start's (default 0: the lowest score wins). For tracking, where the start
+    /// is ICP from the previous pose, a margin keeps that pose when the view hides what
+    /// breaks the symmetry and the scores are near ties.
+    pub keep_margin: f64,
 }
 
 impl AxisSweep {
@@ -46,6 +51,7 @@ impl AxisSweep {
             flips: true,
             flip_shifts: [-0.03, 0.0, 0.03],
             refine_best: 6,
+            keep_margin: 0.0,
         }
     }
 }
@@ -87,7 +93,11 @@ impl RegistrationPipeline {
                 * Isometry3::from_parts(Translation3::identity(), rotation)
                 * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
         };
-        let mut best = (score(start), *start);
+        let start_score = score(start);
+        let mut best = (
+            start_score * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),
+            *start,
+        );
         let mut candidates: Vec<(Vector3<f64>, UnitQuaternion<f64>)> = Vec::new();
         for k in 0..sweep.steps.max(1) {
             let turn = UnitQuaternion::from_axis_angle(

@@ -2,8 +2,8 @@
 
 mod common;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use perception_icp::{PoseEstimator, RegistrationConfig, RegistrationPipeline};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use perception_icp::{AxisSweep, PoseEstimator, RegistrationConfig, RegistrationPipeline};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -56,4 +56,49 @@ fn previous_pose_as_prior_on_100_random_poses() {
     }
     println!("full rotation within 3 deg: {ok}/100 (worst {worst:.2} deg)");
     assert!(ok >= 98, "{ok}/100");
+}
+
+/// `AxisSweep::keep_margin`: from a prior turned 60 deg about the axis (two sweep steps, out
+/// of ICP's reach), the sweep with no margin finds the rotation the nub shows; with a margin
+/// of 1 no candidate may replace the start, so the estimate stays near the prior's turn.
+#[test]
+fn sweep_keep_margin_decides_between_the_prior_and_the_nub() {
+    let sweep = AxisSweep::new(Point3::origin(), Vector3::z_axis());
+    let pipeline = |keep_margin: f64| {
+        RegistrationPipeline::new(
+            &common::model(),
+            RegistrationConfig {
+                alpha: 0.0,
+                axis_sweep: Some(AxisSweep {
+                    keep_margin,
+                    ..sweep
+                }),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let (free, kept) = (pipeline(0.0), pipeline(1.0));
+    let mut rng = StdRng::seed_from_u64(21);
+    let (mut found, mut stayed) = (0, 0);
+    for k in 0..10 {
+        let truth = common::random_pose(&mut rng);
+        let camera = common::camera_for(&truth, &mut rng);
+        let scan = common::scan(&truth, camera, 0.0015, 900 + k);
+        let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 60f64.to_radians());
+        let prior = Isometry3::from_parts(truth.translation, truth.rotation * turn);
+        let (_, about_free, _, _) = common::errors(
+            &truth,
+            &free.estimate(&scan, Some(prior)).unwrap().world_from_object,
+        );
+        let (_, about_kept, _, _) = common::errors(
+            &truth,
+            &kept.estimate(&scan, Some(prior)).unwrap().world_from_object,
+        );
+        found += usize::from(about_free < 5.0);
+        stayed += usize::from(about_kept > 30.0);
+    }
+    println!("no margin: {found}/10 within 5 deg; margin 1: {stayed}/10 still beyond 30 deg");
+    assert!(found >= 8, "{found}/10");
+    assert!(stayed >= 8, "{stayed}/10");
 }

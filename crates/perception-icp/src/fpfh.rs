@@ -2,6 +2,7 @@
 
 use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
+use wide::f32x4;
 
 use crate::error::{check_positive, PerceptionError, Result};
 use crate::pair_features::{for_each_pair_bins, PackedCloud};
@@ -42,21 +43,40 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
     let points = &cloud.points;
     let neighbourhoods = radius_neighbourhoods(points, config.radius, config.max_neighbours)?;
     let spfh = simplified_histograms(points, normals, &neighbourhoods, config.max_neighbours);
+    // The SPFHs padded to 36 bins, nine SSE registers, so the weighted sum below has no
+    // scalar remainder.
+    let padded: Vec<[f32x4; 9]> = spfh
+        .iter()
+        .map(|h| {
+            std::array::from_fn(|r| {
+                f32x4::new(std::array::from_fn(|l| {
+                    h.get(4 * r + l).copied().unwrap_or(0.0)
+                }))
+            })
+        })
+        .collect();
     // FPFH: own SPFH plus the neighbours' weighted by 1 / squared distance, each third
     // normalised to 100.
     Ok((0..points.len())
         .into_par_iter()
         .map(|i| {
-            // Accumulate all 33 bins at once (this vectorises), then normalise each third.
-            let mut f = [0f32; 33];
+            // Accumulate all 33 bins at once (the same products and sums, bin by bin, as a
+            // loop over the bins), then normalise each third.
+            let mut acc = [f32x4::splat(0.0); 9];
             for &(j, d2) in &neighbourhoods[i] {
                 if j == i || d2 == 0.0 {
                     continue;
                 }
-                let w = 1.0 / d2 as f32;
-                for (fk, sk) in f.iter_mut().zip(&spfh[j]) {
-                    *fk += sk * w;
+                let w = f32x4::splat(1.0 / d2 as f32);
+                if let Some(row) = padded.get(j) {
+                    for (a, s) in acc.iter_mut().zip(row) {
+                        *a += *s * w;
+                    }
                 }
+            }
+            let mut f = [0f32; 33];
+            for (k, v) in f.iter_mut().enumerate() {
+                *v = acc[k / 4].as_array_ref()[k % 4];
             }
             for third in 0..3 {
                 let bins = &mut f[11 * third..11 * third + 11];

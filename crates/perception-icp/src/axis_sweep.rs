@@ -93,9 +93,8 @@ impl RegistrationPipeline {
                 * Isometry3::from_parts(Translation3::identity(), rotation)
                 * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
         };
-        let start_score = score(start);
         let mut best = (
-            start_score * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),
+            score(start) * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),
             *start,
         );
         let mut candidates: Vec<(Vector3<f64>, UnitQuaternion<f64>)> = Vec::new();

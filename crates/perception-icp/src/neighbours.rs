@@ -124,8 +124,7 @@ mod tests {
         for case in 0..400 {
             let n = rng.gen_range(0..300);
             let k = rng.gen_range(0..120);
-            // Coarse values make ties (also across the histogram's buckets), and some cases
-            // are all equal or all zero.
+            // Coarse values make ties, and some cases are all equal or all zero.
             let levels = [1, 3, 50, 100_000][case % 4];
             let found: Vec<(usize, f64)> = (0..n)
                 .map(|i| {

@@ -71,7 +71,7 @@ pub fn expert_step(
     let full_turn =
         (yaw_target - q[TaskLayout::YAW]).clamp(-config.max_step_yaw, config.max_step_yaw);
     let mut k: u32 = 0;
-    let (q_goal, moved) = loop {
+    let (mut q_goal, moved) = loop {
         let mut q_goal = *q;
         q_goal[TaskLayout::ROLL] = 0.0;
         q_goal[TaskLayout::PITCH] = 0.0;
@@ -87,7 +87,6 @@ pub fn expert_step(
         }
         k += 1;
     };
-    let mut q_goal = q_goal;
     q_goal[..HAND_TASK_DOF].copy_from_slice(&moved.q[..HAND_TASK_DOF]);
     let gaps = contact_model.gaps(&q_goal)?;
     let forces = gaps.map(|g| -g.outward_normal * config.grip_force_n);

@@ -23,7 +23,8 @@ pub struct LpDsConfig {
     /// our joint PD stiffness, 30, to the reference's 3.0). K_x is the fingertip stiffness the
     /// attractor offset is divided by, so it has to be the stiffness the hand's PD gives the
     /// fingertip for the offset to press with the LP's force; with the paper's values our
-    /// 10x stiffer hand pressed about 10x harder. Over 120 trials (seed 0) the paper's values
+    /// 10x stiffer hand pressed about 10x harder. Over 120 trials (seed 0; measured before the
+    /// tracker's keep margin, with the baseline at 0.502 rad) the paper's values
     /// gave lp-ds 0.372 rad turned with 91.7% drops, x3 gave 0.478 (69.2%), x10 0.481 (65.8%).
     pub stiffness: ContactStiffness,
     /// The DS (default: the reference's k 1, d_max 0.05 m, k_rbf 15).

@@ -69,9 +69,6 @@ pub struct PoseTracker {
     previous: Option<(Isometry3<f64>, f64)>,
 }
 
-/// The tracker's two registration pipelines, prepared once from the screwdriver's model
-/// cloud (each builds its model's nearest-point grid, about 0.3 s) and shared by every
-/// episode: the estimates depend only on the model, which is sampled with a fixed seed.
 /// [`AxisSweep::keep_margin`] of the tracking estimates: a sweep candidate must score 10%
 /// below ICP from the previous estimate to replace it, so a hand hiding the nub does not flip
 /// the yaw to a near-tie. Over the three paper methods' 120 trials (seed 0) the mean yaw
@@ -79,6 +76,9 @@ pub struct PoseTracker {
 /// gave 2.80, 2.75, 3.34 and 8.32 deg (95th 12.6, 12.1, 14.1, 63.1).
 pub const TRACKING_KEEP_MARGIN: f64 = 0.1;
 
+/// The tracker's two registration pipelines, prepared once from the screwdriver's model
+/// cloud (each builds its model's nearest-point grid, about 0.3 s) and shared by every
+/// episode: the estimates depend only on the model, which is sampled with a fixed seed.
 #[derive(Debug)]
 pub struct TrackerRegistration {
     /// Global registration with the symmetry sweep (the first estimate).

@@ -7,7 +7,7 @@ use wide::f32x4;
 use crate::error::{check_positive, PerceptionError, Result};
 use crate::pair_features::{for_each_pair_bins, PackedCloud};
 use crate::point_cloud::PointCloud;
-use crate::radius_grid::radius_neighbourhoods;
+use crate::radius_grid::{radius_neighbourhoods, Neighbourhoods};
 
 /// One 33-bin descriptor.
 pub type Fpfh = [f32; 33];
@@ -63,7 +63,7 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
             // Accumulate all 33 bins at once (the same products and sums, bin by bin, as a
             // loop over the bins), then normalise each third.
             let mut acc = [f32x4::splat(0.0); 9];
-            for &(j, d2) in &neighbourhoods[i] {
+            for &(j, d2) in neighbourhoods.get(i) {
                 if j == i || d2 == 0.0 {
                     continue;
                 }
@@ -104,14 +104,18 @@ const PIECES: usize = 2;
 fn simplified_histograms(
     points: &[Point3<f64>],
     normals: &[Vector3<f64>],
-    neighbourhoods: &[Vec<(usize, f64)>],
+    neighbourhoods: &Neighbourhoods,
     max_neighbours: usize,
 ) -> Vec<Fpfh> {
     let n = points.len();
-    let others: Vec<usize> = neighbourhoods
-        .iter()
-        .enumerate()
-        .map(|(i, nb)| nb.iter().filter(|(j, _)| *j != i).count())
+    let others: Vec<usize> = (0..n)
+        .map(|i| {
+            neighbourhoods
+                .get(i)
+                .iter()
+                .filter(|(j, _)| *j != i)
+                .count()
+        })
         .collect();
     let incr: Vec<f32> = others
         .iter()
@@ -119,8 +123,8 @@ fn simplified_histograms(
         .collect();
     // A neighbourhood that reached the cap holds exactly the points up to its farthest; one
     // below the cap holds every point within the radius (infinity here).
-    let farthest: Vec<f64> = neighbourhoods
-        .iter()
+    let farthest: Vec<f64> = (0..n)
+        .map(|i| neighbourhoods.get(i))
         .map(|nb| {
             if nb.len() >= max_neighbours {
                 nb.iter().map(|x| x.1).fold(0.0, f64::max)
@@ -133,7 +137,7 @@ fn simplified_histograms(
     // common outcomes take no branch; only an exact tie with j's farthest scans j's list.
     let holds = |j: usize, i: usize, d2: f64| {
         let far = farthest.get(j).copied().unwrap_or(f64::INFINITY);
-        (d2 < far) | (d2 == far && neighbourhoods[j].iter().any(|x| x.0 == i))
+        (d2 < far) | (d2 == far && neighbourhoods.get(j).iter().any(|x| x.0 == i))
     };
     let packed = PackedCloud::new(points, normals);
     let empty = || vec![[0f32; 33]; n];
@@ -143,7 +147,7 @@ fn simplified_histograms(
         .fold(
             || (empty(), Vec::new(), Vec::new()),
             |(mut h, mut js, mut both), i| {
-                let neighbours = &neighbourhoods[i];
+                let neighbours = neighbourhoods.get(i);
                 js.resize(neighbours.len(), 0);
                 both.resize(neighbours.len(), false);
                 // A branch-free compaction: which pairs this point computes is a coin toss per

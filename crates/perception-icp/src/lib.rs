@@ -37,6 +37,6 @@ pub use pipeline::{
 pub use ply::{read_ply, write_ply, PlyFormat};
 pub use point_cloud::PointCloud;
 pub use pose_blend::blend_poses;
-pub use radius_grid::radius_neighbourhoods;
+pub use radius_grid::{radius_neighbourhoods, Neighbourhoods};
 pub use ransac::{ransac, RansacConfig, RansacResult, RansacStatus};
 pub use voxel::voxel_downsample;

@@ -20,41 +20,102 @@ const REACH: usize = 1;
 const MAX_CELLS: usize = 1 << 21;
 
 /// Every point's neighbours: up to `max_neighbours` nearest within `radius`, the point itself
-/// included, as (index, squared distance) in no particular order.
+/// included, as (index, squared distance) in no particular order; see [`Neighbourhoods`].
 ///
 /// `Err` on an empty cloud or a non-positive radius.
 pub fn radius_neighbourhoods(
     points: &[Point3<f64>],
     radius: f64,
     max_neighbours: usize,
-) -> Result<Vec<Vec<(usize, f64)>>> {
-    check_positive("neighbourhood radius", radius)?;
-    let Some(grid) = CellGrid::new(points, radius / REACH as f64) else {
-        let tree = Neighbours::new(points)?;
-        return Ok(points
-            .par_iter()
-            .map(|p| {
-                let mut found = Vec::new();
-                tree.nearest_within(p, max_neighbours, radius, &mut found);
-                found
+) -> Result<Neighbourhoods> {
+    Neighbourhoods::new(points, radius, max_neighbours)
+}
+
+/// Points per run of [`Neighbourhoods`].
+const RUN: usize = 32;
+
+/// The neighbourhoods of every point of a cloud ([`radius_neighbourhoods`]), stored in runs of
+/// 32 points (one buffer per run, filled by one task) rather than one list per point: an
+/// allocation and a copy per point were 9% of FPFH.
+#[derive(Debug)]
+pub struct Neighbourhoods {
+    runs: Vec<Run>,
+}
+
+/// A run's neighbours, its points' lists one after the other, and where each point's ends.
+type Run = (Vec<(usize, f64)>, Vec<usize>);
+
+impl Neighbourhoods {
+    /// See [`radius_neighbourhoods`].
+    fn new(points: &[Point3<f64>], radius: f64, max_neighbours: usize) -> Result<Self> {
+        check_positive("neighbourhood radius", radius)?;
+        let runs = points.len().div_ceil(RUN);
+        let range = |r: usize| r * RUN..((r + 1) * RUN).min(points.len());
+        let Some(grid) = CellGrid::new(points, radius / REACH as f64) else {
+            let tree = Neighbours::new(points)?;
+            let runs = (0..runs)
+                .into_par_iter()
+                .map_init(Vec::new, |found, r| {
+                    let (mut items, mut ends) = (Vec::new(), Vec::with_capacity(RUN));
+                    for p in &points[range(r)] {
+                        tree.nearest_within(p, max_neighbours, radius, found);
+                        items.extend_from_slice(found);
+                        ends.push(items.len());
+                    }
+                    (items, ends)
+                })
+                .collect();
+            return Ok(Self { runs });
+        };
+        let r2 = radius * radius;
+        let runs = (0..runs)
+            .into_par_iter()
+            .map_init(Scratch::default, |scratch, r| {
+                let (mut items, mut ends) = (Vec::new(), Vec::with_capacity(RUN));
+                let mut found = std::mem::take(&mut scratch.found);
+                for p in &points[range(r)] {
+                    found.clear();
+                    grid.within(p, r2, scratch, &mut found);
+                    keep_nearest(&mut found, max_neighbours);
+                    items.extend_from_slice(&found);
+                    ends.push(items.len());
+                }
+                scratch.found = found;
+                (items, ends)
             })
-            .collect());
-    };
-    let r2 = radius * radius;
-    Ok((0..points.len())
-        .into_par_iter()
-        .map_init(Scratch::default, |scratch, i| {
-            // Found into a reused buffer, kept into an exact-size list: lists sized for all
-            // the points found (half again as many as kept) cost a page fault per 4 KiB.
-            let mut found = std::mem::take(&mut scratch.found);
-            found.clear();
-            grid.within(&points[i], r2, scratch, &mut found);
-            keep_nearest(&mut found, max_neighbours);
-            let kept = found.to_vec();
-            scratch.found = found;
-            kept
-        })
-        .collect())
+            .collect();
+        Ok(Self { runs })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.runs.iter().map(|r| r.1.len()).sum()
+    }
+
+    /// Whether there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.runs.is_empty()
+    }
+
+    /// Each point's neighbours in turn.
+    pub fn iter(&self) -> impl Iterator<Item = &[(usize, f64)]> + '_ {
+        (0..self.len()).map(|i| self.get(i))
+    }
+
+    /// Point `i`'s neighbours (empty for an index out of range).
+    pub fn get(&self, i: usize) -> &[(usize, f64)] {
+        let Some((items, ends)) = self.runs.get(i / RUN) else {
+            return &[];
+        };
+        let k = i % RUN;
+        let start = k
+            .checked_sub(1)
+            .and_then(|k| ends.get(k))
+            .copied()
+            .unwrap_or(0);
+        let end = ends.get(k).copied().unwrap_or(start);
+        items.get(start..end).unwrap_or(&[])
+    }
 }
 
 /// Per-thread buffers of [`CellGrid::within`].
@@ -236,5 +297,33 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// A cloud spanning more cells than the grid takes goes through the k-d tree, with the
+    /// same neighbourhoods, runs and indexing.
+    #[test]
+    fn a_cloud_too_wide_for_the_grid_falls_back_to_the_k_d_tree() {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(4);
+        let points: Vec<Point3<f64>> = (0..300)
+            .map(|k| {
+                // Clusters 100 m apart along a diagonal: far more than 2^21 cells of 25 mm.
+                let c = f64::from(k % 3) * 100.0;
+                Point3::new(
+                    c + rng.gen_range(-0.05..0.05),
+                    c + rng.gen_range(-0.05..0.05),
+                    rng.gen_range(-0.05..0.05),
+                )
+            })
+            .collect();
+        assert!(CellGrid::new(&points, 0.025).is_none());
+        let tree = Neighbours::new(&points).unwrap_or_else(|e| panic!("{e}"));
+        let found = radius_neighbourhoods(&points, 0.025, 10).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(found.len(), points.len());
+        for (i, p) in points.iter().enumerate() {
+            let mut expected = Vec::new();
+            tree.nearest_within(p, 10, 0.025, &mut expected);
+            assert_eq!(found.get(i), expected.as_slice(), "point {i}");
+        }
+        assert!(found.get(points.len()).is_empty());
     }
 }

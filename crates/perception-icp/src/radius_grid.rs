@@ -49,34 +49,33 @@ impl Neighbourhoods {
     /// See [`radius_neighbourhoods`].
     fn new(points: &[Point3<f64>], radius: f64, max_neighbours: usize) -> Result<Self> {
         check_positive("neighbourhood radius", radius)?;
-        let runs = points.len().div_ceil(RUN);
-        let range = |r: usize| r * RUN..((r + 1) * RUN).min(points.len());
         let Some(grid) = CellGrid::new(points, radius / REACH as f64) else {
             let tree = Neighbours::new(points)?;
-            let runs = (0..runs)
-                .into_par_iter()
-                .map_init(Vec::new, |found, r| {
-                    let (mut items, mut ends) = (Vec::new(), Vec::with_capacity(RUN));
-                    for p in &points[range(r)] {
-                        tree.nearest_within(p, max_neighbours, radius, found);
-                        items.extend_from_slice(found);
-                        ends.push(items.len());
-                    }
-                    (items, ends)
-                })
-                .collect();
-            return Ok(Self { runs });
+            return Ok(Self::by_runs(points, |_: &mut Scratch, p, found| {
+                tree.nearest_within(p, max_neighbours, radius, found);
+            }));
         };
         let r2 = radius * radius;
-        let runs = (0..runs)
+        Ok(Self::by_runs(points, |scratch, p, found| {
+            found.clear();
+            grid.within(p, r2, scratch, found);
+            keep_nearest(found, max_neighbours);
+        }))
+    }
+
+    /// Fills the runs in parallel, one task per run: `find(scratch, p, found)` leaves point
+    /// `p`'s neighbours in `found`, which is appended to the run.
+    fn by_runs(
+        points: &[Point3<f64>],
+        find: impl Fn(&mut Scratch, &Point3<f64>, &mut Vec<(usize, f64)>) + Sync,
+    ) -> Self {
+        let runs = (0..points.len().div_ceil(RUN))
             .into_par_iter()
             .map_init(Scratch::default, |scratch, r| {
                 let (mut items, mut ends) = (Vec::new(), Vec::with_capacity(RUN));
                 let mut found = std::mem::take(&mut scratch.found);
-                for p in &points[range(r)] {
-                    found.clear();
-                    grid.within(p, r2, scratch, &mut found);
-                    keep_nearest(&mut found, max_neighbours);
+                for p in &points[r * RUN..((r + 1) * RUN).min(points.len())] {
+                    find(scratch, p, &mut found);
                     items.extend_from_slice(&found);
                     ends.push(items.len());
                 }
@@ -84,7 +83,7 @@ impl Neighbourhoods {
                 (items, ends)
             })
             .collect();
-        Ok(Self { runs })
+        Self { runs }
     }
 
     /// Number of points.

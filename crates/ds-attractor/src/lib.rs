@@ -34,4 +34,4 @@ pub use dynamical_system::{DynamicalSystem, LinearDs};
 pub use error::{DsError, Result};
 pub use integrator::{integrate, step, Scheme};
 pub use joint_step::dls_joint_velocity;
-pub use passive_ds::{joint_torque, FingertipDs, PassiveDsConfig};
+pub use passive_ds::{joint_torque, pd_compliance, FingertipDs, PassiveDsConfig};

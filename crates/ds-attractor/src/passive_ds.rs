@@ -117,6 +117,25 @@ impl DynamicalSystem<3> for FingertipDs {
     }
 }
 
+/// C = J K_q^-1 J^T with K_q = `joint_stiffness` I: the fingertip's Cartesian compliance
+/// (m/N) under a joint-position PD of that stiffness (N m/rad). A target offset C F presses
+/// a held fingertip with F at steady state, so C stands for K_x^-1 of Eq. 22 for a hand whose
+/// fingertip stiffness is set by its joints. `Err` unless J has 3 rows and is finite and the
+/// stiffness is finite and positive.
+pub fn pd_compliance(jacobian: &DMatrix<f64>, joint_stiffness: f64) -> Result<Matrix3<f64>> {
+    if jacobian.nrows() != 3 {
+        return Err(DsError::WrongShape {
+            what: "fingertip jacobian",
+            expected: "3 x n".into(),
+            got: jacobian.shape(),
+        });
+    }
+    check_finite("fingertip jacobian", jacobian.as_slice())?;
+    check_positive("joint stiffness", joint_stiffness)?;
+    let jjt = jacobian * jacobian.transpose();
+    Ok(Matrix3::from_fn(|r, c| jjt[(r, c)] / joint_stiffness))
+}
+
 /// tau = J^T F for a fingertip force (the caller adds null-space and gravity terms).
 /// `Err` unless J has 3 rows.
 pub fn joint_torque(jacobian: &DMatrix<f64>, force: &Vector3<f64>) -> Result<DVector<f64>> {

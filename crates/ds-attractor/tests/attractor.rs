@@ -144,3 +144,46 @@ fn bad_input_is_an_error() {
         .displacement(&p, &Vector3::x(), &Vector3::new(0.0, f64::INFINITY, 0.0))
         .is_err());
 }
+
+#[test]
+fn pd_compliance_offsets_press_with_the_force_through_the_joint_stiffness() {
+    use ds_attractor::{joint_torque, pd_compliance};
+    use nalgebra::{DMatrix, DVector};
+    // A planar two-link arm (links 0.1 m) at 0.3 and 0.9 rad, as a 3 x 3 Jacobian with a zero
+    // z row and a zero third column.
+    let (l1, l2, a, b) = (0.1, 0.1, 0.3_f64, 0.9_f64);
+    let j = DMatrix::from_row_slice(
+        3,
+        3,
+        &[
+            -l1 * a.sin() - l2 * (a + b).sin(),
+            -l2 * (a + b).sin(),
+            0.0,
+            l1 * a.cos() + l2 * (a + b).cos(),
+            l2 * (a + b).cos(),
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ],
+    );
+    let k = 30.0;
+    let c = pd_compliance(&j, k).unwrap();
+    // A force F held by the joints' PD deflects the joints by K^-1 J^T F, which moves the
+    // fingertip by J K^-1 J^T F: the compliance times the force.
+    let f = Vector3::new(2.0, -3.0, 0.0);
+    let tau = joint_torque(&j, &f).unwrap();
+    let dq = tau / k;
+    let dx = &j * DVector::from_column_slice(dq.as_slice());
+    let cf = c * f;
+    for i in 0..3 {
+        assert!((dx[i] - cf[i]).abs() < 1e-15, "{dx} vs {cf}");
+    }
+    assert!((c - c.transpose()).norm() < 1e-15, "symmetric");
+    assert!(pd_compliance(&DMatrix::zeros(2, 3), k).is_err(), "two rows");
+    assert!(pd_compliance(&j, 0.0).is_err(), "zero stiffness");
+    assert!(pd_compliance(&j, f64::NAN).is_err(), "NaN stiffness");
+    let mut bad = j.clone();
+    bad[(0, 0)] = f64::INFINITY;
+    assert!(pd_compliance(&bad, k).is_err(), "infinite jacobian");
+}

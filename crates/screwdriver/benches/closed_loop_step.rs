@@ -44,7 +44,10 @@ fn bench(c: &mut Criterion) {
     let contacts = world.contacts();
     let centroid = cloud.centroid().expect("centroid");
     let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-    let projection_model = HandContactModel::new(&assets.model, &assets.composite).one_sided();
+    let projection_model = HandContactModel::new(&assets.model, &assets.composite)
+        .one_sided()
+        .pressing(config.press_depth_m)
+        .expect("depth");
     let projector = ProjectionCorrector::new(config.projector.clone()).expect("projector");
     let mut lp_ds = LpDsCorrector::new(config.lp_ds.clone()).expect("lp-ds");
 
@@ -70,7 +73,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("projection correction (gradient descent)", |b| {
         b.iter(|| {
             projector
-                .correct(&projection_model, &q)
+                .correct_plan(&projection_model, &q, &action)
                 .expect("projection")
         })
     });
@@ -86,7 +89,7 @@ fn bench(c: &mut Criterion) {
             let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");
             tracker.register(&cloud).expect("estimate");
             projector
-                .correct(&projection_model, &q)
+                .correct_plan(&projection_model, &q, &action)
                 .expect("projection")
         })
     });

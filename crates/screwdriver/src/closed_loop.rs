@@ -32,6 +32,11 @@ pub struct LoopConfig {
     pub camera: CameraConfig,
     /// The projection (default: the paper's gradient descent).
     pub projector: ProjectorConfig,
+    /// How deep inside the surface the projection puts a fingertip that the plan's target
+    /// leaves outside it (m; default PRESS_DEPTH). A target on the surface presses with no
+    /// force under position control; one `d` inside presses with about the fingertip's PD
+    /// stiffness times d.
+    pub press_depth_m: f64,
     /// The LP + DS correction (default: the paper's LP, K_x and DS).
     pub lp_ds: LpDsConfig,
     /// The expert (default: -pi/2 over the episode).
@@ -45,11 +50,19 @@ impl Default for LoopConfig {
             step_secs: 1.0,
             camera: CameraConfig::default(),
             projector: ProjectorConfig::default(),
+            press_depth_m: PRESS_DEPTH,
             lp_ds: LpDsConfig::default(),
             expert: ExpertConfig::default(),
         }
     }
 }
+
+/// The default of [`LoopConfig::press_depth_m`] (m): the demonstrations' 8 N grip
+/// ([`ExpertConfig::grip_force_n`]) over the fingertip normal stiffness the hand's joint PD
+/// gives at settled grasps (1,500-2,400 N/m, [`ds_attractor::pd_compliance`]). On 120
+/// validation trials (seed 5000; docs/RESULTS.md) depths of 1, 2, 3, 4, 5, 6 and 8 mm turned
+/// 0.780, 0.831, 0.849, 0.889, 0.928, 0.949 and 0.928 rad, with drops rising from 49% to 77%.
+pub const PRESS_DEPTH: f64 = 0.004;
 
 /// What a method commands for one step.
 enum Command {
@@ -106,7 +119,9 @@ impl<'a> ClosedLoop<'a> {
             assets.model.mounting.world_from_screwdriver_base,
         )?;
         let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-        let projection_model = HandContactModel::new(&assets.model, &assets.composite).one_sided();
+        let projection_model = HandContactModel::new(&assets.model, &assets.composite)
+            .one_sided()
+            .pressing(self.config.press_depth_m)?;
         let projector = ProjectionCorrector::new(self.config.projector.clone())?;
         let mut lp_ds = LpDsCorrector::new(self.config.lp_ds.clone())?;
         let mut expert_lp = MarginSolver::new(LpConfig::default())?;
@@ -137,20 +152,21 @@ impl<'a> ClosedLoop<'a> {
             let command = match method {
                 Method::Baseline => Command::Hold(add(&q, &action)),
                 Method::Projection => {
-                    let (q_star, p) = projector.correct(&projection_model, &q)?;
+                    let (targets, p) = projector.correct_plan(&projection_model, &q, &action)?;
                     diag.projection = Some((p.iterations, p.max_residual));
-                    Command::Hold(add(&q_star, &action))
+                    Command::Hold(targets)
                 }
                 Method::LpDs | Method::Both => {
-                    let mut q_from = q;
+                    let mut planned = add(&q, &action);
                     if method == Method::Both {
-                        let (q_star, p) = projector.correct(&projection_model, &q)?;
+                        let (targets, p) =
+                            projector.correct_plan(&projection_model, &q, &action)?;
                         diag.projection = Some((p.iterations, p.max_residual));
-                        q_from[..HAND_TASK_DOF].copy_from_slice(&q_star[..HAND_TASK_DOF]);
+                        planned = targets;
                     }
                     let input = LpDsInput {
-                        q: &q_from,
-                        planned: &add(&q_from, &action),
+                        q: &q,
+                        planned: &planned,
                         commanded: &world.commanded_targets(),
                         report: &world.contacts(),
                         reference_point: obs.cloud_centroid,

@@ -24,12 +24,18 @@ const OBJECT_DOFS: [usize; 4] = [
 /// The engine's contacts are compliant and its joints give under grip: a pressing fingertip
 /// sits 2-4 mm inside the surface by forward kinematics of the measured joints, and the
 /// two-sided model would pull it out of contact.
+///
+/// With [`HandContactModel::pressing`], the distance is measured to a surface `depth` inside
+/// the screwdriver's: a joint-position target projected onto it puts the fingertip that deep
+/// into the object, and the hand's PD then presses it with about its fingertip stiffness
+/// times the depth. [`HandContactModel::gaps`] always reports the true gaps.
 #[derive(Debug)]
 pub struct HandContactModel<'a> {
     model: &'a HandScrewdriverModel,
     sdf: &'a Composite,
     limits: Vec<(f64, f64)>,
     one_sided: bool,
+    depth: f64,
 }
 
 /// A fingertip's nearest surface point, outward normal and gap at one q (world frame).
@@ -53,6 +59,7 @@ impl<'a> HandContactModel<'a> {
             sdf,
             limits: model.task_limits().to_vec(),
             one_sided: false,
+            depth: 0.0,
         }
     }
 
@@ -60,6 +67,18 @@ impl<'a> HandContactModel<'a> {
     pub fn one_sided(mut self) -> Self {
         self.one_sided = true;
         self
+    }
+
+    /// The same model with its zero set `depth` (m) inside the surface (see the type's docs).
+    /// `Err` unless `depth` is finite and not negative.
+    pub fn pressing(mut self, depth: f64) -> sdf_contact::Result<Self> {
+        if !(depth.is_finite() && depth >= 0.0) {
+            return Err(SdfError::Model(format!(
+                "pressing depth must be finite and >= 0 m, got {depth}"
+            )));
+        }
+        self.depth = depth;
+        Ok(self)
     }
 
     /// The fingertip gaps at `q` (the fingertips' SDF values, Eq. 11, and their normals).
@@ -122,7 +141,7 @@ impl ContactModel for HandContactModel<'_> {
                 .map_err(sim_error)?;
             // Eq. 12: dSDF/dp . (dp_tip/dq - dp_object/dq).
             let row = n.transpose() * (tip_jacobians[f] - object_jacobian);
-            let gap = d - self.model.fingertip_radius;
+            let gap = d - self.model.fingertip_radius + self.depth;
             if self.one_sided && gap <= 0.0 {
                 continue;
             }

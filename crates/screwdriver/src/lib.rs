@@ -40,14 +40,16 @@ mod task_world;
 mod training;
 
 pub use campaign::{read_trials, run_campaign, trials_path, CampaignConfig, TrialRecord};
-pub use closed_loop::{ClosedLoop, LoopConfig};
+pub use closed_loop::{ClosedLoop, LoopConfig, PRESS_DEPTH};
 pub use demos::{collect_demos, expert_episode, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 pub use error::{Result, TaskError};
 pub use expert::{expert_step, ExpertConfig, ExpertStep};
 pub use figures::{colour, contacts_figure, paired_figure, pose_figure, write_figures};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
-pub use lp_ds_correction::{GravityModel, LpDsCommand, LpDsConfig, LpDsCorrector, LpDsInput};
+pub use lp_ds_correction::{
+    AttractorBase, Compliance, GravityModel, LpDsCommand, LpDsConfig, LpDsCorrector, LpDsInput,
+};
 pub use method::Method;
 pub use object_geometry::{
     axis_sweep, model_cloud, screwdriver_composite, BODY_LINK, CAP_LINK, MODEL_CLOUD_POINTS,

@@ -3,8 +3,8 @@
 //! by the dynamical system through the hand's Jacobian at a high rate inside the step.
 
 use ds_attractor::{
-    dls_joint_velocity, AttractorBuilder, ContactStiffness, DynamicalSystem, FingertipDs, ForceMap,
-    PassiveDsConfig,
+    dls_joint_velocity, pd_compliance, AttractorBuilder, ContactStiffness, DynamicalSystem,
+    FingertipDs, ForceMap, PassiveDsConfig,
 };
 use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
 use hand_sim::{FingertipContact, HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
@@ -19,13 +19,17 @@ use crate::hand_contact_model::HandContactModel;
 pub struct LpDsConfig {
     /// The LP (default: the paper's, mu 0.3, 4 facets, planar balance).
     pub lp: LpConfig,
-    /// K_x of Eq. 21 (default 3000, 6000 N/m: the paper's 300, 600 times 10, the ratio of
-    /// our joint PD stiffness, 30, to the reference's 3.0). K_x is the fingertip stiffness the
-    /// attractor offset is divided by, so it has to be the stiffness the hand's PD gives the
-    /// fingertip for the offset to press with the LP's force; with the paper's values our
-    /// 10x stiffer hand pressed about 10x harder. Over 120 trials (seed 0; measured before the
-    /// tracker's keep margin, with the baseline at 0.502 rad) the paper's values
-    /// gave lp-ds 0.372 rad turned with 91.7% drops, x3 gave 0.478 (69.2%), x10 0.481 (65.8%).
+    /// How the LP's forces become offsets, K_x^-1 of Eq. 22 (default [`Compliance::Hand`]
+    /// with hand-sim's joint stiffness, 30 N m/rad).
+    pub compliance: Compliance,
+    /// K_x of Eq. 21 for [`Compliance::Constant`] (default 3000, 6000 N/m: the paper's 300,
+    /// 600 times 10, the ratio of our joint PD stiffness, 30, to the reference's 3.0). K_x is
+    /// the fingertip stiffness the attractor offset is divided by, so it has to be the
+    /// stiffness the hand's PD gives the fingertip for the offset to press with the LP's
+    /// force; with the paper's values our 10x stiffer hand pressed about 10x harder. Over 120
+    /// trials (seed 0; with x^(1) the planned fingertip, before the tracker's keep margin, the
+    /// baseline at 0.502 rad) the paper's values gave lp-ds 0.372 rad turned with 91.7% drops,
+    /// x3 gave 0.478 (69.2%), x10 0.481 (65.8%).
     pub stiffness: ContactStiffness,
     /// The DS (default: the reference's k 1, d_max 0.05 m, k_rbf 15).
     pub ds: PassiveDsConfig,
@@ -40,10 +44,39 @@ pub struct LpDsConfig {
     /// Bounds of n_f, the LP's normal-force limit, which is the largest measured normal force
     /// clamped into this range (default 0.5 to 10 N).
     pub normal_force_range: (f64, f64),
+    /// Where the attractors start before the LP's offset (default
+    /// [`AttractorBase::PlannedContact`]).
+    pub base: AttractorBase,
     /// Beyond the paper (default none): balance gravity too. The LP becomes spatial, the tip
     /// on the table an environment contact (friction 2.5, unbounded), and the screwdriver's
     /// weight at its centre of mass the external wrench.
     pub gravity: Option<GravityModel>,
+}
+
+/// K_x^-1 of Eq. 22.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Compliance {
+    /// Eq. 21's constant diagonal K_x in each contact's frame ([`LpDsConfig::stiffness`]).
+    Constant,
+    /// The compliance the hand's joint PD gives each fingertip, J K_q^-1 J^T with K_q =
+    /// `joint_stiffness` I ([`ds_attractor::pd_compliance`]): at settled grasps its normal
+    /// stiffness is 1,500-2,400 N/m, against the 6,000 of `Constant`'s default.
+    Hand {
+        /// The joints' PD stiffness (N m/rad).
+        joint_stiffness: f64,
+    },
+}
+
+/// x^(1) of Eq. 23, the point the LP's offset K_x^-1 G_i lambda_i is added to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AttractorBase {
+    /// The fingertip of the plan's configuration as it is.
+    PlannedTip,
+    /// The contact position of the plan's configuration (the paper's "current contact
+    /// position" along the plan): for a finger in contact now whose planned fingertip would
+    /// leave the surface, the planned fingertip moved along the normal onto it; a planned
+    /// fingertip inside the surface, or of a finger out of contact, is kept.
+    PlannedContact,
 }
 
 /// The screwdriver's weight and support for [`LpDsConfig::gravity`].
@@ -81,6 +114,10 @@ impl Default for LpDsConfig {
             dls_damping: 0.01,
             contact_gap_m: 0.005,
             normal_force_range: (0.5, 10.0),
+            base: AttractorBase::PlannedContact,
+            compliance: Compliance::Hand {
+                joint_stiffness: hand_sim::SimConfig::default().joint_stiffness,
+            },
             gravity: None,
         }
     }
@@ -131,6 +168,16 @@ impl LpDsCorrector {
         let lp = MarginSolver::new(config.lp.clone())?;
         let builder = AttractorBuilder::new(config.stiffness, ForceMap::ContactFrame)?;
         FingertipDs::new(config.ds, Vector3::zeros())?;
+        if let Compliance::Hand { joint_stiffness } = config.compliance {
+            if !(joint_stiffness.is_finite() && joint_stiffness > 0.0) {
+                return Err(crate::error::TaskError::Invalid {
+                    name: "LpDsConfig.compliance",
+                    reason: format!(
+                        "joint stiffness must be finite and > 0, got {joint_stiffness}"
+                    ),
+                });
+            }
+        }
         if !(config.rate_hz.is_finite() && config.rate_hz >= 1.0 && config.ds_substeps >= 1) {
             return Err(crate::error::TaskError::Invalid {
                 name: "LpDsConfig.rate_hz / ds_substeps",
@@ -190,17 +237,40 @@ impl LpDsCorrector {
                 }
             }
         }
-        // Eq. 22-23: the planned fingertip positions shifted by the compliance times the force.
+        // Eq. 22-23: x^(1) from the plan's configuration, shifted by the compliance times the
+        // force.
         let mut q_plan = *q;
         q_plan[..HAND_TASK_DOF].copy_from_slice(planned);
-        let planned_tips = model.fingertip_positions(&model.kinematics(&q_plan)?);
-        let mut attractors = planned_tips;
+        let mut attractors = model.fingertip_positions(&model.kinematics(&q_plan)?);
+        if self.config.base == AttractorBase::PlannedContact {
+            let planned_gaps = contact_model.gaps(&q_plan)?;
+            for &f in &touching {
+                let g = &planned_gaps[f];
+                if g.gap > 0.0 {
+                    attractors[f] = g.centre - g.outward_normal * g.gap;
+                }
+            }
+        }
+        let jacobians = match self.config.compliance {
+            Compliance::Hand { .. } => Some(model.fingertip_jacobians(&model.kinematics(q)?)?),
+            Compliance::Constant => None,
+        };
         for f in 0..3 {
-            attractors[f] += self.builder.displacement(
-                &gaps[f].contact_point,
-                &gaps[f].outward_normal,
-                &forces[f],
-            )?;
+            attractors[f] += match (&jacobians, self.config.compliance) {
+                (Some(j), Compliance::Hand { joint_stiffness }) => {
+                    let j = DMatrix::from_iterator(
+                        3,
+                        HAND_TASK_DOF,
+                        j[f].columns(0, HAND_TASK_DOF).iter().copied(),
+                    );
+                    pd_compliance(&j, joint_stiffness)? * forces[f]
+                }
+                _ => self.builder.displacement(
+                    &gaps[f].contact_point,
+                    &gaps[f].outward_normal,
+                    &forces[f],
+                )?,
+            };
         }
         let mut q_commanded = *q;
         q_commanded[..HAND_TASK_DOF].copy_from_slice(commanded);

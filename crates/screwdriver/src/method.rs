@@ -9,11 +9,11 @@ use crate::error::TaskError;
 pub enum Method {
     /// One diffusion trajectory sampled at the start and executed open loop (the paper's).
     Baseline,
-    /// The plan's actions from the SDF-projected configuration after each step (II-B).
+    /// Each step's planned configuration projected onto contact at the estimated pose (II-B).
     Projection,
     /// The plan's actions corrected by the grasp LP and driven by the DS (II-C).
     LpDs,
-    /// Projection, then LP + DS from the projected configuration.
+    /// The projected planned configuration, then LP + DS on it.
     Both,
     /// Beyond the paper: each step, the plan's yaw increment and grip executed from the
     /// estimated pose by sticking-contact IK to an upright target (the expert's mechanism, on

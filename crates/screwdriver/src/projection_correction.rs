@@ -1,12 +1,14 @@
-//! The paper's Section II-B in the loop: after each executed step, the fingertips are
-//! projected onto the screwdriver's SDF at its estimated pose (Algorithm 1, Eq. 11-14).
+//! The paper's Section II-B in the loop: after each executed step, the configuration the plan
+//! asks for next is projected onto the screwdriver's SDF at its estimated pose (Algorithm 1,
+//! Eq. 11-14), and "the projected configuration q* is then used to replace the diffusion model
+//! output before proceeding to the next manipulation step".
 
 use nalgebra::DVector;
 use sdf_contact::{ContactProjector, Projection, ProjectorConfig};
 
 use crate::error::Result;
 use crate::hand_contact_model::HandContactModel;
-use hand_sim::TASK_DOF;
+use hand_sim::{HAND_TASK_DOF, TASK_DOF};
 
 /// Projects the measured-and-estimated configuration onto contact.
 #[derive(Debug)]
@@ -35,5 +37,23 @@ impl ProjectionCorrector {
         let mut out = [0.0; TASK_DOF];
         out.copy_from_slice(projection.q.as_slice());
         Ok((out, projection))
+    }
+
+    /// The plan's output for this step projected: the joint targets q[0..12] + `action` with
+    /// the object at its estimate in q, projected onto contact; returns the projected targets.
+    pub fn correct_plan(
+        &self,
+        contact_model: &HandContactModel<'_>,
+        q: &[f64; TASK_DOF],
+        action: &[f64; HAND_TASK_DOF],
+    ) -> Result<([f64; HAND_TASK_DOF], Projection)> {
+        let mut planned = *q;
+        for (p, a) in planned.iter_mut().zip(action) {
+            *p += a;
+        }
+        let (projected, projection) = self.correct(contact_model, &planned)?;
+        let mut targets = [0.0; HAND_TASK_DOF];
+        targets.copy_from_slice(&projected[..HAND_TASK_DOF]);
+        Ok((targets, projection))
     }
 }

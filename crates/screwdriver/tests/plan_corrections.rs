@@ -7,8 +7,8 @@
 use hand_sim::{InitialState, Simulator, HAND_TASK_DOF, TASK_DOF};
 use nalgebra::Point3;
 use screwdriver::{
-    AttractorBase, HandContactModel, LpDsConfig, LpDsCorrector, LpDsInput, ProjectionCorrector,
-    TaskAssets,
+    AttractorBase, Compliance, HandContactModel, LpDsConfig, LpDsCorrector, LpDsInput,
+    ProjectionCorrector, TaskAssets,
 };
 use sdf_contact::ProjectorConfig;
 
@@ -132,9 +132,8 @@ fn lp_ds_starts_an_opened_fingers_attractor_on_the_surface() {
         run(AttractorBase::PlannedContact),
     );
     assert_eq!(tip.forces, contact.forces, "the LP sees the same contacts");
-    for f in 0..3 {
+    for (f, g) in planned_gaps.iter().enumerate() {
         let moved = contact.attractors[f] - tip.attractors[f];
-        let g = &planned_gaps[f];
         if g.gap > 0.0 {
             // Onto the surface along the normal, by the planned gap.
             assert!(
@@ -145,5 +144,19 @@ fn lp_ds_starts_an_opened_fingers_attractor_on_the_surface() {
         } else {
             assert_eq!(moved.norm(), 0.0, "finger {f} inside stays");
         }
+    }
+}
+
+#[test]
+fn lp_ds_rejects_a_hand_compliance_without_a_positive_joint_stiffness() {
+    for bad in [0.0, -30.0, f64::NAN] {
+        let e = LpDsCorrector::new(LpDsConfig {
+            compliance: Compliance::Hand {
+                joint_stiffness: bad,
+            },
+            ..LpDsConfig::default()
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("joint stiffness"), "{e}");
     }
 }

@@ -151,8 +151,13 @@ impl<'a> ClosedLoop<'a> {
             let mut diag = Diagnostics::default();
             let command = match method {
                 Method::Baseline => Command::Hold(add(&q, &action)),
-                Method::Projection => {
-                    let (targets, p) = projector.correct_plan(&projection_model, &q, &action)?;
+                Method::Projection | Method::Upright => {
+                    let mut held = q;
+                    if method == Method::Upright {
+                        held[TaskLayout::ROLL] = 0.0;
+                        held[TaskLayout::PITCH] = 0.0;
+                    }
+                    let (targets, p) = projector.correct_plan(&projection_model, &held, &action)?;
                     diag.projection = Some((p.iterations, p.max_residual));
                     Command::Hold(targets)
                 }

@@ -17,6 +17,7 @@ pub fn colour(method: &str) -> Rgb {
         "lp-ds" => PALETTE[2],
         "both" => PALETTE[3],
         "expert" => PALETTE[4],
+        "upright" => PALETTE[6],
         _ => PALETTE[5],
     }
 }
@@ -29,6 +30,7 @@ pub fn colour_name(method: &str) -> &'static str {
         "lp-ds" => "GREEN",
         "both" => "RED",
         "expert" => "PURPLE",
+        "upright" => "BROWN",
         _ => "GREY",
     }
 }

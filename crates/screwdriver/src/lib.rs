@@ -12,8 +12,8 @@
 //!   [`screwdriver_composite`] and [`model_cloud`] (one geometry from the URDF for the SDF and
 //!   perception), [`grasp_from_report`] / [`grasp_from_gaps`] (grasp-lp contacts).
 //! - [`expert_step`] and [`collect_demos`]: demonstrations; [`train_model`]: the shipped model.
-//! - [`ClosedLoop`] with a [`Method`]: baseline, projection, lp-ds, both, tracking (beyond the
-//!   paper), expert.
+//! - [`ClosedLoop`] with a [`Method`]: baseline, projection, lp-ds, both, upright and tracking
+//!   (beyond the paper), expert.
 //! - [`run_campaign`], [`summarise`] and [`write_figures`]: the paper's experiments (paired,
 //!   seeded, resumable), the summary table and the figures.
 

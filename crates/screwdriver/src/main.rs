@@ -32,7 +32,7 @@ struct Cli {
 enum Command {
     /// Run one episode per method on one seed and print a per-step table and a summary.
     Run {
-        /// baseline, projection, lp-ds, both, expert, or all (default all).
+        /// baseline, projection, lp-ds, both, upright, tracking, expert, or all (default all).
         #[arg(long, default_value = "all")]
         method: String,
         /// Seed of the initial state and the camera noise.

@@ -1,4 +1,5 @@
-//! The methods compared: the paper's baseline and two corrections, both together, the expert.
+//! The methods compared: the paper's baseline and two corrections, both together, our
+//! upright projection and pose tracking, the expert.
 
 use serde::{Deserialize, Serialize};
 
@@ -15,6 +16,10 @@ pub enum Method {
     LpDs,
     /// The projected planned configuration, then LP + DS on it.
     Both,
+    /// Beyond the paper: projection with the object held upright (roll and pitch 0, the
+    /// estimated yaw) instead of at its estimate, so the pressing fingertips push a tilted
+    /// screwdriver back up.
+    Upright,
     /// Beyond the paper: each step, the plan's yaw increment and grip executed from the
     /// estimated pose by sticking-contact IK to an upright target (the expert's mechanism, on
     /// perception instead of ground truth).
@@ -25,11 +30,12 @@ pub enum Method {
 
 impl Method {
     /// Every method, in report order.
-    pub const ALL: [Method; 6] = [
+    pub const ALL: [Method; 7] = [
         Method::Baseline,
         Method::Projection,
         Method::LpDs,
         Method::Both,
+        Method::Upright,
         Method::PoseTracking,
         Method::Expert,
     ];
@@ -41,6 +47,7 @@ impl Method {
             Method::Projection => "projection",
             Method::LpDs => "lp-ds",
             Method::Both => "both",
+            Method::Upright => "upright",
             Method::PoseTracking => "tracking",
             Method::Expert => "expert",
         }
@@ -57,7 +64,7 @@ impl std::str::FromStr for Method {
             .ok_or_else(|| TaskError::Invalid {
                 name: "method",
                 reason: format!(
-                    "`{s}` is not one of baseline, projection, lp-ds, both, tracking, expert"
+                    "`{s}` is not one of baseline, projection, lp-ds, both, upright, tracking, expert"
                 ),
             })
     }

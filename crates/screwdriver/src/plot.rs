@@ -10,13 +10,14 @@ use crate::error::{file_error, Result};
 pub type Rgb = [u8; 3];
 
 /// Colours by series: blue, orange, green, red, purple, grey.
-pub const PALETTE: [Rgb; 6] = [
+pub const PALETTE: [Rgb; 7] = [
     [31, 119, 180],
     [255, 127, 14],
     [44, 160, 44],
     [214, 39, 40],
     [148, 103, 189],
     [127, 127, 127],
+    [140, 86, 75],
 ];
 
 /// An image of panels.

@@ -37,7 +37,7 @@ fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
             assert_eq!(s.hand_q.len(), 12);
         }
         match method {
-            Method::Projection | Method::Both => {
+            Method::Projection | Method::Both | Method::Upright => {
                 assert!(a.steps.iter().all(|s| s.projection.is_some()))
             }
             _ => assert!(a.steps.iter().all(|s| s.projection.is_none())),

@@ -123,22 +123,14 @@ impl DynamicalSystem<3> for FingertipDs {
 /// fingertip stiffness is set by its joints. `Err` unless J has 3 rows and is finite and the
 /// stiffness is finite and positive.
 pub fn pd_compliance(jacobian: &DMatrix<f64>, joint_stiffness: f64) -> Result<Matrix3<f64>> {
-    if jacobian.nrows() != 3 {
-        return Err(DsError::WrongShape {
-            what: "fingertip jacobian",
-            expected: "3 x n".into(),
-            got: jacobian.shape(),
-        });
-    }
-    check_finite("fingertip jacobian", jacobian.as_slice())?;
+    check_fingertip_jacobian(jacobian)?;
     check_positive("joint stiffness", joint_stiffness)?;
     let jjt = jacobian * jacobian.transpose();
     Ok(Matrix3::from_fn(|r, c| jjt[(r, c)] / joint_stiffness))
 }
 
-/// tau = J^T F for a fingertip force (the caller adds null-space and gravity terms).
-/// `Err` unless J has 3 rows.
-pub fn joint_torque(jacobian: &DMatrix<f64>, force: &Vector3<f64>) -> Result<DVector<f64>> {
+/// `Err` unless a fingertip Jacobian has 3 rows and is finite.
+fn check_fingertip_jacobian(jacobian: &DMatrix<f64>) -> Result<()> {
     if jacobian.nrows() != 3 {
         return Err(DsError::WrongShape {
             what: "fingertip jacobian",
@@ -146,7 +138,13 @@ pub fn joint_torque(jacobian: &DMatrix<f64>, force: &Vector3<f64>) -> Result<DVe
             got: jacobian.shape(),
         });
     }
-    check_finite("fingertip jacobian", jacobian.as_slice())?;
+    check_finite("fingertip jacobian", jacobian.as_slice())
+}
+
+/// tau = J^T F for a fingertip force (the caller adds null-space and gravity terms).
+/// `Err` unless J has 3 rows.
+pub fn joint_torque(jacobian: &DMatrix<f64>, force: &Vector3<f64>) -> Result<DVector<f64>> {
+    check_fingertip_jacobian(jacobian)?;
     check_finite("fingertip force", force.as_slice())?;
     Ok(jacobian.tr_mul(&DVector::from_column_slice(force.as_slice())))
 }

@@ -21,9 +21,10 @@ const OBJECT_DOFS: [usize; 4] = [
 ///
 /// With [`HandContactModel::one_sided`], a fingertip inside the surface counts as in contact
 /// (distance 0, zero Jacobian row), so a projection moves only the fingertips that are off it.
-/// The engine's contacts are compliant and its joints give under grip: a pressing fingertip
-/// sits 2-4 mm inside the surface by forward kinematics of the measured joints, and the
-/// two-sided model would pull it out of contact.
+/// The engine's contacts are compliant: a pressing fingertip sits inside the surface by
+/// forward kinematics of the measured joints (0.3-0.4 mm in the settled nominal grasp; 2-4 mm
+/// before hand-sim's off-axis link inertia stopped the joints giving), and the two-sided model
+/// would pull it out of contact.
 ///
 /// With [`HandContactModel::pressing`], the distance is measured to a surface `depth` inside
 /// the screwdriver's: a joint-position target projected onto it puts the fingertip that deep

@@ -251,21 +251,15 @@ impl LpDsCorrector {
                 }
             }
         }
-        let jacobians = match self.config.compliance {
-            Compliance::Hand { .. } => Some(model.fingertip_jacobians(&model.kinematics(q)?)?),
-            Compliance::Constant => None,
-        };
+        let jacobians = model.fingertip_jacobians(&model.kinematics(q)?)?;
         for f in 0..3 {
-            attractors[f] += match (&jacobians, self.config.compliance) {
-                (Some(j), Compliance::Hand { joint_stiffness }) => {
-                    let j = DMatrix::from_iterator(
-                        3,
-                        HAND_TASK_DOF,
-                        j[f].columns(0, HAND_TASK_DOF).iter().copied(),
-                    );
+            attractors[f] += match self.config.compliance {
+                Compliance::Hand { joint_stiffness } => {
+                    let hand = jacobians[f].columns(0, HAND_TASK_DOF);
+                    let j = DMatrix::from_iterator(3, HAND_TASK_DOF, hand.iter().copied());
                     pd_compliance(&j, joint_stiffness)? * forces[f]
                 }
-                _ => self.builder.displacement(
+                Compliance::Constant => self.builder.displacement(
                     &gaps[f].contact_point,
                     &gaps[f].outward_normal,
                     &forces[f],

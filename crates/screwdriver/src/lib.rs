@@ -57,7 +57,7 @@ pub use object_geometry::{
 pub use planner::{DiffusionPlanner, Plan, Planner, PlannerConfig};
 pub use pose_tracker::{
     nearest_branch, roll_pitch_yaw, rotation_from_rpy, tilt, Observation, PoseTracker,
-    TrackerRegistration, MAX_TILT,
+    TrackerRegistration, MAX_TILT, MIN_FITNESS,
 };
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};

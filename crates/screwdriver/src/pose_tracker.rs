@@ -112,6 +112,13 @@ impl TrackerRegistration {
 /// than this is a wrong (upside-down) hypothesis.
 pub const MAX_TILT: f64 = 0.5;
 
+/// Smallest fitness (the share of the observed points with a model point within the fine
+/// ICP distance) a first global estimate may have before the upright prior is tried too; the
+/// better-fitting of the two is kept. First frames of 120 validation trials (seeds 5000-5119)
+/// had fitness 0.15 and 0.16 where registration failed (49 and 10 deg off) and 0.48 or more
+/// otherwise.
+pub const MIN_FITNESS: f64 = 0.3;
+
 /// The angle between the object's axis and the world's vertical (rad).
 pub fn tilt(world_from_object: &Isometry3<f64>) -> f64 {
     (world_from_object.rotation * nalgebra::Vector3::z())
@@ -126,7 +133,7 @@ impl PoseTracker {
     /// ones start ICP from the previous estimate (alpha = 0) and sweep again. `upright` is the
     /// screwdriver standing on its tip at yaw 0 (the task's fixed setup, not the state): the
     /// prior of a first estimate whose global registration came out tilted beyond
-    /// [`MAX_TILT`].
+    /// [`MAX_TILT`] or fits worse than [`MIN_FITNESS`].
     pub fn new(
         composite: &Composite,
         camera: CameraConfig,
@@ -211,15 +218,23 @@ impl PoseTracker {
     }
 
     /// Registers a segmented cloud with the previous estimate as the prior (the first: global
-    /// registration, or the upright prior if that came out tilted beyond [`MAX_TILT`]).
+    /// registration; the upright prior instead if that came out tilted beyond [`MAX_TILT`],
+    /// or if it fits better when the global estimate's fitness is below [`MIN_FITNESS`]).
     pub fn register(&mut self, cloud: &PointCloud) -> Result<(Estimate, [f64; 3])> {
         let estimate = match self.previous {
             None => {
                 let global = self.registration.initial.estimate(cloud, None)?;
-                if tilt(&global.world_from_object) > MAX_TILT {
-                    self.registration
+                let tilted = tilt(&global.world_from_object) > MAX_TILT;
+                if tilted || global.fitness < MIN_FITNESS {
+                    let upright = self
+                        .registration
                         .tracking
-                        .estimate(cloud, Some(self.upright))?
+                        .estimate(cloud, Some(self.upright))?;
+                    if tilted || upright.fitness > global.fitness {
+                        upright
+                    } else {
+                        global
+                    }
                 } else {
                     global
                 }

@@ -62,3 +62,44 @@ fn segmented_cloud_lies_on_the_true_surface_and_the_first_estimate_is_close() {
         assert!(rpy[2].abs() <= std::f64::consts::FRAC_PI_2 + 1e-9);
     }
 }
+
+/// First frames of test trials whose global registration fit under MIN_FITNESS (0.14-0.18,
+/// 7-67 deg off, in the campaign of commit 73c3804): the upright prior is tried and kept.
+#[test]
+fn a_first_estimate_that_fits_badly_is_redone_from_the_upright_prior() {
+    use screwdriver::MIN_FITNESS;
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let mut world = assets.world().unwrap();
+    for seed in [27, 31, 60, 114] {
+        world
+            .reset(&InitialState::random(seed, &assets.grasp))
+            .unwrap();
+        let camera = CameraConfig {
+            noise_seed: seed,
+            ..CameraConfig::default()
+        };
+        let mut tracker = PoseTracker::sharing(
+            assets.registration().unwrap(),
+            camera,
+            assets.model.mounting.world_from_screwdriver_base,
+        )
+        .unwrap();
+        let obs = tracker.observe(&world).unwrap();
+        let (roll, pitch, yaw) = roll_pitch_yaw(&world.object_pose());
+        let yaw_error = obs.rpy[2] - nearest_branch(yaw, obs.rpy[2], 2);
+        println!(
+            "seed {seed}: fitness {:.3}, errors roll {:.2} pitch {:.2} yaw {:.2} deg",
+            obs.estimate.fitness,
+            (obs.rpy[0] - roll).to_degrees(),
+            (obs.rpy[1] - pitch).to_degrees(),
+            yaw_error.to_degrees()
+        );
+        assert!(
+            obs.estimate.fitness >= MIN_FITNESS,
+            "seed {seed}: fitness {}",
+            obs.estimate.fitness
+        );
+        assert!((obs.rpy[0] - roll).abs() < 1f64.to_radians(), "seed {seed}");
+        assert!((obs.rpy[1] - pitch).abs() < 1f64.to_radians(), "seed {seed}");
+    }
+}

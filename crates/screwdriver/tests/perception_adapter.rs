@@ -100,6 +100,9 @@ fn a_first_estimate_that_fits_badly_is_redone_from_the_upright_prior() {
             obs.estimate.fitness
         );
         assert!((obs.rpy[0] - roll).abs() < 1f64.to_radians(), "seed {seed}");
-        assert!((obs.rpy[1] - pitch).abs() < 1f64.to_radians(), "seed {seed}");
+        assert!(
+            (obs.rpy[1] - pitch).abs() < 1f64.to_radians(),
+            "seed {seed}"
+        );
     }
 }

@@ -241,9 +241,9 @@ impl LpDsCorrector {
         // force.
         let mut q_plan = *q;
         q_plan[..HAND_TASK_DOF].copy_from_slice(planned);
-        let mut attractors = model.fingertip_positions(&model.kinematics(&q_plan)?);
+        let planned_gaps = contact_model.gaps(&q_plan)?;
+        let mut attractors = planned_gaps.map(|g| g.centre);
         if self.config.base == AttractorBase::PlannedContact {
-            let planned_gaps = contact_model.gaps(&q_plan)?;
             for &f in &touching {
                 let g = &planned_gaps[f];
                 if g.gap > 0.0 {

@@ -24,6 +24,13 @@ pub struct MlpConfig {
     pub layers: usize,
     /// Sinusoidal step-embedding size (default 64).
     pub time_embedding: usize,
+    /// Add a linear map of the noisy trajectory, width x width and zero at the start, to the
+    /// output (default false). At low noise the noise is what the trajectory holds beyond the
+    /// data's span, which a network narrower than the trajectory cannot pass through its
+    /// hidden layers; this map can (a projection off that span). Costs one width x width
+    /// product per call.
+    #[serde(default)]
+    pub linear_skip: bool,
 }
 
 impl Default for MlpConfig {
@@ -32,6 +39,7 @@ impl Default for MlpConfig {
             hidden: 256,
             layers: 3,
             time_embedding: 64,
+            linear_skip: false,
         }
     }
 }
@@ -43,6 +51,7 @@ pub struct MlpDenoiser {
     input: Linear,
     hidden: Vec<Linear>,
     output: Linear,
+    skip: Option<Linear>,
     time_embedding: usize,
 }
 
@@ -69,10 +78,16 @@ pub(crate) fn sinusoidal_frequencies(size: usize) -> Vec<f32> {
 }
 
 impl MlpDenoiser {
-    /// The input layer, the residual hidden layers, the output layer and the step-embedding
-    /// size (for the packed sampling copy).
-    pub(crate) fn layers(&self) -> (&Linear, &[Linear], &Linear, usize) {
-        (&self.input, &self.hidden, &self.output, self.time_embedding)
+    /// The input layer, the residual hidden layers, the output layer, the linear skip and the
+    /// step-embedding size (for the packed sampling copy).
+    pub(crate) fn layers(&self) -> (&Linear, &[Linear], &Linear, Option<&Linear>, usize) {
+        (
+            &self.input,
+            &self.hidden,
+            &self.output,
+            self.skip.as_ref(),
+            self.time_embedding,
+        )
     }
 
     /// Builds the layers under `vb` for trajectories of `width` values and contexts of
@@ -89,10 +104,21 @@ impl MlpDenoiser {
             .map(|i| linear(config.hidden, config.hidden, vb.pp(format!("hidden{i}"))))
             .collect::<candle_core::Result<_>>()?;
         let output = linear(config.hidden, width, vb.pp("output"))?;
+        let skip = if config.linear_skip {
+            let weight = vb.pp("skip").get_with_hints(
+                (width, width),
+                "weight",
+                candle_nn::Init::Const(0.0),
+            )?;
+            Some(Linear::new(weight, None))
+        } else {
+            None
+        };
         Ok(Self {
             input,
             hidden,
             output,
+            skip,
             time_embedding: config.time_embedding,
         })
     }
@@ -106,6 +132,10 @@ impl Denoiser for MlpDenoiser {
         for layer in &self.hidden {
             h = (&h + mish(&layer.forward(&h)?)?)?;
         }
-        self.output.forward(&h)
+        let out = self.output.forward(&h)?;
+        match &self.skip {
+            Some(skip) => out + skip.forward(&x.to_dtype(DType::F32)?)?,
+            None => Ok(out),
+        }
     }
 }

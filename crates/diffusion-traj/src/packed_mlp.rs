@@ -68,6 +68,8 @@ pub(crate) struct PackedMlp {
     input: PackedLinear,
     hidden: Vec<PackedLinear>,
     output: PackedLinear,
+    /// The linear skip from the noisy trajectory to the output, if the MLP has one.
+    skip: Option<PackedLinear>,
     /// The sinusoidal embedding's frequencies (its half size).
     freqs: Vec<f32>,
 }
@@ -89,7 +91,7 @@ impl PackedMlp {
         let arch = Arch::new();
         // Two vectors per panel: with four rows, eight accumulators per block.
         let panel = 2 * arch.dispatch(Lanes);
-        let (input, hidden, output, time_embedding) = net.layers();
+        let (input, hidden, output, skip, time_embedding) = net.layers();
         Ok(Self {
             arch,
             input: PackedLinear::new(input, panel)?,
@@ -98,6 +100,7 @@ impl PackedMlp {
                 .map(|l| PackedLinear::new(l, panel))
                 .collect::<Result<_>>()?,
             output: PackedLinear::new(output, panel)?,
+            skip: skip.map(|l| PackedLinear::new(l, panel)).transpose()?,
             freqs: crate::denoiser::sinusoidal_frequencies(time_embedding),
         })
     }
@@ -122,7 +125,12 @@ impl PackedMlp {
             let y = self.linear(layer, &h, rows);
             h.iter_mut().zip(y).for_each(|(h, y)| *h += mish(y));
         }
-        self.linear(&self.output, &h, rows)
+        let mut out = self.linear(&self.output, &h, rows);
+        if let Some(skip) = &self.skip {
+            let y = self.linear(skip, &x[..rows * width], rows);
+            out.iter_mut().zip(y).for_each(|(o, y)| *o += y);
+        }
+        out
     }
 
     fn linear(&self, layer: &PackedLinear, x: &[f32], rows: usize) -> Vec<f32> {
@@ -237,11 +245,18 @@ mod tests {
     #[test]
     fn packed_forward_matches_candles_forward() {
         // Widths that are not whole panels, and row counts with a partial block.
+        for linear_skip in [false, true] {
+            packed_matches_candle(linear_skip);
+        }
+    }
+
+    fn packed_matches_candle(linear_skip: bool) {
         let (width, context_dim) = (37, 3);
         let config = MlpConfig {
             hidden: 40,
             layers: 2,
             time_embedding: 16,
+            linear_skip,
         };
         let vars = VarMap::new();
         let vb = VarBuilder::from_varmap(&vars, DType::F32, &Device::Cpu);
@@ -285,7 +300,7 @@ mod tests {
                     .fold(0.0f32, f32::max);
                 assert!(
                     worst < 1e-5,
-                    "rows {rows}, t {t}: relative difference {worst}"
+                    "linear skip {linear_skip}, rows {rows}, t {t}: relative difference {worst}"
                 );
             }
         }

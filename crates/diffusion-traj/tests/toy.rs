@@ -33,6 +33,7 @@ fn trained() -> DiffusionModel {
             hidden: 128,
             layers: 2,
             time_embedding: 32,
+            linear_skip: false,
         },
         context_dropout: 0.3,
         clip_denoised: true,
@@ -131,6 +132,7 @@ fn save_load_sample_is_identical_and_bad_files_are_errors() {
             hidden: 32,
             layers: 1,
             time_embedding: 16,
+            linear_skip: true,
         },
         ..Default::default()
     };
@@ -198,6 +200,7 @@ fn save_load_sample_is_identical_and_bad_files_are_errors() {
                 hidden: 16,
                 layers: 1,
                 time_embedding: 16,
+                linear_skip: false,
             },
             ..Default::default()
         },
@@ -257,6 +260,7 @@ fn bad_input_is_an_error() {
                 hidden: 8,
                 layers: 1,
                 time_embedding: 8,
+                linear_skip: false,
             },
             ..Default::default()
         },
@@ -307,6 +311,7 @@ fn clipping_needs_the_stored_data_range() {
             hidden: 8,
             layers: 1,
             time_embedding: 8,
+            linear_skip: false,
         },
         clip_denoised: true,
         ..Default::default()
@@ -348,4 +353,69 @@ fn clipping_needs_the_stored_data_range() {
         .unwrap_err();
     assert!(err.to_string().contains("clip_denoised"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Trajectories of 12 planar points on a 2-dimensional linear subspace of their 24 values:
+/// point k is (z1 cos 0.3k, z2 sin 0.3k) with z standard normal.
+fn subspace_data(n: usize, seed: u64) -> TrajectoryDataset {
+    use rand::{rngs::StdRng, Rng, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut normal = move || {
+        let (u, v): (f64, f64) = (rng.gen_range(1e-9..1.0), rng.gen_range(0.0..1.0));
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    };
+    let samples = (0..n)
+        .map(|_| {
+            let (z1, z2) = (normal(), normal());
+            TrajectorySample {
+                trajectory: (0..12)
+                    .flat_map(|k| {
+                        let a = 0.3 * k as f64;
+                        [z1 * a.cos(), z2 * a.sin()]
+                    })
+                    .collect(),
+                context: Vec::new(),
+            }
+        })
+        .collect();
+    TrajectoryDataset::new(12, 2, 0, 0, samples).unwrap()
+}
+
+/// 24 values through 6 hidden units. At low noise the noise is the trajectory's part off the
+/// data's 2-dimensional span, a linear map of all 24 values that 6 units cannot pass through
+/// and the skip can (though with one coefficient for every noise level, where the best one
+/// grows as the noise falls). Measured: validation loss 0.402 without the skip, 0.322 with;
+/// the weights other than the skip start equal (init seed 0) and the skip starts at zero, so a
+/// skip that did not train would give the same loss.
+#[test]
+fn the_linear_skip_lets_a_network_narrower_than_the_trajectory_denoise() {
+    let data = subspace_data(2000, 4);
+    let loss = |linear_skip: bool| {
+        let config = ModelConfig {
+            steps: 64,
+            mlp: MlpConfig {
+                hidden: 6,
+                layers: 1,
+                time_embedding: 8,
+                linear_skip,
+            },
+            gaussian_skip: true,
+            ..Default::default()
+        };
+        let mut model = DiffusionModel::new(&data, config).unwrap();
+        let train = TrainConfig {
+            steps: 1500,
+            batch: 128,
+            learning_rate: 3e-3,
+            ..Default::default()
+        };
+        model
+            .train(&data, &train)
+            .unwrap()
+            .best_validation_loss
+            .unwrap()
+    };
+    let (without, with) = (loss(false), loss(true));
+    println!("validation loss without the skip {without:.4}, with {with:.4}");
+    assert!(with < 0.9 * without, "without {without:.4}, with {with:.4}");
 }

@@ -11,15 +11,19 @@ use crate::demos::DemoFile;
 use crate::error::{Result, TaskError};
 use crate::layout::{HORIZON, STATE_DIM, STEP_DIM};
 
-/// The task's model: cosine schedule, 256 steps, MLP 256 x 3 (the fast default denoiser; the
-/// U-Net is not in diffusion-traj yet) with the Gaussian skip (a trajectory has 481 values,
-/// more than the hidden width), no context.
+/// The task's model: cosine schedule, 256 steps, MLP 256 x 3 (the fast denoiser), no context.
+/// A trajectory has 481 values, more than the hidden width, so both skips are on: the Gaussian
+/// skip for high noise, the linear skip for low noise. Without the linear skip (the model
+/// shipped before), samples from the demonstrations' start states had first actions off by
+/// 0.038 rad against the demonstrations' mean |a_0| of 0.076, and a per-step yaw error of 3.2
+/// rad; with it, 0.017 and 0.17 (`examples/plan_quality.rs`, 100 demonstrations).
 pub fn task_model_config() -> ModelConfig {
     ModelConfig {
         mlp: MlpConfig {
             hidden: 256,
             layers: 3,
             time_embedding: 64,
+            linear_skip: true,
         },
         gaussian_skip: true,
         ..ModelConfig::default()

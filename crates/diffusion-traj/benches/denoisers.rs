@@ -1,6 +1,6 @@
 //! The reference shape (16 candidates, horizon 13, 37 values: 16 state + 21 action dims):
-//! DDIM-16 sampling and training steps (batch 256) for the MLP and the temporal U-Net at
-//! their default sizes.
+//! DDIM-16 sampling and training steps (batch 256) for the MLP (with and without the linear
+//! skip) and the temporal U-Net at their default sizes.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -25,12 +25,17 @@ fn data() -> TrajectoryDataset {
 fn bench(c: &mut Criterion) {
     let data = data();
     let start: Vec<f64> = data.samples[0].trajectory[..STATE].to_vec();
-    for (name, unet) in [
-        ("MLP 256x3", None),
-        ("U-Net d=32", Some(UNetConfig::default())),
+    for (name, unet, linear_skip) in [
+        ("MLP 256x3", None, false),
+        ("MLP 256x3 + linear skip", None, true),
+        ("U-Net d=32", Some(UNetConfig::default()), false),
     ] {
         let config = ModelConfig {
             unet,
+            mlp: MlpConfig {
+                linear_skip,
+                ..MlpConfig::default()
+            },
             ..Default::default()
         };
         let mut model = DiffusionModel::new(&data, config.clone()).unwrap();

@@ -92,6 +92,10 @@ enum Command {
         /// Continue the campaign in --out instead of refusing to overwrite it.
         #[arg(long)]
         resume: bool,
+        /// How far inside the screwdriver's surface the projection puts the fingertips (mm;
+        /// default 4, `PRESS_DEPTH`).
+        #[arg(long, default_value_t = 1e3 * screwdriver::PRESS_DEPTH)]
+        press_depth_mm: f64,
     },
     /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory.
     Report {
@@ -159,7 +163,8 @@ fn main() -> anyhow::Result<()> {
             jobs,
             out,
             resume,
-        } => experiment(&methods, trials, seed, jobs, out, resume),
+            press_depth_mm,
+        } => experiment(&methods, trials, seed, jobs, out, resume, press_depth_mm),
         Command::Report { dir } => report(&dir),
         Command::Demos {
             episodes,
@@ -316,11 +321,19 @@ fn experiment(
     jobs: usize,
     out: PathBuf,
     resume: bool,
+    press_depth_mm: f64,
 ) -> anyhow::Result<()> {
     let methods = parse_methods(methods)?;
+    if !(press_depth_mm.is_finite() && press_depth_mm >= 0.0) {
+        anyhow::bail!("--press-depth-mm must be finite and >= 0, got {press_depth_mm}");
+    }
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
-    let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
+    let loop_config = LoopConfig {
+        press_depth_m: 1e-3 * press_depth_mm,
+        ..LoopConfig::default()
+    };
+    let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
     let config = CampaignConfig {
         methods: methods.clone(),
         trials,

@@ -1,0 +1,58 @@
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+//! The shipped model against the expert it was trained on, from grasps it never saw.
+
+use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use hand_sim::{InitialState, Simulator, TaskLayout, HAND_TASK_DOF};
+use screwdriver::{
+    canonical_state, default_model_dir, expert_step, half_turn_shift, DiffusionPlanner,
+    ExpertConfig, HandContactModel, Planner, PlannerConfig, TaskAssets,
+};
+
+/// The demonstrations use seeds 1,000,000 to 1,001,699; these start states are new. For each,
+/// the settled grasp's first expert action (what a demonstration would start with) against
+/// the chosen plan's first action, both from the true state. Measured: 0.241 of the expert's
+/// action size with the shipped model, 0.904 with the previous one (no linear skip).
+#[test]
+fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+    let mut lp = MarginSolver::new(LpConfig::default()).unwrap();
+    let config = ExpertConfig::default();
+    let (mut error, mut size) = (0.0, 0.0);
+    for seed in 7_000_000..7_000_008u64 {
+        let mut world = assets.world().unwrap();
+        let q = world
+            .reset(&InitialState::random(seed, &assets.grasp))
+            .unwrap()
+            .q;
+        let yaw_target = q[TaskLayout::YAW] + config.goal_yaw / 12.0;
+        let expert = expert_step(
+            &assets.model,
+            &contact_model,
+            &q,
+            yaw_target,
+            &config,
+            assets.sim.joint_stiffness,
+            &mut lp,
+        )
+        .unwrap();
+        let plan = planner
+            .plan(
+                &canonical_state(&q, half_turn_shift(q[TaskLayout::YAW])),
+                seed,
+            )
+            .unwrap();
+        for i in 0..HAND_TASK_DOF {
+            let want = expert.targets[i] - q[i];
+            error += (plan.rows[0].action[i] - want).abs();
+            size += want.abs();
+        }
+    }
+    let ratio = error / size;
+    println!("first action: mean |plan - expert| / mean |expert| = {ratio:.3}");
+    assert!(
+        ratio < 0.35,
+        "the plan's first action is off by {ratio:.3} of the expert's"
+    );
+}

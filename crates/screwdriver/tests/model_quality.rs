@@ -2,7 +2,7 @@
 //! The shipped model against the expert it was trained on, from grasps it never saw.
 
 use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
-use hand_sim::{InitialState, Simulator, TaskLayout, HAND_TASK_DOF};
+use hand_sim::{InitialState, Simulator, TaskLayout};
 use screwdriver::{
     canonical_state, default_model_dir, expert_step, half_turn_shift, DiffusionPlanner,
     ExpertConfig, HandContactModel, Planner, PlannerConfig, TaskAssets,
@@ -43,9 +43,10 @@ fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
                 seed,
             )
             .unwrap();
-        for i in 0..HAND_TASK_DOF {
-            let want = expert.targets[i] - q[i];
-            error += (plan.rows[0].action[i] - want).abs();
+        let planned = plan.rows[0].action;
+        for ((target, q), planned) in expert.targets.iter().zip(&q).zip(&planned) {
+            let want = target - q;
+            error += (planned - want).abs();
             size += want.abs();
         }
     }

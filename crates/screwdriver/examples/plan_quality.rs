@@ -28,6 +28,7 @@ fn main() -> anyhow::Result<()> {
     let mut action_size = 0.0;
     let (mut first_err, mut first_size) = (0.0, 0.0);
     let mut chosen_final_err = 0.0;
+    let mut spread = 0.0;
     for e in demos.kept().take(n) {
         let rows: Vec<TrajectoryRow> = (0..HORIZON)
             .filter_map(|k| TrajectoryRow::read(&e.trajectory, k))
@@ -42,18 +43,22 @@ fn main() -> anyhow::Result<()> {
         first_err += l1(&rows[0].action, &plan.rows[0].action);
         first_size += l1(&rows[0].action, &[0.0; 12]);
         for (d, p) in rows.iter().zip(&plan.rows).take(HORIZON - 1) {
-            action_size += d.action.iter().map(|v| v.abs()).sum::<f64>() / 12.0;
-            action_err += d
-                .action
-                .iter()
-                .zip(&p.action)
-                .map(|(a, b)| (a - b).abs())
-                .sum::<f64>()
-                / 12.0;
+            action_size += l1(&d.action, &[0.0; 12]);
+            action_err += l1(&d.action, &p.action);
         }
+        // The same 16 candidates the plan chose from (same seed), for their predicted turns.
         let samples = planner
             .model()
             .sample(&q0, None, 16, config.sampler, 1.0, e.seed)?;
+        let finals: Vec<f64> = samples
+            .iter()
+            .filter_map(|s| TrajectoryRow::read(s, HORIZON - 1))
+            .map(|r| r.state[yaw] - q0[yaw])
+            .collect();
+        let mean = finals.iter().sum::<f64>() / finals.len().max(1) as f64;
+        spread += (finals.iter().map(|v| (v - mean).powi(2)).sum::<f64>()
+            / finals.len().max(1) as f64)
+            .sqrt();
         for s in &samples {
             let pr: Vec<TrajectoryRow> = (0..HORIZON)
                 .filter_map(|k| TrajectoryRow::read(s, k))
@@ -68,6 +73,10 @@ fn main() -> anyhow::Result<()> {
         count += 1;
     }
     let m = count as f64;
+    println!(
+        "candidates' predicted final turn: mean standard deviation across the 16, {:.3} rad",
+        spread / m
+    );
     println!(
         "first action: mean |plan's - demo's| {:.4} rad, demo's mean |action| {:.4}",
         first_err / m,

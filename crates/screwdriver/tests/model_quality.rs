@@ -3,6 +3,7 @@
 
 use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout};
+use screwdriver::layout::EPISODE_STEPS;
 use screwdriver::{
     canonical_state, default_model_dir, expert_step, half_turn_shift, DiffusionPlanner,
     ExpertConfig, HandContactModel, Planner, PlannerConfig, TaskAssets,
@@ -26,7 +27,7 @@ fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
             .reset(&InitialState::random(seed, &assets.grasp))
             .unwrap()
             .q;
-        let yaw_target = q[TaskLayout::YAW] + config.goal_yaw / 12.0;
+        let yaw_target = q[TaskLayout::YAW] + config.goal_yaw / EPISODE_STEPS as f64;
         let expert = expert_step(
             &assets.model,
             &contact_model,

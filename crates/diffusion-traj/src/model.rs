@@ -142,6 +142,23 @@ impl DiffusionModel {
         &self.meta
     }
 
+    /// Turns x0 clipping ([`crate::ModelConfig::clip_denoised`]) on or off for sampling; it
+    /// changes no weight, only how [`DiffusionModel::sample`] steps. `Err` when turning it on
+    /// for a model whose normaliser stores no data range (metadata written before the range
+    /// was stored); the model is then left as it was.
+    pub fn set_clip_denoised(&mut self, on: bool) -> Result<()> {
+        let n = &self.meta.normalizer;
+        if on && (n.low.len() != self.meta.dim || n.high.len() != self.meta.dim) {
+            return Err(DiffusionError::InvalidParameter {
+                name: "clip_denoised",
+                value: 1.0,
+                reason: "the normaliser stores no data range (fit before it was stored)",
+            });
+        }
+        self.meta.config.clip_denoised = on;
+        Ok(())
+    }
+
     pub(crate) fn check_shapes(&self, data: &TrajectoryDataset) -> Result<()> {
         let m = &self.meta;
         if (data.horizon, data.dim, data.condition_dim, data.context_dim)

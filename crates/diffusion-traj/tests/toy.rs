@@ -352,7 +352,56 @@ fn clipping_needs_the_stored_data_range() {
         .sample(&[0.0, 0.0], None, 3, Sampler::Ddpm, 1.0, 0)
         .unwrap_err();
     assert!(err.to_string().contains("clip_denoised"), "{err}");
+    // Switched at sampling time: on is refused without the range, off samples.
+    let mut old = old;
+    let err = old.set_clip_denoised(true).unwrap_err();
+    assert!(err.to_string().contains("clip_denoised"), "{err}");
+    old.set_clip_denoised(false).unwrap();
+    assert!(!old.metadata().config.clip_denoised);
+    assert_eq!(
+        old.sample(&[0.0, 0.0], None, 3, Sampler::Ddpm, 1.0, 0)
+            .unwrap()
+            .len(),
+        3
+    );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn clipping_switched_on_at_sampling_keeps_samples_in_the_data_range() {
+    let data = dataset(50, 4);
+    let config = ModelConfig {
+        steps: 8,
+        mlp: MlpConfig {
+            hidden: 8,
+            layers: 1,
+            time_embedding: 8,
+            linear_skip: false,
+        },
+        ..Default::default()
+    };
+    // Untrained, so its unclipped samples stray far outside the data.
+    let mut model = DiffusionModel::new(&data, config).unwrap();
+    model.set_clip_denoised(true).unwrap();
+    assert!(model.metadata().config.clip_denoised);
+    let n = model.metadata().normalizer.clone();
+    let sampled = model
+        .sample(&[0.0, 0.0], None, 16, Sampler::Ddpm, 1.0, 0)
+        .unwrap();
+    for s in &sampled {
+        // The conditioned first values are replaced; the rest come from the last clipped x0.
+        for (i, v) in s.iter().enumerate().skip(2) {
+            let d = i % 2;
+            let (lo, hi) = (
+                n.low[d] * n.std[d] + n.mean[d],
+                n.high[d] * n.std[d] + n.mean[d],
+            );
+            assert!(
+                *v >= lo - 1e-4 && *v <= hi + 1e-4,
+                "value {i} = {v} outside [{lo}, {hi}]"
+            );
+        }
+    }
 }
 
 /// Trajectories of 12 planar points on a 2-dimensional linear subspace of their 24 values:

@@ -14,10 +14,13 @@ fn main() -> anyhow::Result<()> {
     ))?;
     let model = arg(2).map_or_else(default_model_dir, std::path::PathBuf::from);
     let n: usize = arg(3).map_or(Ok(100), |s| s.parse())?;
-    // PLAN_SAMPLER=ddpm samples with all 256 steps instead of the default DDIM-16.
+    // PLAN_SAMPLER=ddpm samples with all 256 steps instead of the default DDIM-16 (with x0
+    // clipping, without which the shipped model's DDPM samples diverge; PlannerConfig's
+    // clip_denoised).
     let config = match std::env::var("PLAN_SAMPLER").as_deref() {
         Ok("ddpm") => PlannerConfig {
             sampler: diffusion_traj::Sampler::Ddpm,
+            clip_denoised: Some(true),
             ..PlannerConfig::default()
         },
         _ => PlannerConfig::default(),

@@ -63,7 +63,7 @@ enum Command {
         /// First seed.
         #[arg(long, default_value_t = 0)]
         seed: u64,
-        /// DDIM steps of the planner (0: DDPM over all 256 steps).
+        /// DDIM steps of the planner (0: DDPM over all 256 steps, with x0 clipping).
         #[arg(long, default_value_t = 16)]
         ddim_steps: usize,
         /// LP + DS balances gravity with the tip as a support (beyond the paper).
@@ -268,6 +268,7 @@ fn compare(
         &default_model_dir(),
         PlannerConfig {
             sampler,
+            clip_denoised: (ddim_steps == 0).then_some(true),
             ..PlannerConfig::default()
         },
     )?;

@@ -58,6 +58,11 @@ pub struct PlannerConfig {
     pub goal_yaw: f64,
     /// Weight of |roll| + |pitch| at the end in the cost (default 1).
     pub tilt_weight: f64,
+    /// Clip each step's predicted x0 to the training data's range (None, the default: as the
+    /// model was trained, which for the shipped model is off). DDPM over all 256 steps needs
+    /// it: the cosine schedule's last alpha_bar is 3.7e-8, and the shipped model's unclipped
+    /// DDPM samples diverge (actions of 1e17 rad); DDIM-16 starts at alpha_bar 0.0083.
+    pub clip_denoised: Option<bool>,
 }
 
 impl Default for PlannerConfig {
@@ -71,6 +76,7 @@ impl Default for PlannerConfig {
             guidance: 1.0,
             goal_yaw: -std::f64::consts::FRAC_PI_2,
             tilt_weight: 1.0,
+            clip_denoised: None,
         }
     }
 }
@@ -110,13 +116,17 @@ impl DiffusionPlanner {
         Self::new(model, config)
     }
 
-    /// Wraps a model; `Err` if there are no candidates.
-    pub fn new(model: DiffusionModel, config: PlannerConfig) -> Result<Self> {
+    /// Wraps a model; `Err` if there are no candidates, or if `clip_denoised` asks for
+    /// clipping and the model stores no data range.
+    pub fn new(mut model: DiffusionModel, config: PlannerConfig) -> Result<Self> {
         if config.candidates == 0 {
             return Err(TaskError::Invalid {
                 name: "planner candidates",
                 reason: "must be >= 1".into(),
             });
+        }
+        if let Some(on) = config.clip_denoised {
+            model.set_clip_denoised(on)?;
         }
         Ok(Self { model, config })
     }

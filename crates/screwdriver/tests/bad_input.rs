@@ -66,6 +66,23 @@ fn missing_or_corrupt_model_files_are_named() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("candidates"), "{err}");
+    // x0 clipping asked of metadata that stores no data range.
+    let mut meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shipped.join("model.json")).unwrap())
+            .unwrap();
+    let normalizer = meta["normalizer"].as_object_mut().unwrap();
+    normalizer.remove("low");
+    normalizer.remove("high");
+    std::fs::write(dir.join("model.json"), meta.to_string()).unwrap();
+    let config = PlannerConfig {
+        clip_denoised: Some(true),
+        ..PlannerConfig::default()
+    };
+    let err = DiffusionPlanner::load(&dir, config)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("clip_denoised"), "{err}");
+    assert!(DiffusionPlanner::load(&dir, PlannerConfig::default()).is_ok());
 }
 
 #[test]

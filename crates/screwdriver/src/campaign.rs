@@ -51,6 +51,126 @@ pub fn trials_path(dir: &Path) -> PathBuf {
     dir.join("trials.jsonl")
 }
 
+/// The campaign's settings file in `dir`, written when it starts.
+pub fn settings_path(dir: &Path) -> PathBuf {
+    dir.join("campaign.json")
+}
+
+/// The settings that decide a campaign's trials (`DIR/campaign.json`): a resumed campaign
+/// must be run with the same ones, or its trials would not be paired and comparable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CampaignSettings {
+    /// Method names, in run order.
+    pub methods: Vec<String>,
+    /// Seed of trial 0.
+    pub seed: u64,
+    /// The loop's steps per episode.
+    pub steps: usize,
+    /// The loop's step length (s).
+    pub step_secs: f64,
+    /// The projection's press depth (m).
+    pub press_depth_m: f64,
+}
+
+impl CampaignSettings {
+    /// The settings of `config` run by `closed_loop`.
+    pub fn of(closed_loop: &ClosedLoop<'_>, config: &CampaignConfig) -> Self {
+        let l = closed_loop.config();
+        Self {
+            methods: config
+                .methods
+                .iter()
+                .map(|m| m.name().to_string())
+                .collect(),
+            seed: config.seed,
+            steps: l.steps,
+            step_secs: l.step_secs,
+            press_depth_m: l.press_depth_m,
+        }
+    }
+
+    /// `Err` naming the first setting in which `self` (this run's) differs from `recorded`.
+    fn check_against(&self, recorded: &Self, path: &Path) -> Result<()> {
+        let differs = |name: &str, was: String, now: String| {
+            Err(file_error(
+                path,
+                format!("the campaign ran with {name} {was}, this run asks for {now}: resume it with the same settings or use another --out"),
+            ))
+        };
+        if self.methods != recorded.methods {
+            return differs(
+                "methods",
+                recorded.methods.join(","),
+                self.methods.join(","),
+            );
+        }
+        if self.seed != recorded.seed {
+            return differs("seed", recorded.seed.to_string(), self.seed.to_string());
+        }
+        if (self.steps, self.step_secs) != (recorded.steps, recorded.step_secs) {
+            return differs(
+                "steps x step length",
+                format!("{} x {} s", recorded.steps, recorded.step_secs),
+                format!("{} x {} s", self.steps, self.step_secs),
+            );
+        }
+        if self.press_depth_m != recorded.press_depth_m {
+            return differs(
+                "press depth",
+                format!("{} mm", 1e3 * recorded.press_depth_m),
+                format!("{} mm", 1e3 * self.press_depth_m),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// Checks a resumed campaign against what it recorded: its settings file if it has one (older
+/// campaigns have none), and in any case each recorded trial's seed and methods.
+fn check_resume(settings: &CampaignSettings, dir: &Path, done: &[TrialRecord]) -> Result<()> {
+    let path = settings_path(dir);
+    if path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
+        let recorded: CampaignSettings = serde_json::from_str(&text)
+            .map_err(|e| file_error(&path, format!("not a campaign settings file: {e}")))?;
+        settings.check_against(&recorded, &path)?;
+    }
+    let trials = trials_path(dir);
+    for t in done {
+        if t.seed != settings.seed + t.trial as u64 {
+            return Err(file_error(
+                &trials,
+                format!(
+                    "trial {} ran from seed {}, but --seed {} gives it {}: resume with the campaign's seed",
+                    t.trial,
+                    t.seed,
+                    settings.seed,
+                    settings.seed + t.trial as u64
+                ),
+            ));
+        }
+        let ran = t
+            .episodes
+            .iter()
+            .map(|e| e.method.as_str())
+            .chain(t.failures.iter().map(|(m, _)| m.as_str()));
+        if let Some(other) = ran
+            .into_iter()
+            .find(|m| !settings.methods.iter().any(|s| s == m))
+        {
+            return Err(file_error(
+                &trials,
+                format!(
+                    "trial {} ran method {other}, which is not in this run's {}",
+                    t.trial,
+                    settings.methods.join(",")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Reads the trials recorded in `path`, sorted by trial index (the file is in completion
 /// order); a last line cut by an interruption is skipped (that trial is run again). `Err` naming the file if an earlier line is not a trial.
 pub fn read_trials(path: &Path) -> Result<Vec<TrialRecord>> {
@@ -83,18 +203,29 @@ pub fn run_campaign(
     }
     std::fs::create_dir_all(&config.out).map_err(|e| file_error(&config.out, e))?;
     let path = trials_path(&config.out);
+    let settings = CampaignSettings::of(closed_loop, config);
     let mut done = Vec::new();
-    if path.exists() {
+    let resuming = path.exists();
+    if resuming {
         if !config.resume {
             return Err(file_error(&path, "exists: pass --resume to continue it"));
         }
         done = read_trials(&path)?;
+        check_resume(&settings, &config.out, &done)?;
         // Drop a partial last line so appends start on a fresh line.
         let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
         if !text.is_empty() && !text.ends_with('\n') {
             let keep = text.rfind('\n').map_or(0, |i| i + 1);
             std::fs::write(&path, &text[..keep]).map_err(|e| file_error(&path, e))?;
         }
+    }
+    // A new campaign's settings replace any left by one that never finished a trial; a resumed
+    // campaign's are checked above, and written if it predates the file.
+    let settings_file = settings_path(&config.out);
+    if !resuming || !settings_file.exists() {
+        let text =
+            serde_json::to_string_pretty(&settings).map_err(|e| file_error(&settings_file, e))?;
+        std::fs::write(&settings_file, text).map_err(|e| file_error(&settings_file, e))?;
     }
     let finished: BTreeSet<usize> = done.iter().map(|t| t.trial).collect();
     let todo: Vec<usize> = (0..config.trials)

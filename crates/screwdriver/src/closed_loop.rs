@@ -106,6 +106,11 @@ impl<'a> ClosedLoop<'a> {
         }
     }
 
+    /// The loop's settings.
+    pub fn config(&self) -> &LoopConfig {
+        &self.config
+    }
+
     /// One episode of `method` from the random initial state of `seed`, diffusion noise from
     /// `noise_seed`. A drop ends the episode early (recorded, not an error).
     pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {

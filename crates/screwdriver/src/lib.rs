@@ -39,7 +39,10 @@ mod report;
 mod task_world;
 mod training;
 
-pub use campaign::{read_trials, run_campaign, trials_path, CampaignConfig, TrialRecord};
+pub use campaign::{
+    read_trials, run_campaign, settings_path, trials_path, CampaignConfig, CampaignSettings,
+    TrialRecord,
+};
 pub use closed_loop::{ClosedLoop, LoopConfig, PRESS_DEPTH};
 pub use demos::{collect_demos, expert_episode, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 pub use error::{Result, TaskError};

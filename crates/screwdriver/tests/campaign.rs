@@ -1,8 +1,9 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use screwdriver::{
-    default_model_dir, read_trials, run_campaign, summarise, trials_path, write_figures,
-    CampaignConfig, ClosedLoop, DiffusionPlanner, LoopConfig, Method, PlannerConfig, TaskAssets,
+    default_model_dir, read_trials, run_campaign, settings_path, summarise, trials_path,
+    write_figures, CampaignConfig, ClosedLoop, DiffusionPlanner, LoopConfig, Method, PlannerConfig,
+    TaskAssets,
 };
 
 #[test]
@@ -89,6 +90,54 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         t
     };
     assert_eq!(strip(again(cut_trial.trial)), strip(cut_trial));
+    // A resume with other settings is refused before any trial runs, and the file is kept.
+    let before = std::fs::read_to_string(&path).unwrap();
+    let refused = |loop_: &ClosedLoop<'_>, c: &CampaignConfig| {
+        let err = run_campaign(loop_, c, &|_, _, _| panic!("no trial may run"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
+        err
+    };
+    let recorded: screwdriver::CampaignSettings =
+        serde_json::from_str(&std::fs::read_to_string(settings_path(&dir)).unwrap()).unwrap();
+    assert_eq!(recorded.seed, 40);
+    assert_eq!(recorded.methods, ["baseline", "projection"]);
+    let other_seed = CampaignConfig {
+        seed: 41,
+        ..config.clone()
+    };
+    let err = refused(&closed_loop, &other_seed);
+    assert!(
+        err.contains("campaign.json") && err.contains("seed 40"),
+        "{err}"
+    );
+    let other_methods = CampaignConfig {
+        methods: vec![Method::Baseline, Method::LpDs],
+        ..config.clone()
+    };
+    let err = refused(&closed_loop, &other_methods);
+    assert!(err.contains("methods baseline,projection"), "{err}");
+    let deeper = ClosedLoop::new(
+        &assets,
+        &planner,
+        LoopConfig {
+            steps: 1,
+            press_depth_m: 0.006,
+            ..LoopConfig::default()
+        },
+    );
+    let err = refused(&deeper, &config);
+    assert!(err.contains("press depth 4 mm"), "{err}");
+    // A campaign from before the settings file: the trials' own seeds and methods are checked.
+    std::fs::remove_file(settings_path(&dir)).unwrap();
+    let err = refused(&closed_loop, &other_seed);
+    assert!(
+        err.contains("trials.jsonl") && err.contains("seed"),
+        "{err}"
+    );
+    let err = refused(&closed_loop, &other_methods);
+    assert!(err.contains("method projection"), "{err}");
     // The report: a row per method, the baseline's improvement 0, figures written.
     let methods = vec!["baseline".to_string(), "projection".to_string()];
     let summary = summarise(&all, &methods);

@@ -29,6 +29,11 @@ pub struct MethodSummary {
     pub drop_rate: f64,
     /// Share of (step, fingertip) pairs in contact after the step.
     pub contacts_held: f64,
+    /// Mean fingertip normal force after each step, over every (step, fingertip) pair (N;
+    /// NaN for records without forces).
+    pub grip_n: f64,
+    /// 95th percentile of the same forces (N).
+    pub grip_p95_n: f64,
     /// Mean |third difference| of the measured hand joints over steps (rad per step^3).
     pub jerk: f64,
     /// Median per-step time of perception, planning, correction, and their sum (ms).
@@ -67,6 +72,14 @@ pub struct Summary {
 
 fn turned(e: &EpisodeRecord) -> f64 {
     -e.final_yaw_change
+}
+
+/// The 95th percentile (the value at rank floor(0.95 n) of the sorted values; NaN if empty).
+fn percentile_95(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v.get(((v.len() as f64) * 0.95) as usize)
+        .copied()
+        .unwrap_or(f64::NAN)
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -146,6 +159,11 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
     let base_mean = mean(&paired.iter().map(|p| p.1).collect::<Vec<_>>());
     let wins = paired.iter().filter(|(m, b)| m > b).count();
     let steps: Vec<&crate::record::StepRecord> = eps.iter().flat_map(|e| &e.steps).collect();
+    let forces: Vec<f64> = steps
+        .iter()
+        .filter_map(|s| s.normal_forces)
+        .flatten()
+        .collect();
     let stage = |f: &dyn Fn(&crate::record::StageMs) -> f64| {
         median(steps.iter().map(|s| f(&s.ms)).collect())
     };
@@ -159,6 +177,8 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
         win_share: wins as f64 / paired.len().max(1) as f64,
         drop_rate: eps.iter().filter(|e| e.dropped).count() as f64 / eps.len().max(1) as f64,
         contacts_held: mean(&eps.iter().map(|e| e.contact_share()).collect::<Vec<_>>()),
+        grip_n: mean(&forces),
+        grip_p95_n: percentile_95(forces.clone()),
         jerk: mean(&eps.iter().map(|e| jerk(e)).collect::<Vec<_>>()),
         median_ms: [
             stage(&|m| m.perception),
@@ -186,12 +206,8 @@ fn pose_errors(trials: &[TrialRecord]) -> PoseErrors {
         .flat_map(|e| &e.steps)
         .collect();
     let deg = |v: Vec<f64>| mean(&v).to_degrees();
-    let mut yaw: Vec<f64> = steps.iter().map(|s| s.yaw_error.abs()).collect();
-    yaw.sort_by(f64::total_cmp);
-    let p95 = yaw
-        .get(((yaw.len() as f64) * 0.95) as usize)
-        .copied()
-        .unwrap_or(f64::NAN);
+    let yaw: Vec<f64> = steps.iter().map(|s| s.yaw_error.abs()).collect();
+    let p95 = percentile_95(yaw.clone());
     PoseErrors {
         steps: steps.len(),
         roll_deg: deg(steps
@@ -216,6 +232,15 @@ fn paper_column(method: &str) -> &'static str {
     }
 }
 
+/// A force for the table, "-" when the records have none.
+fn newtons(f: f64) -> String {
+    if f.is_finite() {
+        format!("{f:.1}")
+    } else {
+        "-".to_string()
+    }
+}
+
 impl Summary {
     /// The table as Markdown.
     pub fn markdown(&self) -> String {
@@ -223,11 +248,11 @@ impl Summary {
             "{} trials. Turned = minus the final yaw change (rad; the goal is 1.571).\n\n",
             self.trials
         );
-        s.push_str("| method | turned (95% CI) | vs baseline | wins | drops | contacts held | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
-        s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+        s.push_str("| method | turned (95% CI) | vs baseline | wins | drops | contacts held | grip N: mean, p95 | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
+        s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
         for m in &self.methods {
             s.push_str(&format!(
-                "| {} | {:.3} ({:.3}, {:.3}) | {:+.3} ({:+.1}%) | {:.1}% | {:.1}% | {:.1}% | {:.4} | {:.1}, {:.1}, {:.2}, {:.1} | {:.0} | {} | {} |\n",
+                "| {} | {:.3} ({:.3}, {:.3}) | {:+.3} ({:+.1}%) | {:.1}% | {:.1}% | {:.1}% | {}, {} | {:.4} | {:.1}, {:.1}, {:.2}, {:.1} | {:.0} | {} | {} |\n",
                 m.method,
                 m.mean_turned,
                 m.turned_ci95.0,
@@ -237,6 +262,8 @@ impl Summary {
                 100.0 * m.win_share,
                 100.0 * m.drop_rate,
                 100.0 * m.contacts_held,
+                newtons(m.grip_n),
+                newtons(m.grip_p95_n),
                 m.jerk,
                 m.median_ms[0],
                 m.median_ms[1],

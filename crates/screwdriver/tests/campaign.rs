@@ -145,6 +145,34 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     assert_eq!(summary.methods.len(), 2);
     assert_eq!(summary.methods[0].improvement, 0.0);
     assert!(summary.markdown().contains("| projection |"));
+    // The grip: the settled grasp presses (the demonstrations' grip is 8 N per fingertip).
+    for m in &summary.methods {
+        assert!(
+            m.grip_n > 1.0 && m.grip_n < 40.0 && m.grip_p95_n >= m.grip_n,
+            "{}: {} {}",
+            m.method,
+            m.grip_n,
+            m.grip_p95_n
+        );
+    }
+    // Records from before the forces were recorded read, and their grip is shown as "-".
+    let mut old = all.clone();
+    for t in &mut old {
+        for e in &mut t.episodes {
+            for st in &mut e.steps {
+                st.normal_forces = None;
+            }
+        }
+    }
+    let line = serde_json::to_string(&old[0])
+        .unwrap()
+        .replace(",\"normal_forces\":null", "");
+    assert!(!line.contains("normal_forces"));
+    let reread: screwdriver::TrialRecord = serde_json::from_str(&line).unwrap();
+    assert_eq!(reread, old[0]);
+    let old_summary = summarise(&old, &methods);
+    assert!(old_summary.methods[0].grip_n.is_nan());
+    assert!(old_summary.markdown().contains("| -, - |"));
     let figures = write_figures(&all, &methods, &dir).unwrap();
     assert!(figures
         .iter()

@@ -70,6 +70,10 @@ pub struct CampaignSettings {
     pub step_secs: f64,
     /// The projection's press depth (m).
     pub press_depth_m: f64,
+    /// Upright's press depth (m; absent in settings written before it was separate, when it
+    /// was `press_depth_m`).
+    #[serde(default)]
+    pub upright_press_depth_m: Option<f64>,
 }
 
 impl CampaignSettings {
@@ -86,6 +90,7 @@ impl CampaignSettings {
             steps: l.steps,
             step_secs: l.step_secs,
             press_depth_m: l.press_depth_m,
+            upright_press_depth_m: Some(l.upright_depth()),
         }
     }
 
@@ -119,6 +124,14 @@ impl CampaignSettings {
                 "press depth",
                 format!("{} mm", 1e3 * recorded.press_depth_m),
                 format!("{} mm", 1e3 * self.press_depth_m),
+            );
+        }
+        let upright = |s: &Self| s.upright_press_depth_m.unwrap_or(s.press_depth_m);
+        if upright(self) != upright(recorded) {
+            return differs(
+                "upright press depth",
+                format!("{} mm", 1e3 * upright(recorded)),
+                format!("{} mm", 1e3 * upright(self)),
             );
         }
         Ok(())

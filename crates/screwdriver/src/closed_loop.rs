@@ -37,6 +37,10 @@ pub struct LoopConfig {
     /// force under position control; one `d` inside presses with about the fingertip's PD
     /// stiffness times d.
     pub press_depth_m: f64,
+    /// The same for [`Method::Upright`] alone (m; default None: `press_depth_m`). Upright's
+    /// targets lie on the upright screwdriver, so a deeper press squeezes the handle back
+    /// upright instead of tipping it further (docs/RESULTS.md, "Pressing harder").
+    pub upright_press_depth_m: Option<f64>,
     /// The LP + DS correction (default: the paper's LP, K_x and DS).
     pub lp_ds: LpDsConfig,
     /// The expert (default: -pi/2 over the episode).
@@ -51,9 +55,17 @@ impl Default for LoopConfig {
             camera: CameraConfig::default(),
             projector: ProjectorConfig::default(),
             press_depth_m: PRESS_DEPTH,
+            upright_press_depth_m: None,
             lp_ds: LpDsConfig::default(),
             expert: ExpertConfig::default(),
         }
+    }
+}
+
+impl LoopConfig {
+    /// The press depth of [`Method::Upright`] (m).
+    pub fn upright_depth(&self) -> f64 {
+        self.upright_press_depth_m.unwrap_or(self.press_depth_m)
     }
 }
 
@@ -126,9 +138,13 @@ impl<'a> ClosedLoop<'a> {
             assets.model.mounting.world_from_screwdriver_base,
         )?;
         let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+        let depth = match method {
+            Method::Upright => self.config.upright_depth(),
+            _ => self.config.press_depth_m,
+        };
         let projection_model = HandContactModel::new(&assets.model, &assets.composite)
             .one_sided()
-            .pressing(self.config.press_depth_m)?;
+            .pressing(depth)?;
         let projector = ProjectionCorrector::new(self.config.projector.clone())?;
         let mut lp_ds = LpDsCorrector::new(self.config.lp_ds.clone())?;
         let mut expert_lp = MarginSolver::new(LpConfig::default())?;

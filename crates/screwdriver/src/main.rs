@@ -96,6 +96,9 @@ enum Command {
         /// default 4, `PRESS_DEPTH`).
         #[arg(long, default_value_t = 1e3 * screwdriver::PRESS_DEPTH)]
         press_depth_mm: f64,
+        /// The same for the upright method alone (mm; default: --press-depth-mm).
+        #[arg(long)]
+        upright_press_depth_mm: Option<f64>,
     },
     /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory.
     Report {
@@ -164,7 +167,16 @@ fn main() -> anyhow::Result<()> {
             out,
             resume,
             press_depth_mm,
-        } => experiment(&methods, trials, seed, jobs, out, resume, press_depth_mm),
+            upright_press_depth_mm,
+        } => experiment(
+            &methods,
+            trials,
+            seed,
+            jobs,
+            out,
+            resume,
+            (press_depth_mm, upright_press_depth_mm),
+        ),
         Command::Report { dir } => report(&dir),
         Command::Demos {
             episodes,
@@ -322,16 +334,22 @@ fn experiment(
     jobs: usize,
     out: PathBuf,
     resume: bool,
-    press_depth_mm: f64,
+    (press_depth_mm, upright_press_depth_mm): (f64, Option<f64>),
 ) -> anyhow::Result<()> {
     let methods = parse_methods(methods)?;
-    if !(press_depth_mm.is_finite() && press_depth_mm >= 0.0) {
-        anyhow::bail!("--press-depth-mm must be finite and >= 0, got {press_depth_mm}");
+    for (flag, depth) in [
+        ("--press-depth-mm", Some(press_depth_mm)),
+        ("--upright-press-depth-mm", upright_press_depth_mm),
+    ] {
+        if let Some(d) = depth.filter(|d| !(d.is_finite() && *d >= 0.0)) {
+            anyhow::bail!("{flag} must be finite and >= 0, got {d}");
+        }
     }
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
     let loop_config = LoopConfig {
         press_depth_m: 1e-3 * press_depth_mm,
+        upright_press_depth_m: upright_press_depth_mm.map(|d| 1e-3 * d),
         ..LoopConfig::default()
     };
     let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);

@@ -9,7 +9,9 @@
 //! - [`DynamicalSystem`] (blanket impl for closures), [`LinearDs`], and [`FingertipDs`], the
 //!   Khadivar-Billard law with clipped error, RBF gain and passive-DS damping.
 //! - [`integrate`] a DS at a rate (Euler or RK4); [`dls_joint_velocity`] maps a Cartesian
-//!   velocity to joints through a Jacobian; [`joint_torque`] gives J^T F.
+//!   velocity to joints through a Jacobian, [`weighted_dls_joint_velocity`] with per-joint
+//!   weights, such as [`joint_limit_weights`]' that slow joints near their limits;
+//!   [`joint_torque`] gives J^T F.
 //!
 //! ```
 //! use ds_attractor::{AttractorBuilder, ContactStiffness, ForceMap};
@@ -33,5 +35,5 @@ pub use attractor::{AttractorBuilder, ContactStiffness, ForceMap};
 pub use dynamical_system::{DynamicalSystem, LinearDs};
 pub use error::{DsError, Result};
 pub use integrator::{integrate, step, Scheme};
-pub use joint_step::dls_joint_velocity;
+pub use joint_step::{dls_joint_velocity, joint_limit_weights, weighted_dls_joint_velocity};
 pub use passive_ds::{joint_torque, pd_compliance, FingertipDs, PassiveDsConfig};

@@ -1,8 +1,8 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use ds_attractor::{
-    dls_joint_velocity, integrate, joint_torque, DsError, DynamicalSystem, FingertipDs, LinearDs,
-    PassiveDsConfig, Scheme,
+    dls_joint_velocity, integrate, joint_limit_weights, joint_torque, weighted_dls_joint_velocity,
+    DsError, DynamicalSystem, FingertipDs, LinearDs, PassiveDsConfig, Scheme,
 };
 use nalgebra::{DMatrix, DVector, Matrix3, Vector2, Vector3};
 use rand::rngs::StdRng;
@@ -232,4 +232,112 @@ fn bad_input_is_an_error() {
     .is_err());
     assert!(integrate(&ds, &Vector3::zeros(), 0.0, 1.0, Scheme::Euler).is_err());
     assert!(integrate(&ds, &Vector3::zeros(), 100.0, -1.0, Scheme::Euler).is_err());
+}
+
+#[test]
+fn weighted_dls_shifts_motion_to_the_light_joints() {
+    // A redundant 1-d task over 3 joints.
+    let j = DMatrix::from_row_slice(1, 3, &[1.0, 1.0, 1.0]);
+    let xd = DVector::from_vec(vec![0.03]);
+    let ones = DVector::from_element(3, 1.0);
+    let plain = dls_joint_velocity(&j, &xd, 1e-3).unwrap();
+    let same = weighted_dls_joint_velocity(&j, &xd, 1e-3, &ones).unwrap();
+    assert!((&plain - &same).norm() < 1e-15);
+    // Joint 0 ten times heavier: the task is still met, joint 0 moves 1/10 as much as each other.
+    let w = DVector::from_vec(vec![10.0, 1.0, 1.0]);
+    let qd = weighted_dls_joint_velocity(&j, &xd, 0.0, &w).unwrap();
+    assert!((&j * &qd - &xd).norm() < 1e-14, "{qd}");
+    assert!(
+        (qd[0] * 10.0 - qd[1]).abs() < 1e-14 && (qd[1] - qd[2]).abs() < 1e-14,
+        "{qd}"
+    );
+    // Bad weights name themselves.
+    for bad in [
+        vec![1.0, 1.0],
+        vec![1.0, 0.0, 1.0],
+        vec![1.0, f64::NAN, 1.0],
+    ] {
+        let err = weighted_dls_joint_velocity(&j, &xd, 0.0, &DVector::from_vec(bad))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("joint weight"), "{err}");
+    }
+}
+
+#[test]
+fn joint_limit_weights_grow_towards_the_limits() {
+    let limits = [(-1.0, 1.0); 4];
+    let w = joint_limit_weights(&[0.0, 0.5, 0.9, -0.99], &limits, None, 1e6).unwrap();
+    assert_eq!(w[0], 1.0, "mid-range weighs 1");
+    // dH/dq = 4 (2q) / (4 (1 - q)^2 (q + 1)^2) at q = 0.5: 1 / (0.25 * 2.25) = 1.777...
+    assert!(
+        (w[1] - (1.0 + 1.0 / (0.25 * 2.25))).abs() < 1e-12,
+        "{}",
+        w[1]
+    );
+    assert!(w[2] > w[1] && w[3] > w[2], "{w}");
+    // Symmetric about mid-range.
+    let a = joint_limit_weights(&[0.7], &[(-1.0, 1.0)], None, 1e6).unwrap();
+    let b = joint_limit_weights(&[-0.7], &[(-1.0, 1.0)], None, 1e6).unwrap();
+    assert!((a[0] - b[0]).abs() < 1e-12);
+    // At or past a limit: the cap.
+    let w = joint_limit_weights(&[1.0, -2.0], &[(-1.0, 1.0); 2], None, 50.0).unwrap();
+    assert_eq!((w[0], w[1]), (50.0, 50.0));
+    // With velocities, only the joints moving towards their nearer limit are slowed.
+    let w = joint_limit_weights(
+        &[0.9, 0.9, -0.9],
+        &[(-1.0, 1.0); 3],
+        Some(&[1.0, -1.0, 1.0]),
+        1e6,
+    )
+    .unwrap();
+    assert!(w[0] > 1.0 && w[1] == 1.0 && w[2] == 1.0, "{w}");
+    // Bad input.
+    assert!(joint_limit_weights(&[0.0], &[(-1.0, 1.0); 2], None, 10.0).is_err());
+    assert!(joint_limit_weights(&[0.0], &[(1.0, -1.0)], None, 10.0).is_err());
+    assert!(joint_limit_weights(&[f64::NAN], &[(-1.0, 1.0)], None, 10.0).is_err());
+    assert!(joint_limit_weights(&[0.0], &[(-1.0, 1.0)], None, 0.5).is_err());
+    assert!(joint_limit_weights(&[0.0], &[(-1.0, 1.0)], Some(&[0.0, 1.0]), 10.0).is_err());
+}
+
+#[test]
+fn joint_limit_weights_keep_a_redundant_joint_off_its_limit() {
+    // x = q0 + q1 driven up by 0.5 at 0.5/s; joint 0 starts 0.1 below its limit of 1.
+    let j = DMatrix::from_row_slice(1, 2, &[1.0, 1.0]);
+    let limits = [(-1.0, 1.0), (-2.0, 2.0)];
+    let run = |weighted: bool| {
+        let mut q = [0.9, 0.0];
+        let mut last = [0.0; 2];
+        let dt = 1e-3;
+        for k in 1..=1000 {
+            let target = 0.9 + 0.5 * k as f64 * dt;
+            let v = DVector::from_vec(vec![0.5 + 20.0 * (target - 0.5 * dt - q[0] - q[1])]);
+            let qd = if weighted {
+                let w = joint_limit_weights(&q, &limits, Some(&last), 1e6).unwrap();
+                weighted_dls_joint_velocity(&j, &v, 1e-3, &w).unwrap()
+            } else {
+                dls_joint_velocity(&j, &v, 1e-3).unwrap()
+            };
+            for i in 0..2 {
+                q[i] = (q[i] + qd[i] * dt).clamp(limits[i].0, limits[i].1);
+                last[i] = qd[i];
+            }
+        }
+        q
+    };
+    let plain = run(false);
+    let weighted = run(true);
+    assert_eq!(
+        plain[0], 1.0,
+        "the plain DLS runs joint 0 into its limit: {plain:?}"
+    );
+    assert!(
+        weighted[0] < 0.99,
+        "the weighted one keeps it off: {weighted:?}"
+    );
+    // The weighted one tracks the task; the plain one lags, half of each step going to the
+    // clamped joint (steady error 0.5 / 20 / 2 = 0.025 with this feedback gain).
+    let lag = |q: [f64; 2]| 1.4 - q[0] - q[1];
+    assert!(lag(weighted).abs() < 0.005, "{weighted:?}");
+    assert!(lag(plain) > 0.02, "{plain:?}");
 }

@@ -3,8 +3,8 @@
 //! by the dynamical system through the hand's Jacobian at a high rate inside the step.
 
 use ds_attractor::{
-    dls_joint_velocity, pd_compliance, AttractorBuilder, ContactStiffness, DynamicalSystem,
-    FingertipDs, ForceMap, PassiveDsConfig,
+    dls_joint_velocity, joint_limit_weights, pd_compliance, weighted_dls_joint_velocity,
+    AttractorBuilder, ContactStiffness, DynamicalSystem, FingertipDs, ForceMap, PassiveDsConfig,
 };
 use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
 use hand_sim::{FingertipContact, HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
@@ -39,6 +39,10 @@ pub struct LpDsConfig {
     pub ds_substeps: usize,
     /// Damping of the least-squares joint step (default 0.01 m).
     pub dls_damping: f64,
+    /// Beyond the paper: weight the least-squares joint step by Chan and Dubey's joint-limit
+    /// weights ([`ds_attractor::joint_limit_weights`], capped at 1e6), so a joint moving
+    /// towards its limit gives way to the others (default on).
+    pub limit_weights: bool,
     /// Fingertips within this SDF gap count as contacts (default 5 mm).
     pub contact_gap_m: f64,
     /// Bounds of n_f, the LP's normal-force limit, which is the largest measured normal force
@@ -112,6 +116,7 @@ impl Default for LpDsConfig {
             rate_hz: 50.0,
             ds_substeps: 4,
             dls_damping: 0.01,
+            limit_weights: true,
             contact_gap_m: 0.005,
             normal_force_range: (0.5, 10.0),
             base: AttractorBase::PlannedContact,
@@ -295,6 +300,7 @@ impl LpDsCorrector {
             .collect::<std::result::Result<Vec<_>, _>>()?;
         let limits = model.task_limits();
         let mut q_cmd = *q;
+        let mut last = [0.0; HAND_TASK_DOF];
         let mut out = Vec::with_capacity(updates);
         for _ in 0..updates {
             for _ in 0..self.config.ds_substeps {
@@ -309,9 +315,20 @@ impl LpDsCorrector {
                     j.view_mut((3 * f, 0), (3, HAND_TASK_DOF))
                         .copy_from(&jacobians[f].columns(0, HAND_TASK_DOF));
                 }
-                let dq = dls_joint_velocity(&j, &dx, self.config.dls_damping)?;
+                let dq = if self.config.limit_weights {
+                    let w = joint_limit_weights(
+                        &q_cmd[..HAND_TASK_DOF],
+                        &limits[..HAND_TASK_DOF],
+                        Some(&last),
+                        1e6,
+                    )?;
+                    weighted_dls_joint_velocity(&j, &dx, self.config.dls_damping, &w)?
+                } else {
+                    dls_joint_velocity(&j, &dx, self.config.dls_damping)?
+                };
                 for i in 0..HAND_TASK_DOF {
                     q_cmd[i] = (q_cmd[i] + dq[i]).clamp(limits[i].0, limits[i].1);
+                    last[i] = dq[i];
                 }
             }
             let mut t = [0.0; HAND_TASK_DOF];

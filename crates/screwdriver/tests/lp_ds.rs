@@ -59,3 +59,70 @@ fn lp_ds_on_a_settled_grasp_solves_and_its_ds_converges_to_the_attractors() {
         }
     }
 }
+
+#[test]
+fn the_joint_limit_weights_take_the_press_off_the_thumbs_base_joint() {
+    // The thumb's base joint (task index 8) carries the turn: a turning step raises it
+    // towards its upper limit (1.5 rad), which ends the turn when reached. Here the plan
+    // raises it by 0.15 rad from the nominal grasp; with the weights, the DS reaches the same
+    // fingertip targets with less of that joint.
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let mut world = assets.world().unwrap();
+    let q = world.reset(&InitialState::nominal()).unwrap().q;
+    let cm = HandContactModel::new(&assets.model, &assets.composite);
+    let mut planned = [0.0; HAND_TASK_DOF];
+    planned.copy_from_slice(&q[..HAND_TASK_DOF]);
+    planned[8] += 0.15;
+    let commanded = world.commanded_targets();
+    let report = world.contacts();
+    let kin = assets.model.kinematics(&q).unwrap();
+    let centre = assets.model.world_from_object(&kin) * Point3::new(0.0, 0.0, 0.15);
+    let input = LpDsInput {
+        q: &q,
+        planned: &planned,
+        commanded: &commanded,
+        report: &report,
+        reference_point: centre,
+        duration_secs: 1.0,
+    };
+    let upper = assets.model.task_limits()[8].1;
+    let run = |limit_weights: bool| {
+        let mut lp_ds = LpDsCorrector::new(LpDsConfig {
+            limit_weights,
+            ..LpDsConfig::default()
+        })
+        .unwrap();
+        lp_ds.correct(&assets.model, &cm, &input).unwrap()
+    };
+    let (plain, weighted) = (run(false), run(true));
+    // Both reach the same attractors (the weights change only which joints move).
+    for cmd in [&plain, &weighted] {
+        let mut q_end = q;
+        q_end[..HAND_TASK_DOF].copy_from_slice(cmd.targets.last().unwrap());
+        let tips = assets
+            .model
+            .fingertip_positions(&assets.model.kinematics(&q_end).unwrap());
+        for (tip, a) in tips.iter().zip(&cmd.attractors) {
+            assert!((tip - a).norm() < 1e-3, "{} m", (tip - a).norm());
+        }
+    }
+    let rise = |cmd: &screwdriver::LpDsCommand| cmd.targets.last().unwrap()[8] - commanded[8];
+    eprintln!(
+        "joint 8 from {:.4} (limit {upper}): plain {:+.4}, weighted {:+.4}",
+        commanded[8],
+        rise(&plain),
+        rise(&weighted)
+    );
+    assert!(
+        rise(&plain) > 0.0,
+        "the plain step raises it: {}",
+        rise(&plain)
+    );
+    // Measured: plain +0.106 rad, weighted +0.052 (0.49 of it).
+    assert!(
+        rise(&weighted) < 0.7 * rise(&plain),
+        "weighted {} against plain {}",
+        rise(&weighted),
+        rise(&plain)
+    );
+}

@@ -302,10 +302,9 @@ fn schedules_decrease_alpha_bar_to_near_zero() {
     }
 }
 
-#[test]
-fn clipping_needs_the_stored_data_range() {
-    let data = dataset(50, 4);
-    let config = ModelConfig {
+/// An untrained 8-step model 8 units wide, enough to exercise clipping.
+fn tiny_config(clip_denoised: bool) -> ModelConfig {
+    ModelConfig {
         steps: 8,
         mlp: MlpConfig {
             hidden: 8,
@@ -313,10 +312,15 @@ fn clipping_needs_the_stored_data_range() {
             time_embedding: 8,
             linear_skip: false,
         },
-        clip_denoised: true,
+        clip_denoised,
         ..Default::default()
-    };
-    let model = DiffusionModel::new(&data, config).unwrap();
+    }
+}
+
+#[test]
+fn clipping_needs_the_stored_data_range() {
+    let data = dataset(50, 4);
+    let model = DiffusionModel::new(&data, tiny_config(true)).unwrap();
     let n = &model.metadata().normalizer;
     // The range is the normalised data's per-dimension extremes.
     for d in 0..2 {
@@ -370,18 +374,8 @@ fn clipping_needs_the_stored_data_range() {
 #[test]
 fn clipping_switched_on_at_sampling_keeps_samples_in_the_data_range() {
     let data = dataset(50, 4);
-    let config = ModelConfig {
-        steps: 8,
-        mlp: MlpConfig {
-            hidden: 8,
-            layers: 1,
-            time_embedding: 8,
-            linear_skip: false,
-        },
-        ..Default::default()
-    };
     // Untrained, so its unclipped samples stray far outside the data.
-    let mut model = DiffusionModel::new(&data, config).unwrap();
+    let mut model = DiffusionModel::new(&data, tiny_config(false)).unwrap();
     model.set_clip_denoised(true).unwrap();
     assert!(model.metadata().config.clip_denoised);
     let n = model.metadata().normalizer.clone();

@@ -118,26 +118,26 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     };
     let err = refused(&closed_loop, &other_methods);
     assert!(err.contains("methods baseline,projection"), "{err}");
-    let deeper = ClosedLoop::new(
-        &assets,
-        &planner,
-        LoopConfig {
-            steps: 1,
-            press_depth_m: 0.006,
-            ..LoopConfig::default()
-        },
-    );
+    let one_step = |loop_config: LoopConfig| {
+        ClosedLoop::new(
+            &assets,
+            &planner,
+            LoopConfig {
+                steps: 1,
+                ..loop_config
+            },
+        )
+    };
+    let deeper = one_step(LoopConfig {
+        press_depth_m: 0.006,
+        ..LoopConfig::default()
+    });
     let err = refused(&deeper, &config);
     assert!(err.contains("press depth 4 mm"), "{err}");
-    let deeper_upright = ClosedLoop::new(
-        &assets,
-        &planner,
-        LoopConfig {
-            steps: 1,
-            upright_press_depth_m: Some(0.018),
-            ..LoopConfig::default()
-        },
-    );
+    let deeper_upright = one_step(LoopConfig {
+        upright_press_depth_m: Some(0.018),
+        ..LoopConfig::default()
+    });
     let err = refused(&deeper_upright, &config);
     assert!(err.contains("upright press depth 4 mm"), "{err}");
     // A campaign from before the settings file: the trials' own seeds and methods are checked.

@@ -147,13 +147,8 @@ impl DiffusionModel {
     /// for a model whose normaliser stores no data range (metadata written before the range
     /// was stored); the model is then left as it was.
     pub fn set_clip_denoised(&mut self, on: bool) -> Result<()> {
-        let n = &self.meta.normalizer;
-        if on && (n.low.len() != self.meta.dim || n.high.len() != self.meta.dim) {
-            return Err(DiffusionError::InvalidParameter {
-                name: "clip_denoised",
-                value: 1.0,
-                reason: "the normaliser stores no data range (fit before it was stored)",
-            });
+        if on {
+            crate::sampling::DataRange::require(&self.meta)?;
         }
         self.meta.config.clip_denoised = on;
         Ok(())

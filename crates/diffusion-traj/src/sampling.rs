@@ -4,7 +4,7 @@ use candle_core::{Device, Tensor};
 use rand::rngs::StdRng;
 use rand::SeedableRng;
 
-use crate::config::Sampler;
+use crate::config::{Metadata, Sampler};
 use crate::denoiser::Denoiser;
 use crate::error::{check_finite, DiffusionError, Result};
 use crate::model::{normal_vec, DiffusionModel, Network};
@@ -248,7 +248,7 @@ impl DiffusionModel {
 }
 
 /// The normalised data range x0 is clipped to, per value of a step.
-struct DataRange {
+pub(crate) struct DataRange {
     low: Vec<f32>,
     high: Vec<f32>,
 }
@@ -261,19 +261,26 @@ impl DataRange {
         if !m.config.clip_denoised {
             return Ok(None);
         }
+        Self::require(m)?;
         let n = &m.normalizer;
-        if n.low.len() != m.dim || n.high.len() != m.dim {
+        let f = |v: &[f64]| v.iter().map(|v| *v as f32).collect();
+        Ok(Some(Self {
+            low: f(&n.low),
+            high: f(&n.high),
+        }))
+    }
+
+    /// `Err` unless `meta`'s normaliser stores the data range clipping needs.
+    pub(crate) fn require(meta: &Metadata) -> Result<()> {
+        let n = &meta.normalizer;
+        if n.low.len() != meta.dim || n.high.len() != meta.dim {
             return Err(DiffusionError::InvalidParameter {
                 name: "clip_denoised",
                 value: 1.0,
                 reason: "the normaliser stores no data range (fit before it was stored)",
             });
         }
-        let f = |v: &[f64]| v.iter().map(|v| *v as f32).collect();
-        Ok(Some(Self {
-            low: f(&n.low),
-            high: f(&n.high),
-        }))
+        Ok(())
     }
 
     /// Entry `i` of a flattened trajectory, clipped.

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p screwdriver --example plan_inspect -- [DEMOS] [MODEL_DIR]`
 
-use screwdriver::layout::{TrajectoryRow, HORIZON};
+use screwdriver::layout::TrajectoryRow;
 use screwdriver::{default_model_dir, DemoFile, DiffusionPlanner, Planner, PlannerConfig};
 
 fn main() -> anyhow::Result<()> {
@@ -16,9 +16,7 @@ fn main() -> anyhow::Result<()> {
         .map_or_else(default_model_dir, std::path::PathBuf::from);
     let planner = DiffusionPlanner::load(&model, PlannerConfig::default())?;
     for e in demos.kept().take(3) {
-        let rows: Vec<TrajectoryRow> = (0..HORIZON)
-            .filter_map(|k| TrajectoryRow::read(&e.trajectory, k))
-            .collect();
+        let rows = TrajectoryRow::read_all(&e.trajectory);
         let plan = planner.plan(&rows[0].state, 0)?;
         println!(
             "demo seed {} (cost of plan {:.3}, candidate {})",

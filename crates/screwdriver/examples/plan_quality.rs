@@ -33,9 +33,7 @@ fn main() -> anyhow::Result<()> {
     let mut chosen_final_err = 0.0;
     let mut spread = 0.0;
     for e in demos.kept().take(n) {
-        let rows: Vec<TrajectoryRow> = (0..HORIZON)
-            .filter_map(|k| TrajectoryRow::read(&e.trajectory, k))
-            .collect();
+        let rows = TrajectoryRow::read_all(&e.trajectory);
         let q0 = rows[0].state;
         let demo_turn = |k: usize| rows[k].state[yaw] - q0[yaw];
         let plan = planner.plan(&q0, e.seed)?;
@@ -63,9 +61,7 @@ fn main() -> anyhow::Result<()> {
             / finals.len().max(1) as f64)
             .sqrt();
         for s in &samples {
-            let pr: Vec<TrajectoryRow> = (0..HORIZON)
-                .filter_map(|k| TrajectoryRow::read(s, k))
-                .collect();
+            let pr = TrajectoryRow::read_all(s);
             for k in 1..HORIZON {
                 let d =
                     (pr[k].state[yaw] - pr[k - 1].state[yaw]) - (demo_turn(k) - demo_turn(k - 1));

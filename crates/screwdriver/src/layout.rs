@@ -52,6 +52,12 @@ impl TrajectoryRow {
         Some(out)
     }
 
+    /// The rows 0..HORIZON of a flat trajectory that it holds (all of them for one of
+    /// `HORIZON * STEP_DIM` values).
+    pub fn read_all(flat: &[f64]) -> Vec<Self> {
+        (0..HORIZON).filter_map(|k| Self::read(flat, k)).collect()
+    }
+
     /// Appends the row's 37 values to `flat`.
     pub fn write(&self, flat: &mut Vec<f64>) {
         flat.extend_from_slice(&self.state);

@@ -153,9 +153,7 @@ impl Planner for DiffusionPlanner {
             .sample(q0, None, c.candidates, c.sampler, c.guidance, seed)?;
         let mut best: Option<Plan> = None;
         for (i, flat) in samples.iter().enumerate() {
-            let rows: Vec<TrajectoryRow> = (0..HORIZON)
-                .filter_map(|k| TrajectoryRow::read(flat, k))
-                .collect();
+            let rows = TrajectoryRow::read_all(flat);
             if rows.len() != HORIZON {
                 continue;
             }

@@ -75,7 +75,8 @@ fn turned(e: &EpisodeRecord) -> f64 {
 }
 
 /// The 95th percentile (the value at rank floor(0.95 n) of the sorted values; NaN if empty).
-fn percentile_95(mut v: Vec<f64>) -> f64 {
+fn percentile_95(v: &[f64]) -> f64 {
+    let mut v = v.to_vec();
     v.sort_by(f64::total_cmp);
     v.get(((v.len() as f64) * 0.95) as usize)
         .copied()
@@ -178,7 +179,7 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
         drop_rate: eps.iter().filter(|e| e.dropped).count() as f64 / eps.len().max(1) as f64,
         contacts_held: mean(&eps.iter().map(|e| e.contact_share()).collect::<Vec<_>>()),
         grip_n: mean(&forces),
-        grip_p95_n: percentile_95(forces.clone()),
+        grip_p95_n: percentile_95(&forces),
         jerk: mean(&eps.iter().map(|e| jerk(e)).collect::<Vec<_>>()),
         median_ms: [
             stage(&|m| m.perception),
@@ -207,7 +208,7 @@ fn pose_errors(trials: &[TrialRecord]) -> PoseErrors {
         .collect();
     let deg = |v: Vec<f64>| mean(&v).to_degrees();
     let yaw: Vec<f64> = steps.iter().map(|s| s.yaw_error.abs()).collect();
-    let p95 = percentile_95(yaw.clone());
+    let p95 = percentile_95(&yaw);
     PoseErrors {
         steps: steps.len(),
         roll_deg: deg(steps
@@ -218,7 +219,7 @@ fn pose_errors(trials: &[TrialRecord]) -> PoseErrors {
             .iter()
             .map(|s| (s.estimate_rpy[1] - s.truth_rpy[1]).abs())
             .collect()),
-        yaw_deg: deg(yaw.clone()),
+        yaw_deg: deg(yaw),
         yaw_p95_deg: p95.to_degrees(),
     }
 }

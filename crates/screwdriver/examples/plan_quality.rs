@@ -5,7 +5,7 @@
 //! `cargo run --release -p screwdriver --example plan_quality -- [DEMOS] [MODEL_DIR] [N]`
 
 use screwdriver::layout::{TrajectoryRow, HORIZON};
-use screwdriver::{default_model_dir, DemoFile, DiffusionPlanner, Planner, PlannerConfig};
+use screwdriver::{default_model_dir, DemoFile, DiffusionPlanner, PlannerConfig};
 
 fn main() -> anyhow::Result<()> {
     let arg = |i: usize| std::env::args().nth(i);
@@ -36,7 +36,9 @@ fn main() -> anyhow::Result<()> {
         let rows = TrajectoryRow::read_all(&e.trajectory);
         let q0 = rows[0].state;
         let demo_turn = |k: usize| rows[k].state[yaw] - q0[yaw];
-        let plan = planner.plan(&q0, e.seed)?;
+        // The 16 candidates the planner chooses from, and its choice.
+        let candidates = planner.candidates(&q0, e.seed)?;
+        let plan = planner.choose(&candidates)?;
         chosen_final_err +=
             (plan.rows[HORIZON - 1].state[yaw] - q0[yaw] - demo_turn(HORIZON - 1)).abs();
         let l1 =
@@ -47,21 +49,16 @@ fn main() -> anyhow::Result<()> {
             action_size += l1(&d.action, &[0.0; 12]);
             action_err += l1(&d.action, &p.action);
         }
-        // The same 16 candidates the plan chose from (same seed), for their predicted turns.
-        let samples = planner
-            .model()
-            .sample(&q0, None, 16, config.sampler, 1.0, e.seed)?;
-        let finals: Vec<f64> = samples
+        let finals: Vec<f64> = candidates
             .iter()
-            .filter_map(|s| TrajectoryRow::read(s, HORIZON - 1))
+            .filter_map(|rows| rows.get(HORIZON - 1))
             .map(|r| r.state[yaw] - q0[yaw])
             .collect();
         let mean = finals.iter().sum::<f64>() / finals.len().max(1) as f64;
         spread += (finals.iter().map(|v| (v - mean).powi(2)).sum::<f64>()
             / finals.len().max(1) as f64)
             .sqrt();
-        for s in &samples {
-            let pr = TrajectoryRow::read_all(s);
+        for pr in &candidates {
             for k in 1..HORIZON {
                 let d =
                     (pr[k].state[yaw] - pr[k - 1].state[yaw]) - (demo_turn(k) - demo_turn(k - 1));

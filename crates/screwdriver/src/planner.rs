@@ -145,22 +145,32 @@ impl DiffusionPlanner {
     }
 }
 
-impl Planner for DiffusionPlanner {
-    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan> {
+impl DiffusionPlanner {
+    /// The candidates [`Planner::plan`] chooses from, in sampling order: `candidates`
+    /// trajectories from `q0`, reproducible for `seed`.
+    pub fn candidates(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Vec<Vec<TrajectoryRow>>> {
         let c = &self.config;
         let samples = self
             .model
             .sample(q0, None, c.candidates, c.sampler, c.guidance, seed)?;
+        Ok(samples
+            .iter()
+            .map(|flat| TrajectoryRow::read_all(flat))
+            .collect())
+    }
+
+    /// The candidate of least cost (|predicted turn - goal| + tilt weight x final tilt);
+    /// candidates not of `HORIZON` rows are skipped. `Err` if none is left.
+    pub fn choose(&self, candidates: &[Vec<TrajectoryRow>]) -> Result<Plan> {
         let mut best: Option<Plan> = None;
-        for (i, flat) in samples.iter().enumerate() {
-            let rows = TrajectoryRow::read_all(flat);
+        for (i, rows) in candidates.iter().enumerate() {
             if rows.len() != HORIZON {
                 continue;
             }
-            let cost = self.cost(&rows);
+            let cost = self.cost(rows);
             if best.as_ref().is_none_or(|b| cost < b.cost) {
                 best = Some(Plan {
-                    rows,
+                    rows: rows.clone(),
                     candidate: i,
                     cost,
                 });
@@ -170,5 +180,11 @@ impl Planner for DiffusionPlanner {
             name: "diffusion samples",
             reason: "no sample of the task's shape".into(),
         })
+    }
+}
+
+impl Planner for DiffusionPlanner {
+    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan> {
+        self.choose(&self.candidates(q0, seed)?)
     }
 }

@@ -1,11 +1,12 @@
 //! The expert planner that makes the demonstrations: each step turns the object target about
-//! its axis, keeps the contacts fixed on the object (sticking contact) and roll and pitch at
+//! its axis, keeps the contacts fixed on the object (sticking contact, with the fingertip
+//! spheres rolling on the handle: [`ExpertConfig::rolling_fingertips`]) and roll and pitch at
 //! zero, solves the fingers by damped least-squares IK within limits, presses each fingertip
 //! along the inward normal, and checks with the grasp LP that the contacts can hold.
 
 use grasp_lp::MarginSolver;
 use hand_sim::{HandScrewdriverModel, IkConfig, TaskLayout, HAND_TASK_DOF, TASK_DOF};
-use nalgebra::Vector3;
+use nalgebra::{Point3, Vector3};
 
 use crate::error::Result;
 use crate::grasp_contacts::grasp_from_gaps;
@@ -27,6 +28,14 @@ pub struct ExpertConfig {
     pub max_halvings: u32,
     /// Fingertips within this gap count as contacts for the LP check (default 3 mm).
     pub contact_gap_m: f64,
+    /// Carry each fingertip centre round the axis by the turn times R_s / R_c, the surface
+    /// point's and the centre's distances from the axis, instead of by the turn itself
+    /// (default on). A fingertip sphere that goes round without spinning and does not slip
+    /// rolls the handle (R_s + r) / R_s times as far as its centre turns: 1.69 for the 20 mm
+    /// handle and the 13.7 mm fingertips. Without this, each step turned about twice what it
+    /// asked (steps 0-7 of 120 test episodes: median 1.96) and left the next step little to
+    /// do, so the turn alternated 0.24, 0.02, 0.21, 0.02, ... rad per step.
+    pub rolling_fingertips: bool,
 }
 
 impl Default for ExpertConfig {
@@ -37,6 +46,7 @@ impl Default for ExpertConfig {
             grip_force_n: 8.0,
             max_halvings: 3,
             contact_gap_m: 0.003,
+            rolling_fingertips: true,
         }
     }
 }
@@ -70,17 +80,44 @@ pub fn expert_step(
     let now = contact_model.gaps(q)?;
     let full_turn =
         (yaw_target - q[TaskLayout::YAW]).clamp(-config.max_step_yaw, config.max_step_yaw);
-    let mut k: u32 = 0;
-    let (mut q_goal, moved) = loop {
+    // Each fingertip put back onto the surface along the normal (a finger that slipped off
+    // re-touches), and the share of the object's turn its centre goes round by.
+    let object_from_world = world_from_object.inverse();
+    let radial = |p: Point3<f64>| {
+        let local = object_from_world * p;
+        local.x.hypot(local.y)
+    };
+    let on_surface = now.map(|g| {
+        let centre = g.centre - g.outward_normal * g.gap;
+        let surface = g.contact_point - g.outward_normal * g.gap;
+        let (r_c, r_s) = (radial(centre), radial(surface));
+        let share = if config.rolling_fingertips && r_c > 1e-6 {
+            r_s / r_c
+        } else {
+            1.0
+        };
+        (centre, share)
+    });
+    // The object upright and turned by `turn`.
+    let goal_pose = |turn: f64| {
         let mut q_goal = *q;
         q_goal[TaskLayout::ROLL] = 0.0;
         q_goal[TaskLayout::PITCH] = 0.0;
-        q_goal[TaskLayout::YAW] += full_turn / f64::from(1u32 << k.min(30));
-        let world_from_goal = model.world_from_object(&model.kinematics(&q_goal)?);
-        let goal_from_world = world_from_goal * world_from_object.inverse();
-        // Sticking contact: each fingertip, put back onto the surface along the normal (a finger
-        // that slipped off re-touches), is carried with the object to the goal pose.
-        let goals = now.map(|g| Some(goal_from_world * (g.centre - g.outward_normal * g.gap)));
+        q_goal[TaskLayout::YAW] += turn;
+        q_goal
+    };
+    let mut k: u32 = 0;
+    let (mut q_goal, moved) = loop {
+        let turn = full_turn / f64::from(1u32 << k.min(30));
+        let q_goal = goal_pose(turn);
+        // Sticking contact: each fingertip is carried with the object to the goal pose, by its
+        // share of the turn.
+        let mut goals = [None; 3];
+        for (goal, &(centre, share)) in goals.iter_mut().zip(&on_surface) {
+            let world_from_goal =
+                model.world_from_object(&model.kinematics(&goal_pose(turn * share))?);
+            *goal = Some(world_from_goal * (object_from_world * centre));
+        }
         let moved = model.fingertip_ik(q, &goals, &IkConfig::default())?;
         if moved.converged || k >= config.max_halvings {
             break (q_goal, moved);
@@ -94,7 +131,7 @@ pub fn expert_step(
     let mut targets = [0.0; HAND_TASK_DOF];
     targets.copy_from_slice(&pressed[..HAND_TASK_DOF]);
     // The LP check on the contacts as they are now, torques about the handle's centre.
-    let centre = world_from_object * nalgebra::Point3::new(0.0, 0.0, 0.15);
+    let centre = world_from_object * Point3::new(0.0, 0.0, 0.15);
     let margin = match grasp_from_gaps(&now, config.contact_gap_m, centre) {
         Some(grasp) => {
             let solution = lp.solve(&grasp)?;

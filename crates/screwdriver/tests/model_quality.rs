@@ -11,8 +11,10 @@ use screwdriver::{
 
 /// The demonstrations use seeds 1,000,000 to 1,001,699; these start states are new. For each,
 /// the settled grasp's first expert action (what a demonstration would start with) against
-/// the chosen plan's first action, both from the true state. Measured: 0.241 of the expert's
-/// action size with the shipped model, 0.904 with the previous one (no linear skip).
+/// the chosen plan's first action, both from the true state. Measured: 0.291 of the expert's
+/// action size with the shipped model, 0.312 with the previous one (trained on the expert
+/// before `ExpertConfig::rolling_fingertips`; 0.241 against that expert), 0.904 with the one
+/// before it (no linear skip).
 #[test]
 fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();

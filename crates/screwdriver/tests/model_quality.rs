@@ -60,3 +60,40 @@ fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
         "the plan's first action is off by {ratio:.3} of the expert's"
     );
 }
+
+/// `plan` is `choose` over `candidates`: the same seed gives the same 16 candidates, the
+/// chosen one has the least cost of them, and an empty candidate list is an error.
+#[test]
+fn the_plan_is_the_cheapest_of_the_candidates() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let mut world = assets.world().unwrap();
+    let q = world
+        .reset(&InitialState::random(7_000_100, &assets.grasp))
+        .unwrap()
+        .q;
+    let q0 = canonical_state(&q, half_turn_shift(q[TaskLayout::YAW]));
+    let candidates = planner.candidates(&q0, 3).unwrap();
+    assert_eq!(candidates.len(), PlannerConfig::default().candidates);
+    assert_eq!(
+        candidates,
+        planner.candidates(&q0, 3).unwrap(),
+        "reproducible"
+    );
+    let plan = planner.plan(&q0, 3).unwrap();
+    assert_eq!(plan, planner.choose(&candidates).unwrap());
+    assert_eq!(plan.rows, candidates[plan.candidate]);
+    let goal = PlannerConfig::default().goal_yaw;
+    for rows in &candidates {
+        let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
+        let cost = (last[TaskLayout::YAW] - first[TaskLayout::YAW] - goal).abs()
+            + last[TaskLayout::ROLL].abs()
+            + last[TaskLayout::PITCH].abs();
+        assert!(
+            plan.cost <= cost + 1e-12,
+            "a cheaper candidate: {cost} < {}",
+            plan.cost
+        );
+    }
+    assert!(planner.choose(&[]).is_err());
+}

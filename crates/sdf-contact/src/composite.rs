@@ -139,7 +139,7 @@ impl Sdf for Composite {
     }
 
     /// Composites of cylinders only (the screwdriver) run the nearest-part search
-    /// [`LANES`] points at a time; others evaluate point by point.
+    /// four points at a time (SIMD lanes); others evaluate point by point.
     fn distance_and_gradient_batch(
         &self,
         points: &[Point3<f64>],

@@ -23,6 +23,9 @@ pub struct MethodSummary {
     pub improvement: f64,
     /// `improvement` over the baseline's mean turned (%).
     pub improvement_pct: f64,
+    /// 95% paired bootstrap interval of `improvement` (rad): the trials are resampled, each
+    /// with both its episodes, so the interval is of the per-trial differences' mean.
+    pub improvement_ci95: (f64, f64),
     /// Share of trials where it turned more than the baseline.
     pub win_share: f64,
     /// Share of episodes that dropped or tipped the screwdriver.
@@ -156,7 +159,8 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
         .iter()
         .filter_map(|t| Some((turned(episode_of(t, method)?), turned(episode_of(t, base)?))))
         .collect();
-    let improvement = mean(&paired.iter().map(|(m, b)| m - b).collect::<Vec<_>>());
+    let differences: Vec<f64> = paired.iter().map(|(m, b)| m - b).collect();
+    let improvement = mean(&differences);
     let base_mean = mean(&paired.iter().map(|p| p.1).collect::<Vec<_>>());
     let wins = paired.iter().filter(|(m, b)| m > b).count();
     let steps: Vec<&crate::record::StepRecord> = eps.iter().flat_map(|e| &e.steps).collect();
@@ -175,6 +179,7 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
         turned_ci95: bootstrap_ci95(&values, 7),
         improvement,
         improvement_pct: 100.0 * improvement / base_mean.abs(),
+        improvement_ci95: bootstrap_ci95(&differences, 11),
         win_share: wins as f64 / paired.len().max(1) as f64,
         drop_rate: eps.iter().filter(|e| e.dropped).count() as f64 / eps.len().max(1) as f64,
         contacts_held: mean(&eps.iter().map(|e| e.contact_share()).collect::<Vec<_>>()),
@@ -249,18 +254,32 @@ impl Summary {
             "{} trials. Turned = minus the final yaw change (rad; the goal is 1.571).\n\n",
             self.trials
         );
-        s.push_str("| method | turned (95% CI) | vs baseline | wins | drops | contacts held | grip N: mean, p95 | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
+        s.push_str("| method | turned (95% CI) | vs baseline (95% CI) | wins | drops | contacts held | grip N: mean, p95 | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
         s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
-        for m in &self.methods {
+        for (i, m) in self.methods.iter().enumerate() {
+            // The reference row (the first) is not compared with itself.
+            let (versus, wins) = if i == 0 {
+                ("-".to_string(), "-".to_string())
+            } else {
+                (
+                    format!(
+                        "{:+.3} ({:+.1}%; {:+.3}, {:+.3})",
+                        m.improvement,
+                        m.improvement_pct,
+                        m.improvement_ci95.0,
+                        m.improvement_ci95.1
+                    ),
+                    format!("{:.1}%", 100.0 * m.win_share),
+                )
+            };
             s.push_str(&format!(
-                "| {} | {:.3} ({:.3}, {:.3}) | {:+.3} ({:+.1}%) | {:.1}% | {:.1}% | {:.1}% | {}, {} | {:.4} | {:.1}, {:.1}, {:.2}, {:.1} | {:.0} | {} | {} |\n",
+                "| {} | {:.3} ({:.3}, {:.3}) | {} | {} | {:.1}% | {:.1}% | {}, {} | {:.4} | {:.1}, {:.1}, {:.2}, {:.1} | {:.0} | {} | {} |\n",
                 m.method,
                 m.mean_turned,
                 m.turned_ci95.0,
                 m.turned_ci95.1,
-                m.improvement,
-                m.improvement_pct,
-                100.0 * m.win_share,
+                versus,
+                wins,
                 100.0 * m.drop_rate,
                 100.0 * m.contacts_held,
                 newtons(m.grip_n),

@@ -156,6 +156,20 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     assert_eq!(summary.methods.len(), 2);
     assert_eq!(summary.methods[0].improvement, 0.0);
     assert!(summary.markdown().contains("| projection |"));
+    let (lo, hi) = summary.methods[1].improvement_ci95;
+    assert!(lo <= summary.methods[1].improvement && summary.methods[1].improvement <= hi);
+    // The improvement's interval is paired: a method that turns exactly 0.1 rad more than the
+    // baseline in every trial has the interval (0.1, 0.1), however much the trials differ.
+    let mut shifted = all.clone();
+    for t in &mut shifted {
+        let base = t.episodes[0].final_yaw_change;
+        t.episodes[1].final_yaw_change = base - 0.1;
+    }
+    let paired = &summarise(&shifted, &methods).methods[1];
+    assert!((paired.improvement - 0.1).abs() < 1e-12);
+    let (lo, hi) = paired.improvement_ci95;
+    assert!((lo - 0.1).abs() < 1e-12 && (hi - 0.1).abs() < 1e-12, "{lo} {hi}");
+    assert!(paired.turned_ci95.1 - paired.turned_ci95.0 > 1e-3);
     // The grip: the settled grasp presses (the demonstrations' grip is 8 N per fingertip).
     for m in &summary.methods {
         assert!(

@@ -168,7 +168,10 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     let paired = &summarise(&shifted, &methods).methods[1];
     assert!((paired.improvement - 0.1).abs() < 1e-12);
     let (lo, hi) = paired.improvement_ci95;
-    assert!((lo - 0.1).abs() < 1e-12 && (hi - 0.1).abs() < 1e-12, "{lo} {hi}");
+    assert!(
+        (lo - 0.1).abs() < 1e-12 && (hi - 0.1).abs() < 1e-12,
+        "{lo} {hi}"
+    );
     assert!(paired.turned_ci95.1 - paired.turned_ci95.0 > 1e-3);
     // The grip: the settled grasp presses (the demonstrations' grip is 8 N per fingertip).
     for m in &summary.methods {

@@ -33,7 +33,7 @@ pub struct ExpertConfig {
     /// (default on). A fingertip sphere that goes round without spinning and does not slip
     /// rolls the handle (R_s + r) / R_s times as far as its centre turns: 1.69 for the 20 mm
     /// handle and the 13.7 mm fingertips. Without this, each step turned about twice what it
-    /// asked (steps 0-7 of 120 test episodes: median 1.96) and left the next step little to
+    /// asked (steps 0-7 of 120 test episodes: median 1.94) and left the next step little to
     /// do, so the turn alternated 0.24, 0.02, 0.21, 0.02, ... rad per step.
     pub rolling_fingertips: bool,
 }

@@ -143,9 +143,7 @@ impl DiffusionPlanner {
             + self.config.tilt_weight
                 * (last[TaskLayout::ROLL].abs() + last[TaskLayout::PITCH].abs())
     }
-}
 
-impl DiffusionPlanner {
     /// The candidates [`Planner::plan`] chooses from, in sampling order: `candidates`
     /// trajectories from `q0`, reproducible for `seed`.
     pub fn candidates(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Vec<Vec<TrajectoryRow>>> {
@@ -162,23 +160,24 @@ impl DiffusionPlanner {
     /// The candidate of least cost (|predicted turn - goal| + tilt weight x final tilt);
     /// candidates not of `HORIZON` rows are skipped. `Err` if none is left.
     pub fn choose(&self, candidates: &[Vec<TrajectoryRow>]) -> Result<Plan> {
-        let mut best: Option<Plan> = None;
+        let mut best: Option<(usize, f64)> = None;
         for (i, rows) in candidates.iter().enumerate() {
             if rows.len() != HORIZON {
                 continue;
             }
             let cost = self.cost(rows);
-            if best.as_ref().is_none_or(|b| cost < b.cost) {
-                best = Some(Plan {
-                    rows: rows.clone(),
-                    candidate: i,
-                    cost,
-                });
+            if best.is_none_or(|(_, b)| cost < b) {
+                best = Some((i, cost));
             }
         }
-        best.ok_or(TaskError::Invalid {
+        let (candidate, cost) = best.ok_or(TaskError::Invalid {
             name: "diffusion samples",
             reason: "no sample of the task's shape".into(),
+        })?;
+        Ok(Plan {
+            rows: candidates[candidate].clone(),
+            candidate,
+            cost,
         })
     }
 }

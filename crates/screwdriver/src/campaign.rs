@@ -74,6 +74,14 @@ pub struct CampaignSettings {
     /// was `press_depth_m`).
     #[serde(default)]
     pub upright_press_depth_m: Option<f64>,
+    /// The planner's settings and model ([`crate::Planner::describe`]; absent in settings
+    /// written before it was recorded).
+    #[serde(default)]
+    pub planner: Option<String>,
+    /// Every setting of the loop (its `Debug`: camera, projection, LP + DS, expert; absent in
+    /// settings written before it was recorded).
+    #[serde(default)]
+    pub loop_config: Option<String>,
 }
 
 impl CampaignSettings {
@@ -91,6 +99,8 @@ impl CampaignSettings {
             step_secs: l.step_secs,
             press_depth_m: l.press_depth_m,
             upright_press_depth_m: Some(l.upright_depth()),
+            planner: Some(closed_loop.planner().describe()),
+            loop_config: Some(format!("{l:?}")),
         }
     }
 
@@ -132,6 +142,24 @@ impl CampaignSettings {
                 "upright press depth",
                 format!("{} mm", 1e3 * upright(recorded)),
                 format!("{} mm", 1e3 * upright(self)),
+            );
+        }
+        // Older settings files did not record these; what they did record still binds.
+        let changed = |now: &Option<String>, was: &Option<String>| {
+            was.as_ref().is_some_and(|was| Some(was) != now.as_ref())
+        };
+        if changed(&self.planner, &recorded.planner) {
+            return differs(
+                "the planner",
+                format!("{:?}", recorded.planner.as_deref().unwrap_or_default()),
+                format!("{:?}", self.planner.as_deref().unwrap_or_default()),
+            );
+        }
+        if changed(&self.loop_config, &recorded.loop_config) {
+            return differs(
+                "the loop settings",
+                format!("{:?}", recorded.loop_config.as_deref().unwrap_or_default()),
+                format!("{:?}", self.loop_config.as_deref().unwrap_or_default()),
             );
         }
         Ok(())

@@ -123,6 +123,11 @@ impl<'a> ClosedLoop<'a> {
         &self.config
     }
 
+    /// The loop's planner.
+    pub fn planner(&self) -> &dyn Planner {
+        self.planner
+    }
+
     /// One episode of `method` from the random initial state of `seed`, diffusion noise from
     /// `noise_seed`. A drop ends the episode early (recorded, not an error).
     pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {

@@ -43,6 +43,10 @@ pub trait Planner: Sync {
     /// A trajectory whose first state is `q0` (the planner's canonical state), reproducible for
     /// `seed`.
     fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan>;
+
+    /// What decides the plans besides `q0` and `seed` (settings, and which model), in one
+    /// line: a campaign records it, and a resumed campaign must have the same.
+    fn describe(&self) -> String;
 }
 
 /// Settings of [`DiffusionPlanner`].
@@ -87,12 +91,15 @@ impl Default for PlannerConfig {
 pub struct DiffusionPlanner {
     model: DiffusionModel,
     config: PlannerConfig,
+    /// Which model: the digest of its files, or that it was never saved.
+    source: String,
 }
 
 impl DiffusionPlanner {
     /// Loads the model in `dir` (`model.json`, `model.safetensors`); `Err` naming the file if
     /// either is missing or corrupt, or if the model is not of this task's layout.
     pub fn load(dir: &Path, config: PlannerConfig) -> Result<Self> {
+        let mut digest = Fnv1a64::default();
         for file in ["model.json", "model.safetensors"] {
             let path = dir.join(file);
             if !path.is_file() {
@@ -101,6 +108,7 @@ impl DiffusionPlanner {
                     "missing model file (run `screwdriver train`)",
                 ));
             }
+            digest.write(&std::fs::read(&path).map_err(|e| file_error(&path, e))?);
         }
         let model = DiffusionModel::load(dir)?;
         let m = model.metadata();
@@ -113,7 +121,9 @@ impl DiffusionPlanner {
                 ),
             });
         }
-        Self::new(model, config)
+        let mut planner = Self::new(model, config)?;
+        planner.source = format!("model files fnv1a64 {:016x}", digest.0);
+        Ok(planner)
     }
 
     /// Wraps a model; `Err` if there are no candidates, or if `clip_denoised` asks for
@@ -128,7 +138,11 @@ impl DiffusionPlanner {
         if let Some(on) = config.clip_denoised {
             model.set_clip_denoised(on)?;
         }
-        Ok(Self { model, config })
+        Ok(Self {
+            model,
+            config,
+            source: "a model not loaded from files".into(),
+        })
     }
 
     /// The model.
@@ -185,5 +199,26 @@ impl DiffusionPlanner {
 impl Planner for DiffusionPlanner {
     fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan> {
         self.choose(&self.candidates(q0, seed)?)
+    }
+
+    fn describe(&self) -> String {
+        format!("{:?}; {}", self.config, self.source)
+    }
+}
+
+/// FNV-1a, 64 bits: a digest that tells one model's files from another's (not cryptographic).
+struct Fnv1a64(u64);
+
+impl Default for Fnv1a64 {
+    fn default() -> Self {
+        Self(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv1a64 {
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
     }
 }

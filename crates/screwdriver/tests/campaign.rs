@@ -140,6 +140,54 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     });
     let err = refused(&deeper_upright, &config);
     assert!(err.contains("upright press depth 4 mm"), "{err}");
+    // The planner and every loop setting are recorded too: another candidate count, or an
+    // LP + DS setting the command line does not reach, is refused as well.
+    assert!(
+        recorded
+            .planner
+            .as_deref()
+            .is_some_and(|p| p.contains("candidates: 16") && p.contains("fnv1a64")),
+        "{:?}",
+        recorded.planner
+    );
+    let eight = DiffusionPlanner::load(
+        &default_model_dir(),
+        PlannerConfig {
+            candidates: 8,
+            ..PlannerConfig::default()
+        },
+    )
+    .unwrap();
+    let fewer = ClosedLoop::new(
+        &assets,
+        &eight,
+        LoopConfig {
+            steps: 1,
+            ..LoopConfig::default()
+        },
+    );
+    let err = refused(&fewer, &config);
+    assert!(
+        err.contains("the planner") && err.contains("candidates: 8"),
+        "{err}"
+    );
+    let mut lp_ds = LoopConfig::default().lp_ds;
+    lp_ds.contact_gap_m *= 2.0;
+    let other_lp_ds = one_step(LoopConfig {
+        lp_ds,
+        ..LoopConfig::default()
+    });
+    let err = refused(&other_lp_ds, &config);
+    assert!(err.contains("the loop settings"), "{err}");
+    // A settings file from before the planner and the loop were recorded still resumes.
+    let mut older = recorded.clone();
+    older.planner = None;
+    older.loop_config = None;
+    std::fs::write(settings_path(&dir), serde_json::to_string(&older).unwrap()).unwrap();
+    let resumed = run_campaign(&closed_loop, &config, &|_, _, _| {
+        panic!("all trials are done")
+    });
+    assert_eq!(resumed.unwrap().len(), 3);
     // A campaign from before the settings file: the trials' own seeds and methods are checked.
     std::fs::remove_file(settings_path(&dir)).unwrap();
     let err = refused(&closed_loop, &other_seed);

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::ClosedLoop;
 use crate::error::{file_error, Result, TaskError};
+use crate::execution::Execution;
 use crate::method::Method;
 use crate::record::EpisodeRecord;
 
@@ -74,6 +75,10 @@ pub struct CampaignSettings {
     /// was `press_depth_m`).
     #[serde(default)]
     pub upright_press_depth_m: Option<f64>,
+    /// What the plan's actions were added to (absent in settings written before the choice
+    /// existed, when it was always the encoders).
+    #[serde(default)]
+    pub execution: Option<Execution>,
     /// The planner's settings and model ([`crate::Planner::describe`]; absent in settings
     /// written before it was recorded).
     #[serde(default)]
@@ -99,6 +104,7 @@ impl CampaignSettings {
             step_secs: l.step_secs,
             press_depth_m: l.press_depth_m,
             upright_press_depth_m: Some(l.upright_depth()),
+            execution: Some(l.execution),
             planner: Some(closed_loop.planner().describe()),
             loop_config: Some(format!("{l:?}")),
         }
@@ -142,6 +148,14 @@ impl CampaignSettings {
                 "upright press depth",
                 format!("{} mm", 1e3 * upright(recorded)),
                 format!("{} mm", 1e3 * upright(self)),
+            );
+        }
+        let execution = |s: &Self| s.execution.unwrap_or(Execution::Encoders);
+        if execution(self) != execution(recorded) {
+            return differs(
+                "--execution",
+                execution(recorded).to_string(),
+                execution(self).to_string(),
             );
         }
         // Older settings files did not record these; what they did record still binds.

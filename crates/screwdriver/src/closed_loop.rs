@@ -10,6 +10,7 @@ use hand_sim::{
 use sdf_contact::ProjectorConfig;
 
 use crate::error::Result;
+use crate::execution::Execution;
 use crate::expert::{expert_step, ExpertConfig};
 use crate::hand_contact_model::HandContactModel;
 use crate::layout::EPISODE_STEPS;
@@ -45,6 +46,9 @@ pub struct LoopConfig {
     pub lp_ds: LpDsConfig,
     /// The expert (default: -pi/2 over the episode).
     pub expert: ExpertConfig,
+    /// What the plan's actions are added to (default: the plan's own joints, the paper's
+    /// open-loop execution).
+    pub execution: Execution,
 }
 
 impl Default for LoopConfig {
@@ -58,6 +62,7 @@ impl Default for LoopConfig {
             upright_press_depth_m: None,
             lp_ds: LpDsConfig::default(),
             expert: ExpertConfig::default(),
+            execution: Execution::default(),
         }
     }
 }
@@ -171,16 +176,16 @@ impl<'a> ClosedLoop<'a> {
                 plan = Some(self.planner.plan(&q, noise_seed)?); // plan once, at the start
             }
             let plan_ms = ms(t_plan);
-            let action = plan
-                .as_ref()
-                .and_then(|p| p.rows.get(t))
-                .map_or([0.0; HAND_TASK_DOF], |r| r.action);
+            let row = plan.as_ref().and_then(|p| p.rows.get(t));
+            let action = row.map_or([0.0; HAND_TASK_DOF], |r| r.action);
+            // The configuration the plan's step starts from (the plan's joints or the encoders').
+            let origin = self.config.execution.origin(&q, row);
             let t_corr = Instant::now();
             let mut diag = Diagnostics::default();
             let command = match method {
-                Method::Baseline => Command::Hold(add(&q, &action)),
+                Method::Baseline => Command::Hold(add(&origin, &action)),
                 Method::Projection | Method::Upright => {
-                    let mut held = q;
+                    let mut held = origin;
                     if method == Method::Upright {
                         held[TaskLayout::ROLL] = 0.0;
                         held[TaskLayout::PITCH] = 0.0;
@@ -190,10 +195,10 @@ impl<'a> ClosedLoop<'a> {
                     Command::Hold(targets)
                 }
                 Method::LpDs | Method::Both => {
-                    let mut planned = add(&q, &action);
+                    let mut planned = add(&origin, &action);
                     if method == Method::Both {
                         let (targets, p) =
-                            projector.correct_plan(&projection_model, &q, &action)?;
+                            projector.correct_plan(&projection_model, &origin, &action)?;
                         diag.projection = Some((p.iterations, p.max_residual));
                         planned = targets;
                     }

@@ -21,6 +21,7 @@ mod campaign;
 mod closed_loop;
 mod demos;
 mod error;
+mod execution;
 mod expert;
 mod figures;
 mod grasp_contacts;
@@ -46,6 +47,7 @@ pub use campaign::{
 pub use closed_loop::{ClosedLoop, LoopConfig, PRESS_DEPTH};
 pub use demos::{collect_demos, expert_episode, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 pub use error::{Result, TaskError};
+pub use execution::Execution;
 pub use expert::{expert_step, ExpertConfig, ExpertStep};
 pub use figures::{colour, contacts_figure, paired_figure, pose_figure, write_figures};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};

@@ -14,8 +14,8 @@ use diffusion_traj::TrainConfig;
 use screwdriver::{
     collect_demos, default_model_dir, median, read_trials, run_campaign, summarise,
     task_model_config, train_model, trials_path, write_figures, CampaignConfig, ClosedLoop,
-    DemoFile, DiffusionPlanner, EpisodeRecord, ExpertConfig, LoopConfig, Method, PlannerConfig,
-    TaskAssets, TrialRecord,
+    DemoFile, DiffusionPlanner, EpisodeRecord, Execution, ExpertConfig, LoopConfig, Method,
+    PlannerConfig, TaskAssets, TrialRecord,
 };
 
 #[derive(Parser, Debug)]
@@ -50,6 +50,10 @@ enum Command {
         /// Print only the summaries.
         #[arg(long)]
         quiet: bool,
+        /// What the plan's actions are added to: planned (the plan's own joints, the paper's
+        /// open-loop execution) or encoders (the measured joints).
+        #[arg(long, default_value = "planned")]
+        execution: Execution,
     },
     /// Run methods over seeds `seed..seed+trials` in parallel and print per-method means
     /// (paired: every method runs from the same initial state and plan noise of a trial).
@@ -69,6 +73,10 @@ enum Command {
         /// LP + DS balances gravity with the tip as a support (beyond the paper).
         #[arg(long)]
         lp_gravity: bool,
+        /// What the plan's actions are added to: planned (the plan's own joints, the paper's
+        /// open-loop execution) or encoders (the measured joints).
+        #[arg(long, default_value = "planned")]
+        execution: Execution,
     },
     /// The paper's experiments: paired seeded trials of several methods in parallel, each
     /// appended to DIR/trials.jsonl as it finishes; then the report.
@@ -99,6 +107,10 @@ enum Command {
         /// The same for the upright method alone (mm; default: --press-depth-mm).
         #[arg(long)]
         upright_press_depth_mm: Option<f64>,
+        /// What the plan's actions are added to: planned (the plan's own joints, the paper's
+        /// open-loop execution) or encoders (the measured joints).
+        #[arg(long, default_value = "planned")]
+        execution: Execution,
     },
     /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory.
     Report {
@@ -144,13 +156,14 @@ fn main() -> anyhow::Result<()> {
             model,
             json,
             quiet,
+            execution,
         } => run(
             &method,
-            seed,
-            noise_seed.unwrap_or(seed),
+            (seed, noise_seed.unwrap_or(seed)),
             model,
             json,
             quiet,
+            execution,
         ),
         Command::Compare {
             methods,
@@ -158,7 +171,8 @@ fn main() -> anyhow::Result<()> {
             seed,
             ddim_steps,
             lp_gravity,
-        } => compare(&methods, trials, seed, ddim_steps, lp_gravity),
+            execution,
+        } => compare(&methods, trials, seed, ddim_steps, lp_gravity, execution),
         Command::Experiment {
             methods,
             trials,
@@ -168,6 +182,7 @@ fn main() -> anyhow::Result<()> {
             resume,
             press_depth_mm,
             upright_press_depth_mm,
+            execution,
         } => experiment(
             &methods,
             trials,
@@ -175,7 +190,7 @@ fn main() -> anyhow::Result<()> {
             jobs,
             out,
             resume,
-            (press_depth_mm, upright_press_depth_mm),
+            experiment_loop((press_depth_mm, upright_press_depth_mm), execution),
         ),
         Command::Report { dir } => report(&dir),
         Command::Demos {
@@ -203,18 +218,22 @@ fn parse_methods(arg: &str) -> anyhow::Result<Vec<Method>> {
 
 fn run(
     method: &str,
-    seed: u64,
-    noise_seed: u64,
+    (seed, noise_seed): (u64, u64),
     model: Option<PathBuf>,
     json: Option<PathBuf>,
     quiet: bool,
+    execution: Execution,
 ) -> anyhow::Result<()> {
     let methods = parse_methods(method)?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let model_dir = model.unwrap_or_else(default_model_dir);
     let planner = DiffusionPlanner::load(&model_dir, PlannerConfig::default())
         .with_context(|| format!("loading the diffusion model from {}", model_dir.display()))?;
-    let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
+    let loop_config = LoopConfig {
+        execution,
+        ..LoopConfig::default()
+    };
+    let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
     let mut records = Vec::new();
     for m in methods {
         let record = closed_loop
@@ -264,6 +283,7 @@ fn compare(
     first: u64,
     ddim_steps: usize,
     lp_gravity: bool,
+    execution: Execution,
 ) -> anyhow::Result<()> {
     use rayon::prelude::*;
     let methods = parse_methods(methods)?;
@@ -284,7 +304,10 @@ fn compare(
             ..PlannerConfig::default()
         },
     )?;
-    let mut loop_config = LoopConfig::default();
+    let mut loop_config = LoopConfig {
+        execution,
+        ..LoopConfig::default()
+    };
     if lp_gravity {
         loop_config.lp_ds.gravity = Some(screwdriver::GravityModel::default());
     }
@@ -327,16 +350,12 @@ fn compare(
     Ok(())
 }
 
-fn experiment(
-    methods: &str,
-    trials: usize,
-    seed: u64,
-    jobs: usize,
-    out: PathBuf,
-    resume: bool,
+/// The experiment's loop settings from its flags; `Err` naming a depth that is not finite and
+/// >= 0.
+fn experiment_loop(
     (press_depth_mm, upright_press_depth_mm): (f64, Option<f64>),
-) -> anyhow::Result<()> {
-    let methods = parse_methods(methods)?;
+    execution: Execution,
+) -> anyhow::Result<LoopConfig> {
     for (flag, depth) in [
         ("--press-depth-mm", Some(press_depth_mm)),
         ("--upright-press-depth-mm", upright_press_depth_mm),
@@ -345,13 +364,27 @@ fn experiment(
             anyhow::bail!("{flag} must be finite and >= 0, got {d}");
         }
     }
-    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
-    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
-    let loop_config = LoopConfig {
+    Ok(LoopConfig {
         press_depth_m: 1e-3 * press_depth_mm,
         upright_press_depth_m: upright_press_depth_mm.map(|d| 1e-3 * d),
+        execution,
         ..LoopConfig::default()
-    };
+    })
+}
+
+fn experiment(
+    methods: &str,
+    trials: usize,
+    seed: u64,
+    jobs: usize,
+    out: PathBuf,
+    resume: bool,
+    loop_config: anyhow::Result<LoopConfig>,
+) -> anyhow::Result<()> {
+    let methods = parse_methods(methods)?;
+    let loop_config = loop_config?;
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
     let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
     let config = CampaignConfig {
         methods: methods.clone(),

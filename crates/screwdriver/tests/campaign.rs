@@ -188,6 +188,21 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         panic!("all trials are done")
     });
     assert_eq!(resumed.unwrap().len(), 3);
+    // Those older files ran the plan's steps from the encoders, the only execution then.
+    let before = std::fs::read_to_string(&path).unwrap();
+    older.execution = None;
+    std::fs::write(settings_path(&dir), serde_json::to_string(&older).unwrap()).unwrap();
+    let err = run_campaign(&closed_loop, &config, &|_, _, _| panic!("no trial may run"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("--execution encoders"), "{err}");
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
+    let encoders = one_step(LoopConfig {
+        execution: screwdriver::Execution::Encoders,
+        ..LoopConfig::default()
+    });
+    let resumed = run_campaign(&encoders, &config, &|_, _, _| panic!("all trials are done"));
+    assert_eq!(resumed.unwrap().len(), 3);
     // A campaign from before the settings file: the trials' own seeds and methods are checked.
     std::fs::remove_file(settings_path(&dir)).unwrap();
     let err = refused(&closed_loop, &other_seed);

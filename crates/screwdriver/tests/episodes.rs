@@ -1,7 +1,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use screwdriver::{
-    default_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, LoopConfig, Method,
+    default_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, Execution, LoopConfig, Method,
     PlannerConfig, StageMs, TaskAssets,
 };
 
@@ -47,6 +47,46 @@ fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
             without_times(a),
             without_times(b),
             "{method} is not reproducible"
+        );
+    }
+}
+
+#[test]
+fn the_baseline_executes_the_plans_own_targets_or_the_encoders_plus_its_steps() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let run = |execution: Execution, method: Method| {
+        let config = LoopConfig {
+            steps: 3,
+            execution,
+            ..LoopConfig::default()
+        };
+        without_times(
+            ClosedLoop::new(&assets, &planner, config)
+                .run(method, 7, 7)
+                .unwrap(),
+        )
+    };
+    for method in [Method::Baseline, Method::Projection, Method::LpDs] {
+        let (planned, encoders) = (
+            run(Execution::Planned, method),
+            run(Execution::Encoders, method),
+        );
+        // Row 0 of the plan is the measured start, so the first step is the same either way;
+        // after it the hand is not where the plan predicted, and the two part.
+        assert_eq!(planned.steps[0], encoders.steps[0], "{method}");
+        assert_eq!(planned.plan, encoders.plan, "{method}: the same plan");
+        assert_ne!(
+            planned.steps[1].hand_q, encoders.steps[1].hand_q,
+            "{method}"
+        );
+    }
+    // The methods that do not follow the plan's joints do not depend on it.
+    for method in [Method::PoseTracking, Method::Expert] {
+        assert_eq!(
+            run(Execution::Planned, method),
+            run(Execution::Encoders, method),
+            "{method}"
         );
     }
 }

@@ -1,0 +1,107 @@
+//! What a step's planned configuration q_t + a_t is built on: the plan's own joints (the
+//! paper's open-loop execution) or the joint encoders.
+
+use hand_sim::{HAND_TASK_DOF, TASK_DOF};
+use serde::{Deserialize, Serialize};
+
+use crate::error::TaskError;
+use crate::layout::TrajectoryRow;
+
+/// Which hand joints the plan's action a_t is added to at step t. The object's entries are
+/// always the estimate's: the projection and the LP act on the screwdriver where perception
+/// sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Execution {
+    /// The plan's own row t (the default): step t commands the trajectory's targets q_t + a_t
+    /// as sampled, whatever the hand did. This is the paper's baseline ("sample a full
+    /// trajectory from the diffusion model and directly execute it"; Section III), and the
+    /// reference's action is a change of the joint targets, so the targets a plan commands
+    /// are its own. The corrections start from the same planned configuration and replace it.
+    #[default]
+    Planned,
+    /// The joint encoders: step t commands q_meas + a_t, the plan's step from wherever the
+    /// hand is (beyond the paper; the default until this option existed). Adding the action
+    /// to the measured joints feeds them back, so a finger the object stopped or pushed aside
+    /// starts its next step from there.
+    Encoders,
+}
+
+impl Execution {
+    /// Both, in report order.
+    pub const ALL: [Execution; 2] = [Execution::Planned, Execution::Encoders];
+
+    /// Its command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Execution::Planned => "planned",
+            Execution::Encoders => "encoders",
+        }
+    }
+
+    /// The configuration step t's action is added to: `measured` (encoders and the estimated
+    /// pose), with its hand joints replaced by those of the plan's `row` t under
+    /// [`Execution::Planned`]. Without a row (no plan, or past its end) it is `measured`.
+    pub fn origin(
+        self,
+        measured: &[f64; TASK_DOF],
+        row: Option<&TrajectoryRow>,
+    ) -> [f64; TASK_DOF] {
+        let mut q = *measured;
+        if let (Execution::Planned, Some(row)) = (self, row) {
+            q[..HAND_TASK_DOF].copy_from_slice(&row.state[..HAND_TASK_DOF]);
+        }
+        q
+    }
+}
+
+impl std::str::FromStr for Execution {
+    type Err = TaskError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Execution::ALL
+            .into_iter()
+            .find(|e| e.name() == s)
+            .ok_or_else(|| TaskError::Invalid {
+                name: "execution",
+                reason: format!("`{s}` is not one of planned, encoders"),
+            })
+    }
+}
+
+impl std::fmt::Display for Execution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::FORCE_DIM;
+
+    #[test]
+    fn planned_takes_the_rows_hand_joints_and_keeps_the_estimated_object() {
+        let measured: [f64; TASK_DOF] = std::array::from_fn(|i| i as f64);
+        let row = TrajectoryRow {
+            state: std::array::from_fn(|i| 100.0 + i as f64),
+            action: [0.0; HAND_TASK_DOF],
+            forces: [0.0; FORCE_DIM],
+        };
+        let planned = Execution::Planned.origin(&measured, Some(&row));
+        assert_eq!(planned[..HAND_TASK_DOF], row.state[..HAND_TASK_DOF]);
+        assert_eq!(planned[HAND_TASK_DOF..], measured[HAND_TASK_DOF..]);
+        assert_eq!(Execution::Encoders.origin(&measured, Some(&row)), measured);
+        assert_eq!(Execution::Planned.origin(&measured, None), measured);
+        for e in Execution::ALL {
+            assert_eq!(e.name().parse::<Execution>().ok(), Some(e));
+        }
+        let Err(err) = "open".parse::<Execution>() else {
+            panic!("`open` parsed")
+        };
+        let err = err.to_string();
+        assert!(
+            err.contains("`open`") && err.contains("planned, encoders"),
+            "{err}"
+        );
+    }
+}

@@ -146,7 +146,8 @@ pub struct LpDsCommand {
 pub struct LpDsInput<'a> {
     /// The measured-and-estimated state (encoders, estimated pose).
     pub q: &'a [f64; TASK_DOF],
-    /// The 12 joint targets the plan asks for (q + a).
+    /// The 12 joint targets the plan asks for, q + a_t ([`crate::Execution`] decides whose
+    /// joints q holds).
     pub planned: &'a [f64; HAND_TASK_DOF],
     /// The joint targets in force now (the DS starts from their fingertips, so the grip they
     /// hold is not released at the start of the step).

@@ -25,7 +25,7 @@ impl ProjectionCorrector {
         })
     }
 
-    /// q* from q (hand joints from the encoders, object from perception), the object held by
+    /// q* from q (hand joints as given, object from perception), the object held by
     /// Eq. 13's penalty. A projection that does not converge is returned with its status.
     pub fn correct(
         &self,

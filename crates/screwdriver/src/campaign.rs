@@ -110,6 +110,23 @@ impl CampaignSettings {
         }
     }
 
+    /// The settings a reader of the summary needs, in one line: seed, steps, execution and
+    /// press depths (a file from before the execution was recorded ran from the encoders).
+    pub fn describe(&self) -> String {
+        let execution = self.execution.map_or_else(
+            || "encoders (recorded before the choice existed)".to_string(),
+            |e| e.to_string(),
+        );
+        format!(
+            "seed {}, {} steps of {} s, execution {execution}, press depth {} mm, upright press depth {} mm",
+            self.seed,
+            self.steps,
+            self.step_secs,
+            1e3 * self.press_depth_m,
+            1e3 * self.upright_press_depth_m.unwrap_or(self.press_depth_m)
+        )
+    }
+
     /// `Err` naming the first setting in which `self` (this run's) differs from `recorded`.
     fn check_against(&self, recorded: &Self, path: &Path) -> Result<()> {
         let differs = |name: &str, was: String, now: String| {

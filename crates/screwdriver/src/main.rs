@@ -12,10 +12,10 @@ use anyhow::{bail, Context};
 use clap::{Parser, Subcommand};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, default_model_dir, median, read_trials, run_campaign, summarise,
-    task_model_config, train_model, trials_path, write_figures, CampaignConfig, ClosedLoop,
-    DemoFile, DiffusionPlanner, EpisodeRecord, Execution, ExpertConfig, LoopConfig, Method,
-    PlannerConfig, TaskAssets, TrialRecord,
+    collect_demos, default_model_dir, median, read_trials, run_campaign, settings_path, summarise,
+    task_model_config, train_model, trials_path, write_figures, CampaignConfig, CampaignSettings,
+    ClosedLoop, DemoFile, DiffusionPlanner, EpisodeRecord, Execution, ExpertConfig, LoopConfig,
+    Method, PlannerConfig, TaskAssets, TrialRecord,
 };
 
 #[derive(Parser, Debug)]
@@ -451,6 +451,20 @@ fn experiment(
     report(&out)
 }
 
+/// The campaign's recorded settings as the summary's first line (empty if `dir` has no
+/// settings file, as campaigns from before it).
+fn settings_line(dir: &std::path::Path) -> anyhow::Result<String> {
+    let path = settings_path(dir);
+    if !path.exists() {
+        return Ok(String::new());
+    }
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let s: CampaignSettings = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a campaign settings file", path.display()))?;
+    Ok(format!("Settings (campaign.json): {}.\n\n", s.describe()))
+}
+
 fn report(dir: &std::path::Path) -> anyhow::Result<()> {
     let trials = read_trials(&trials_path(dir))?;
     let mut methods: Vec<String> = Vec::new();
@@ -466,7 +480,7 @@ fn report(dir: &std::path::Path) -> anyhow::Result<()> {
         methods.insert(0, b);
     }
     let summary = summarise(&trials, &methods);
-    let md = summary.markdown();
+    let md = format!("{}{}", settings_line(dir)?, summary.markdown());
     std::fs::write(dir.join("summary.md"), &md)
         .with_context(|| format!("writing {}", dir.join("summary.md").display()))?;
     std::fs::write(

@@ -103,6 +103,10 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         serde_json::from_str(&std::fs::read_to_string(settings_path(&dir)).unwrap()).unwrap();
     assert_eq!(recorded.seed, 40);
     assert_eq!(recorded.methods, ["baseline", "projection"]);
+    assert_eq!(
+        recorded.describe(),
+        "seed 40, 1 steps of 1 s, execution planned, press depth 4 mm, upright press depth 4 mm"
+    );
     let other_seed = CampaignConfig {
         seed: 41,
         ..config.clone()
@@ -191,6 +195,9 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     // Those older files ran the plan's steps from the encoders, the only execution then.
     let before = std::fs::read_to_string(&path).unwrap();
     older.execution = None;
+    assert!(older
+        .describe()
+        .contains("execution encoders (recorded before the choice existed)"));
     std::fs::write(settings_path(&dir), serde_json::to_string(&older).unwrap()).unwrap();
     let err = run_campaign(&closed_loop, &config, &|_, _, _| panic!("no trial may run"))
         .unwrap_err()

@@ -190,7 +190,7 @@ fn main() -> anyhow::Result<()> {
             jobs,
             out,
             resume,
-            experiment_loop((press_depth_mm, upright_press_depth_mm), execution),
+            experiment_loop((press_depth_mm, upright_press_depth_mm), execution)?,
         ),
         Command::Report { dir } => report(&dir),
         Command::Demos {
@@ -379,10 +379,9 @@ fn experiment(
     jobs: usize,
     out: PathBuf,
     resume: bool,
-    loop_config: anyhow::Result<LoopConfig>,
+    loop_config: LoopConfig,
 ) -> anyhow::Result<()> {
     let methods = parse_methods(methods)?;
-    let loop_config = loop_config?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
     let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);

@@ -28,6 +28,15 @@ struct Cli {
     command: Command,
 }
 
+/// `--execution`, shared by the commands that run episodes.
+#[derive(clap::Args, Debug)]
+struct ExecutionFlag {
+    /// What the plan's actions are added to: planned (the plan's own joints, the paper's
+    /// open-loop execution) or encoders (the measured joints).
+    #[arg(long, default_value = "planned")]
+    execution: Execution,
+}
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Run one episode per method on one seed and print a per-step table and a summary.
@@ -50,10 +59,8 @@ enum Command {
         /// Print only the summaries.
         #[arg(long)]
         quiet: bool,
-        /// What the plan's actions are added to: planned (the plan's own joints, the paper's
-        /// open-loop execution) or encoders (the measured joints).
-        #[arg(long, default_value = "planned")]
-        execution: Execution,
+        #[command(flatten)]
+        execution: ExecutionFlag,
     },
     /// Run methods over seeds `seed..seed+trials` in parallel and print per-method means
     /// (paired: every method runs from the same initial state and plan noise of a trial).
@@ -73,10 +80,8 @@ enum Command {
         /// LP + DS balances gravity with the tip as a support (beyond the paper).
         #[arg(long)]
         lp_gravity: bool,
-        /// What the plan's actions are added to: planned (the plan's own joints, the paper's
-        /// open-loop execution) or encoders (the measured joints).
-        #[arg(long, default_value = "planned")]
-        execution: Execution,
+        #[command(flatten)]
+        execution: ExecutionFlag,
     },
     /// The paper's experiments: paired seeded trials of several methods in parallel, each
     /// appended to DIR/trials.jsonl as it finishes; then the report.
@@ -107,10 +112,8 @@ enum Command {
         /// The same for the upright method alone (mm; default: --press-depth-mm).
         #[arg(long)]
         upright_press_depth_mm: Option<f64>,
-        /// What the plan's actions are added to: planned (the plan's own joints, the paper's
-        /// open-loop execution) or encoders (the measured joints).
-        #[arg(long, default_value = "planned")]
-        execution: Execution,
+        #[command(flatten)]
+        execution: ExecutionFlag,
     },
     /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory.
     Report {
@@ -163,7 +166,7 @@ fn main() -> anyhow::Result<()> {
             model,
             json,
             quiet,
-            execution,
+            execution.execution,
         ),
         Command::Compare {
             methods,
@@ -172,7 +175,14 @@ fn main() -> anyhow::Result<()> {
             ddim_steps,
             lp_gravity,
             execution,
-        } => compare(&methods, trials, seed, ddim_steps, lp_gravity, execution),
+        } => compare(
+            &methods,
+            trials,
+            seed,
+            ddim_steps,
+            lp_gravity,
+            execution.execution,
+        ),
         Command::Experiment {
             methods,
             trials,
@@ -190,7 +200,10 @@ fn main() -> anyhow::Result<()> {
             jobs,
             out,
             resume,
-            experiment_loop((press_depth_mm, upright_press_depth_mm), execution)?,
+            experiment_loop(
+                (press_depth_mm, upright_press_depth_mm),
+                execution.execution,
+            )?,
         ),
         Command::Report { dir } => report(&dir),
         Command::Demos {

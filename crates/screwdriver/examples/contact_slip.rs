@@ -12,8 +12,10 @@
 
 use std::collections::BTreeMap;
 
-use hand_sim::{Finger, TaskLayout, HAND_TASK_DOF, TASK_DOF};
-use screwdriver::{read_trials, trials_path, HandContactModel, StepRecord, TaskAssets};
+use hand_sim::{TaskLayout, HAND_TASK_DOF, TASK_DOF};
+use screwdriver::{
+    fingertip_slip, read_trials, trials_path, HandContactModel, StepRecord, TaskAssets,
+};
 
 /// The task configuration of the measured hand joints and a true pose (cap 0).
 fn config(hand: &[f64], rpy: &[f64; 3]) -> [f64; TASK_DOF] {
@@ -40,29 +42,14 @@ fn main() -> anyhow::Result<()> {
             for k in 1..s.len().saturating_sub(1) {
                 let before = config(&s[k - 1].hand_q, &s[k].truth_rpy);
                 let after = config(&s[k].hand_q, &s[k + 1].truth_rpy);
-                let (kin0, kin1) = (model.kinematics(&before)?, model.kinematics(&after)?);
-                let (obj0, obj1) = (
-                    model.world_from_object(&kin0),
-                    model.world_from_object(&kin1),
-                );
-                let gaps0 = contacts.gaps(&before)?;
-                let gaps1 = contacts.gaps(&after)?;
-                for f in Finger::ALL {
-                    let i = f.index();
+                let slips = fingertip_slip(model, &contacts, &before, &after)?;
+                for (i, slip) in slips.iter().enumerate() {
                     if !(s[k - 1].contacts_held[i] && s[k].contacts_held[i]) {
                         continue;
                     }
-                    let link = model.fingertip_link(f);
-                    let c = gaps0[i].contact_point;
-                    let with_tip = kin1.hand.world_from_link[link]
-                        * (kin0.hand.world_from_link[link].inverse() * c);
-                    let with_object = obj1 * (obj0.inverse() * c);
-                    let n = gaps1[i].outward_normal;
-                    let d = with_tip - with_object;
-                    let slip = (d - n * n.dot(&d)).norm();
                     let entry = sums.entry((k, i)).or_insert((0.0, 0.0, 0));
-                    entry.0 += slip;
-                    entry.1 += (with_object - c).norm();
+                    entry.0 += slip.slip;
+                    entry.1 += slip.travel;
                     entry.2 += 1;
                 }
             }

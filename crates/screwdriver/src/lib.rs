@@ -37,6 +37,7 @@ mod pose_tracker;
 mod projection_correction;
 mod record;
 mod report;
+mod slip;
 mod task_world;
 mod training;
 
@@ -67,6 +68,7 @@ pub use pose_tracker::{
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
+pub use slip::{fingertip_slip, FingertipSlip};
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 

@@ -110,6 +110,19 @@ impl CampaignSettings {
         }
     }
 
+    /// The settings recorded in `dir` (`DIR/campaign.json`); `None` if there is no such file
+    /// (campaigns from before it), `Err` naming the file if it cannot be read or parsed.
+    pub fn read(dir: &Path) -> Result<Option<Self>> {
+        let path = settings_path(dir);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| file_error(&path, format!("not a campaign settings file: {e}")))
+    }
+
     /// The settings a reader of the summary needs, in one line: seed, steps, execution and
     /// press depths (a file from before the execution was recorded ran from the encoders).
     pub fn describe(&self) -> String {
@@ -200,12 +213,8 @@ impl CampaignSettings {
 /// Checks a resumed campaign against what it recorded: its settings file if it has one (older
 /// campaigns have none), and in any case each recorded trial's seed and methods.
 fn check_resume(settings: &CampaignSettings, dir: &Path, done: &[TrialRecord]) -> Result<()> {
-    let path = settings_path(dir);
-    if path.exists() {
-        let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
-        let recorded: CampaignSettings = serde_json::from_str(&text)
-            .map_err(|e| file_error(&path, format!("not a campaign settings file: {e}")))?;
-        settings.check_against(&recorded, &path)?;
+    if let Some(recorded) = CampaignSettings::read(dir)? {
+        settings.check_against(&recorded, &settings_path(dir))?;
     }
     let trials = trials_path(dir);
     for t in done {

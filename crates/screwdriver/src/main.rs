@@ -12,7 +12,7 @@ use anyhow::{bail, Context};
 use clap::{Parser, Subcommand};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, default_model_dir, median, read_trials, run_campaign, settings_path, summarise,
+    collect_demos, default_model_dir, median, read_trials, run_campaign, summarise,
     task_model_config, train_model, trials_path, write_figures, CampaignConfig, CampaignSettings,
     ClosedLoop, DemoFile, DiffusionPlanner, EpisodeRecord, Execution, ExpertConfig, LoopConfig,
     Method, PlannerConfig, TaskAssets, TrialRecord,
@@ -466,15 +466,9 @@ fn experiment(
 /// The campaign's recorded settings as the summary's first line (empty if `dir` has no
 /// settings file, as campaigns from before it).
 fn settings_line(dir: &std::path::Path) -> anyhow::Result<String> {
-    let path = settings_path(dir);
-    if !path.exists() {
-        return Ok(String::new());
-    }
-    let text =
-        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
-    let s: CampaignSettings = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not a campaign settings file", path.display()))?;
-    Ok(format!("Settings (campaign.json): {}.\n\n", s.describe()))
+    Ok(CampaignSettings::read(dir)?.map_or_else(String::new, |s| {
+        format!("Settings (campaign.json): {}.\n\n", s.describe())
+    }))
 }
 
 fn report(dir: &std::path::Path) -> anyhow::Result<()> {

@@ -210,6 +210,19 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     });
     let resumed = run_campaign(&encoders, &config, &|_, _, _| panic!("all trials are done"));
     assert_eq!(resumed.unwrap().len(), 3);
+    // A settings file that is not one is an error naming it, and nothing runs.
+    std::fs::write(settings_path(&dir), "not json").unwrap();
+    let err = refused(&closed_loop, &config);
+    assert!(
+        err.contains("campaign.json") && err.contains("not a campaign settings file"),
+        "{err}"
+    );
+    assert_eq!(
+        screwdriver::CampaignSettings::read(&dir)
+            .unwrap_err()
+            .to_string(),
+        err
+    );
     // A campaign from before the settings file: the trials' own seeds and methods are checked.
     std::fs::remove_file(settings_path(&dir)).unwrap();
     let err = refused(&closed_loop, &other_seed);

@@ -94,13 +94,16 @@ impl TrajectoryDataset {
     }
 }
 
+/// The smallest standard deviation a [`Normalizer`] divides by.
+pub const MIN_STD: f64 = 1e-6;
+
 /// Per-dimension mean and standard deviation of the trajectories, fitted on the training split
 /// and stored with the model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Normalizer {
     /// Mean per value of a step (dim).
     pub mean: Vec<f64>,
-    /// Standard deviation per value of a step (dim), at least 1e-6.
+    /// Standard deviation per value of a step (dim), at least [`MIN_STD`].
     pub std: Vec<f64>,
     /// Smallest normalised value per value of a step (dim) in the fitted data; empty in
     /// metadata written before it was stored.
@@ -128,7 +131,7 @@ impl Normalizer {
                 var[k % d] += (v - mean[k % d]).powi(2) / n;
             }
         }
-        let std: Vec<f64> = var.iter().map(|v| v.sqrt().max(1e-6)).collect();
+        let std: Vec<f64> = var.iter().map(|v| v.sqrt().max(MIN_STD)).collect();
         let (mut low, mut high) = (vec![f64::INFINITY; d], vec![f64::NEG_INFINITY; d]);
         for s in &data.samples {
             for (k, v) in s.trajectory.iter().enumerate() {
@@ -143,6 +146,46 @@ impl Normalizer {
             low,
             high,
         }
+    }
+
+    /// `Err` naming the first field that does not fit `dim` values per step: `mean` and `std`
+    /// of length `dim`, `low` and `high` of length `dim` (or both empty), every value finite,
+    /// every std at least [`MIN_STD`] and every `low` at most its `high`.
+    pub fn validate(&self, dim: usize) -> Result<()> {
+        let fields: [(&'static str, &Vec<f64>); 4] = [
+            ("normalizer mean", &self.mean),
+            ("normalizer std", &self.std),
+            ("normalizer low", &self.low),
+            ("normalizer high", &self.high),
+        ];
+        for (i, (what, v)) in fields.into_iter().enumerate() {
+            let optional = i >= 2 && self.low.is_empty() && self.high.is_empty();
+            if v.len() != dim && !optional {
+                return Err(DiffusionError::WrongLength {
+                    what,
+                    expected: dim,
+                    got: v.len(),
+                });
+            }
+            if let Some(index) = v.iter().position(|x| !x.is_finite()) {
+                return Err(DiffusionError::NonFinite { what, index });
+            }
+        }
+        if let Some(&s) = self.std.iter().find(|&&s| s < MIN_STD) {
+            return Err(DiffusionError::InvalidParameter {
+                name: "normalizer std",
+                value: s,
+                reason: "every std must be at least 1e-6",
+            });
+        }
+        if let Some(k) = (0..self.low.len()).find(|&k| self.low[k] > self.high[k]) {
+            return Err(DiffusionError::InvalidParameter {
+                name: "normalizer low",
+                value: self.low[k],
+                reason: "each low must be at most its high",
+            });
+        }
+        Ok(())
     }
 
     /// Data units to normalised, in place (any multiple of dim values).

@@ -21,9 +21,9 @@ mod training;
 mod unet;
 
 pub use config::{Metadata, ModelConfig, Sampler, TrainConfig, TrainSummary, FORMAT_VERSION};
-pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample};
+pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample, MIN_STD};
 pub use denoiser::{Denoiser, MlpConfig, MlpDenoiser};
 pub use error::{DiffusionError, Result};
 pub use model::DiffusionModel;
-pub use schedule::{NoiseSchedule, ScheduleKind};
+pub use schedule::{NoiseSchedule, ScheduleKind, MAX_DIFFUSION_STEPS};
 pub use unet::{UNetConfig, UNetDenoiser};

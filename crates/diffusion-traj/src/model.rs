@@ -94,6 +94,13 @@ impl DiffusionModel {
     }
 
     fn from_metadata(meta: Metadata) -> Result<Self> {
+        if meta.horizon == 0 || meta.dim == 0 || meta.condition_dim > meta.dim {
+            return Err(DiffusionError::Config(format!(
+                "horizon {} and dim {} must be >= 1, and condition_dim {} at most dim",
+                meta.horizon, meta.dim, meta.condition_dim
+            )));
+        }
+        meta.normalizer.validate(meta.dim)?;
         if !(0.0..1.0).contains(&meta.config.context_dropout) {
             return Err(DiffusionError::InvalidParameter {
                 name: "context_dropout",
@@ -225,7 +232,7 @@ impl DiffusionModel {
                 ),
             ));
         }
-        let mut model = Self::from_metadata(meta)?;
+        let mut model = Self::from_metadata(meta).map_err(|e| bad(&meta_path, e.to_string()))?;
         let weights = dir.join("model.safetensors");
         if !weights.exists() {
             return Err(bad(&weights, "missing".into()));
@@ -234,10 +241,36 @@ impl DiffusionModel {
             .ema
             .load(&weights)
             .map_err(|e| bad(&weights, e.to_string()))?;
+        check_weights_finite(&model.ema).map_err(|m| bad(&weights, m))?;
         copy_vars(&model.ema, &model.weights, 0.0)?;
         model.packed = OnceLock::new();
         Ok(model)
     }
+}
+
+/// `Err` naming the first weight tensor (in name order) with a NaN or infinite value.
+fn check_weights_finite(weights: &VarMap) -> std::result::Result<(), String> {
+    let vars = weights
+        .data()
+        .lock()
+        .map_err(|_| "the weights' lock is poisoned".to_string())?;
+    let mut names: Vec<&String> = vars.keys().collect();
+    names.sort();
+    for name in names {
+        let values = vars[name]
+            .as_tensor()
+            .flatten_all()
+            .and_then(|t| t.to_dtype(DType::F32))
+            .and_then(|t| t.to_vec1::<f32>())
+            .map_err(|e| format!("weight {name}: {e}"))?;
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "weight {name} is not finite (index {i} is {})",
+                values[i]
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// target = decay * target + (1 - decay) * source, variable by variable (same names).

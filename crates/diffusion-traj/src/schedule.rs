@@ -16,6 +16,10 @@ pub enum ScheduleKind {
     Linear,
 }
 
+/// The most diffusion steps a schedule may have (DDPM models use 1000; a model file asking
+/// for more is taken as corrupt rather than sampled for minutes).
+pub const MAX_DIFFUSION_STEPS: usize = 10_000;
+
 /// beta_t, alpha_t = 1 - beta_t and alpha_bar_t = prod alpha_s for t = 0..steps.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NoiseSchedule {
@@ -30,13 +34,13 @@ pub struct NoiseSchedule {
 }
 
 impl NoiseSchedule {
-    /// `Err` unless `steps` >= 2.
+    /// `Err` unless `steps` is in 2..=[`MAX_DIFFUSION_STEPS`].
     pub fn new(kind: ScheduleKind, steps: usize) -> Result<Self> {
-        if steps < 2 {
+        if !(2..=MAX_DIFFUSION_STEPS).contains(&steps) {
             return Err(DiffusionError::InvalidParameter {
                 name: "diffusion steps",
                 value: steps as f64,
-                reason: "must be >= 2",
+                reason: "must be in 2..=10000",
             });
         }
         let betas: Vec<f64> = match kind {

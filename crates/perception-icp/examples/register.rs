@@ -6,20 +6,49 @@
 //!
 //! `--prior` is world_from_object (translation, unit quaternion); `--viewpoint` the sensor
 //! position for orienting scan normals (default: outward from the scan's centre); `--axis` a
-//! symmetry axis of the model (point and direction) to search rotations about; `--repeat`
-//! runs the estimate N times (default 1) and reports the run of median total time (the
-//! first run of a process also pays for starting the thread pool and first-touch page
-//! faults; the estimates are identical). Prints
-//! `model_from_scan` (row-major 4 x 4), `fitness`, `inlier_rmse`, `status`, `stage_ms`.
-//! Exit code 2 on bad arguments or files.
+//! symmetry axis of the model (point and direction) to search rotations about (without it,
+//! a pose turned about a symmetry axis fits as well as the true one, and no status can tell);
+//! `--repeat` runs the estimate N times (default 1) and reports the run of median total time
+//! (the first run of a process also pays for starting the thread pool and first-touch page
+//! faults; the estimates are identical). Prints `model_from_scan` (row-major 4 x 4),
+//! `fitness`, `inlier_rmse`, `status`, `stage_ms`.
+//!
+//! Exit code 0 when the status is `Ok`; 1 when the estimate ran but its status is not `Ok`
+//! (the JSON is printed all the same); 2 on bad arguments or files.
 
 use std::process::ExitCode;
 
+use clap::Parser;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, Unit, UnitQuaternion, Vector3};
 use perception_icp::{
-    read_ply, AxisSweep, PoseEstimator, RegistrationConfig, RegistrationPipeline,
+    read_ply, AxisSweep, Estimate, PoseEstimator, RegistrationConfig, RegistrationPipeline,
 };
 
+#[derive(Parser, Debug)]
+#[command(name = "register", about = "Register a scan onto a model (PLY files)")]
+struct Args {
+    /// The scan (PLY).
+    scan: String,
+    /// The model (PLY).
+    model: String,
+    /// world_from_object prior: x,y,z,qx,qy,qz,qw (m; a quaternion of any non-zero length).
+    #[arg(long)]
+    prior: Option<String>,
+    /// Voxel size for both clouds (m; default 0.005).
+    #[arg(long)]
+    voxel: Option<f64>,
+    /// Sensor position x,y,z for orienting the scan's normals (m).
+    #[arg(long)]
+    viewpoint: Option<String>,
+    /// Symmetry axis of the model: px,py,pz,ax,ay,az (a point and a direction).
+    #[arg(long)]
+    axis: Option<String>,
+    /// Runs of the estimate; the one of median total time is reported.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    repeat: u32,
+}
+
+/// `n` finite comma-separated numbers from `text`, or an error naming `what`.
 fn numbers(text: &str, n: usize, what: &str) -> Result<Vec<f64>, String> {
     let v: Vec<f64> = text
         .split(',')
@@ -32,91 +61,95 @@ fn numbers(text: &str, n: usize, what: &str) -> Result<Vec<f64>, String> {
             v.len()
         ));
     }
+    if v.iter().any(|x| !x.is_finite()) {
+        return Err(format!("{what}: every number must be finite: {text}"));
+    }
     Ok(v)
 }
 
-fn run(args: &[String]) -> Result<String, String> {
-    let mut positional = Vec::new();
-    let mut config = RegistrationConfig::default();
-    let (mut prior, mut viewpoint) = (None, None);
-    let mut repeat = 1usize;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let mut value = |name: &str| it.next().cloned().ok_or(format!("{name} needs a value"));
-        match a.as_str() {
-            "--prior" => {
-                let v = numbers(&value("--prior")?, 7, "--prior")?;
-                let q = Unit::new_normalize(Quaternion::new(v[6], v[3], v[4], v[5]));
-                prior = Some(Isometry3::from_parts(
-                    Translation3::new(v[0], v[1], v[2]),
-                    UnitQuaternion::from(q),
-                ));
-            }
-            "--voxel" => {
-                config.voxel = value("--voxel")?
-                    .parse()
-                    .map_err(|_| "--voxel: not a number".to_string())?
-            }
-            "--viewpoint" => {
-                let v = numbers(&value("--viewpoint")?, 3, "--viewpoint")?;
-                viewpoint = Some(Point3::new(v[0], v[1], v[2]));
-            }
-            "--axis" => {
-                let v = numbers(&value("--axis")?, 6, "--axis")?;
-                let axis = Unit::try_new(Vector3::new(v[3], v[4], v[5]), 1e-12)
-                    .ok_or("--axis: zero direction")?;
-                config.axis_sweep = Some(AxisSweep::new(Point3::new(v[0], v[1], v[2]), axis));
-            }
-            "--repeat" => {
-                repeat = value("--repeat")?
-                    .parse()
-                    .ok()
-                    .filter(|n| *n >= 1)
-                    .ok_or_else(|| "--repeat: not a whole number >= 1".to_string())?
-            }
-            flag if flag.starts_with("--") => return Err(format!("unknown option {flag}")),
-            file => positional.push(file.to_string()),
-        }
-    }
-    let [scan_path, model_path] = positional.as_slice() else {
-        return Err("usage: register SCAN.ply MODEL.ply [--prior x,y,z,qx,qy,qz,qw] [--voxel M] [--viewpoint x,y,z] [--axis px,py,pz,ax,ay,az] [--repeat N]".into());
-    };
-    let mut scan = read_ply(scan_path).map_err(|e| e.to_string())?;
-    scan.sensor_origin = viewpoint;
-    let model = read_ply(model_path).map_err(|e| e.to_string())?;
-    let pipeline = RegistrationPipeline::new(&model, config).map_err(|e| e.to_string())?;
-    let mut runs = (0..repeat)
-        .map(|_| pipeline.estimate(&scan, prior))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| e.to_string())?;
-    runs.sort_by(|a, b| a.stage_ms.total_ms.total_cmp(&b.stage_ms.total_ms));
-    let e = runs[runs.len() / 2];
-    let m = e.model_from_scan.to_homogeneous();
-    let rows: Vec<String> = (0..4)
-        .map(|r| {
-            format!(
-                "[{}]",
-                (0..4)
-                    .map(|c| format!("{:e}", m[(r, c)]))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )
-        })
-        .collect();
-    let s = e.stage_ms;
-    Ok(format!(
-        "{{\n  \"model_from_scan\": [{}],\n  \"fitness\": {},\n  \"inlier_rmse\": {:e},\n  \"status\": \"{:?}\",\n  \"stage_ms\": {{\"downsample\": {:.3}, \"normals\": {:.3}, \"fpfh\": {:.3}, \"ransac\": {:.3}, \"icp_coarse\": {:.3}, \"icp_fine\": {:.3}, \"axis_sweep\": {:.3}, \"total\": {:.3}}}\n}}",
-        rows.join(", "), e.fitness, e.inlier_rmse, e.status,
-        s.downsample_ms, s.normals_ms, s.fpfh_ms, s.ransac_ms, s.icp_coarse_ms, s.icp_fine_ms, s.axis_sweep_ms, s.total_ms
+/// The prior pose from `x,y,z,qx,qy,qz,qw`; `Err` for a zero quaternion.
+fn prior(text: &str) -> Result<Isometry3<f64>, String> {
+    let v = numbers(text, 7, "--prior")?;
+    let q = Unit::try_new(Quaternion::new(v[6], v[3], v[4], v[5]), 1e-12)
+        .ok_or("--prior: the quaternion qx,qy,qz,qw is zero")?;
+    Ok(Isometry3::from_parts(
+        Translation3::new(v[0], v[1], v[2]),
+        UnitQuaternion::from(q),
     ))
 }
 
+fn config(args: &Args) -> Result<RegistrationConfig, String> {
+    let mut config = RegistrationConfig::default();
+    if let Some(voxel) = args.voxel {
+        config.voxel = voxel;
+    }
+    if let Some(axis) = &args.axis {
+        let v = numbers(axis, 6, "--axis")?;
+        let dir =
+            Unit::try_new(Vector3::new(v[3], v[4], v[5]), 1e-12).ok_or("--axis: zero direction")?;
+        config.axis_sweep = Some(AxisSweep::new(Point3::new(v[0], v[1], v[2]), dir));
+    }
+    Ok(config)
+}
+
+/// The estimate of median total time over `args.repeat` runs; errors name the file at fault.
+fn estimate(args: &Args) -> Result<Estimate, String> {
+    let prior = args.prior.as_deref().map(prior).transpose()?;
+    let mut scan = read_ply(&args.scan).map_err(|e| e.to_string())?;
+    if let Some(v) = &args.viewpoint {
+        let v = numbers(v, 3, "--viewpoint")?;
+        scan.sensor_origin = Some(Point3::new(v[0], v[1], v[2]));
+    }
+    let model = read_ply(&args.model).map_err(|e| e.to_string())?;
+    let pipeline = RegistrationPipeline::new(&model, config(args)?)
+        .map_err(|e| format!("{}: {e}", args.model))?;
+    let mut runs = (0..args.repeat)
+        .map(|_| pipeline.estimate(&scan, prior))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| format!("{}: {e}", args.scan))?;
+    runs.sort_by(|a, b| a.stage_ms.total_ms.total_cmp(&b.stage_ms.total_ms));
+    Ok(runs[runs.len() / 2])
+}
+
+fn to_json(e: &Estimate) -> serde_json::Value {
+    let m = e.model_from_scan.to_homogeneous();
+    let rows: Vec<Vec<f64>> = (0..4)
+        .map(|r| (0..4).map(|c| m[(r, c)]).collect())
+        .collect();
+    let s = e.stage_ms;
+    serde_json::json!({
+        "model_from_scan": rows,
+        "fitness": e.fitness,
+        "inlier_rmse": e.inlier_rmse,
+        "status": format!("{:?}", e.status),
+        "stage_ms": {
+            "downsample": s.downsample_ms, "normals": s.normals_ms, "fpfh": s.fpfh_ms,
+            "ransac": s.ransac_ms, "icp_coarse": s.icp_coarse_ms, "icp_fine": s.icp_fine_ms,
+            "axis_sweep": s.axis_sweep_ms, "total": s.total_ms,
+        },
+    })
+}
+
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match run(&args) {
-        Ok(json) => {
-            println!("{json}");
-            ExitCode::SUCCESS
+    let args = Args::parse();
+    match estimate(&args) {
+        Ok(e) => {
+            match serde_json::to_string_pretty(&to_json(&e)) {
+                Ok(text) => println!("{text}"),
+                Err(err) => {
+                    eprintln!("register: {err}");
+                    return ExitCode::from(2);
+                }
+            }
+            if e.status.is_ok() {
+                ExitCode::SUCCESS
+            } else {
+                eprintln!(
+                    "register: status {:?} (fitness {:.3}): the pose is not to be trusted",
+                    e.status, e.fitness
+                );
+                ExitCode::from(1)
+            }
         }
         Err(message) => {
             eprintln!("register: {message}");

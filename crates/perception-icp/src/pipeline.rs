@@ -38,6 +38,10 @@ pub struct RegistrationConfig {
     pub alpha: f64,
     /// Rotations about a symmetry axis to try after ICP (default none, as the paper).
     pub axis_sweep: Option<AxisSweep>,
+    /// The fine ICP fitness below which an estimate's status is [`EstimateStatus::PoorFit`]
+    /// (default 0.3). Fitness cannot tell a pose turned about a symmetry axis from the true
+    /// one: give `axis_sweep` for a symmetric object.
+    pub min_fitness: f64,
 }
 
 impl RegistrationConfig {
@@ -67,6 +71,7 @@ impl Default for RegistrationConfig {
             fine: IcpConfig::fine(),
             alpha: 0.01,
             axis_sweep: None,
+            min_fitness: 0.3,
         }
     }
 }
@@ -101,6 +106,16 @@ pub enum EstimateStatus {
     GlobalRegistrationFailed,
     /// The fine ICP did not converge within its iterations.
     NotConverged,
+    /// ICP converged, but fewer scan points than [`RegistrationConfig::min_fitness`] lie near
+    /// the model: the pose is likely wrong (a wrong model, flipped normals, a bad start).
+    PoorFit,
+}
+
+impl EstimateStatus {
+    /// Whether the estimate can be trusted ([`EstimateStatus::Ok`]).
+    pub fn is_ok(self) -> bool {
+        self == EstimateStatus::Ok
+    }
 }
 
 /// A pose estimate with its diagnostics.
@@ -152,6 +167,13 @@ impl RegistrationPipeline {
     pub fn new(model: &PointCloud, config: RegistrationConfig) -> Result<Self> {
         check_positive("voxel size", config.voxel)?;
         check_positive("alpha + 1", config.alpha + 1.0)?;
+        if !(0.0..=1.0).contains(&config.min_fitness) {
+            return Err(PerceptionError::InvalidParameter {
+                name: "min_fitness",
+                value: config.min_fitness,
+                reason: "must be in [0, 1]",
+            });
+        }
         if model.len() < config.ransac.ransac_n.max(3) {
             return Err(PerceptionError::TooFewPoints {
                 what: "model",
@@ -360,6 +382,8 @@ impl PoseEstimator for RegistrationPipeline {
             EstimateStatus::GlobalRegistrationFailed
         } else if !fine.converged {
             EstimateStatus::NotConverged
+        } else if !(fine.fitness >= cfg.min_fitness) {
+            EstimateStatus::PoorFit
         } else {
             EstimateStatus::Ok
         };

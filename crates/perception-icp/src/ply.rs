@@ -1,5 +1,6 @@
-//! PLY point clouds: read ASCII and binary little-endian (x, y, z and optional nx, ny, nz as
-//! float or double vertex properties; other properties are skipped), write either.
+//! PLY point clouds: read any PLY file's vertices (ASCII, binary little- or big-endian; the
+//! `vertex` element anywhere among the others, which are skipped; x, y, z and optional nx, ny,
+//! nz of any scalar type), write ASCII or binary little-endian doubles.
 
 use std::io::Write;
 
@@ -24,144 +25,356 @@ fn bad(path: &str, message: impl Into<String>) -> PerceptionError {
     }
 }
 
-#[derive(Clone, Copy, PartialEq)]
+/// A PLY scalar type.
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Scalar {
+    I8,
+    U8,
+    I16,
+    U16,
+    I32,
+    U32,
     F32,
     F64,
-    Other(usize),
 }
 
-fn scalar(name: &str) -> Option<Scalar> {
-    Some(match name {
-        "float" | "float32" => Scalar::F32,
-        "double" | "float64" => Scalar::F64,
-        "char" | "uchar" | "int8" | "uint8" => Scalar::Other(1),
-        "short" | "ushort" | "int16" | "uint16" => Scalar::Other(2),
-        "int" | "uint" | "int32" | "uint32" => Scalar::Other(4),
-        _ => return None,
-    })
+impl Scalar {
+    /// The type named `name` (both the PLY 1.0 names and the sized ones).
+    fn named(name: &str) -> Option<Self> {
+        Some(match name {
+            "char" | "int8" => Self::I8,
+            "uchar" | "uint8" => Self::U8,
+            "short" | "int16" => Self::I16,
+            "ushort" | "uint16" => Self::U16,
+            "int" | "int32" => Self::I32,
+            "uint" | "uint32" => Self::U32,
+            "float" | "float32" => Self::F32,
+            "double" | "float64" => Self::F64,
+            _ => return None,
+        })
+    }
+
+    /// Bytes in binary encodings.
+    fn size(self) -> usize {
+        match self {
+            Self::I8 | Self::U8 => 1,
+            Self::I16 | Self::U16 => 2,
+            Self::I32 | Self::U32 | Self::F32 => 4,
+            Self::F64 => 8,
+        }
+    }
+
+    /// The value of `b` (exactly `size` bytes) in the given byte order.
+    fn decode(self, b: &[u8], big_endian: bool) -> f64 {
+        macro_rules! num {
+            ($t:ty, $n:expr) => {{
+                let mut a = [0u8; $n];
+                a.copy_from_slice(&b[..$n]);
+                f64::from(if big_endian {
+                    <$t>::from_be_bytes(a)
+                } else {
+                    <$t>::from_le_bytes(a)
+                })
+            }};
+        }
+        match self {
+            Self::I8 => num!(i8, 1),
+            Self::U8 => num!(u8, 1),
+            Self::I16 => num!(i16, 2),
+            Self::U16 => num!(u16, 2),
+            Self::I32 => num!(i32, 4),
+            Self::U32 => num!(u32, 4),
+            Self::F32 => num!(f32, 4),
+            Self::F64 => num!(f64, 8),
+        }
+    }
 }
 
-/// Reads a PLY file's vertices into a cloud (normals if nx, ny, nz are all present).
+/// A property: one scalar, or a list (a count, then that many items).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Kind {
+    Scalar(Scalar),
+    List { count: Scalar, item: Scalar },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Element {
+    name: String,
+    rows: usize,
+    properties: Vec<(String, Kind)>,
+}
+
+impl Element {
+    /// The fewest bytes a row takes in a binary encoding (lists count as empty).
+    fn min_row_bytes(&self) -> usize {
+        self.properties
+            .iter()
+            .map(|(_, k)| match k {
+                Kind::Scalar(s) => s.size(),
+                Kind::List { count, .. } => count.size(),
+            })
+            .sum()
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Encoding {
+    Ascii,
+    Binary { big_endian: bool },
+}
+
+#[derive(Debug)]
+struct Header {
+    encoding: Encoding,
+    elements: Vec<Element>,
+    /// Offset of the first byte after the `end_header` line.
+    body: usize,
+}
+
+/// Reads a PLY file's vertices into a cloud (normals if nx, ny, nz are all present). `Err`
+/// naming the file if it cannot be read, is not PLY, declares more data than it holds, or has
+/// no finite x, y, z for every vertex.
 pub fn read_ply(path: &str) -> Result<PointCloud> {
     let bytes = std::fs::read(path).map_err(|e| bad(path, e.to_string()))?;
     parse_ply(&bytes).map_err(|m| bad(path, m))
 }
 
 fn parse_ply(bytes: &[u8]) -> std::result::Result<PointCloud, String> {
-    let end = bytes
-        .windows(10)
-        .position(|w| w == b"end_header")
-        .ok_or("no end_header")?;
-    let header = std::str::from_utf8(&bytes[..end]).map_err(|_| "header is not UTF-8")?;
-    let mut body = end + 10;
-    while body < bytes.len() && (bytes[body] == b'\r' || bytes[body] == b'\n') {
-        body += 1;
-        if bytes[body - 1] == b'\n' {
-            break;
+    let header = parse_header(bytes)?;
+    let vertex = header
+        .elements
+        .iter()
+        .position(|e| e.name == "vertex")
+        .ok_or("no vertex element")?;
+    let columns = vertex_columns(&header.elements[vertex])?;
+    let mut body = Body::new(bytes, &header)?;
+    for element in &header.elements[..vertex] {
+        body.skip(element)?;
+    }
+    let rows = body.read_rows(&header.elements[vertex], &columns)?;
+    let point = |r: &[f64]| Point3::new(r[0], r[1], r[2]);
+    let points = rows.iter().map(|r| point(r)).collect();
+    let cloud = if columns.len() == 6 {
+        let normal = |r: &[f64]| Vector3::new(r[3], r[4], r[5]);
+        PointCloud::with_normals(points, rows.iter().map(|r| normal(r)).collect())
+    } else {
+        PointCloud::new(points)
+    };
+    cloud.map_err(|e| e.to_string())
+}
+
+/// The header's lines, up to the exact line `end_header` (a comment that mentions it does not
+/// end the header).
+fn parse_header(bytes: &[u8]) -> std::result::Result<Header, String> {
+    let (mut at, mut encoding, mut elements) = (0usize, None, Vec::<Element>::new());
+    let mut first = true;
+    loop {
+        let end = bytes[at..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map(|i| at + i)
+            .ok_or("no end_header line")?;
+        let line = std::str::from_utf8(&bytes[at..end]).map_err(|_| "header is not text")?;
+        let line = line.trim_end_matches('\r').trim();
+        at = end + 1;
+        if first {
+            if line != "ply" {
+                return Err("not a PLY file (first line is not 'ply')".into());
+            }
+            first = false;
+            continue;
         }
-    }
-    let mut lines = header.lines();
-    if lines.next().map(str::trim) != Some("ply") {
-        return Err("not a PLY file (first line is not 'ply')".into());
-    }
-    let (mut format, mut vertices, mut props, mut in_vertex) = (None, None, Vec::new(), false);
-    for line in lines {
         let words: Vec<&str> = line.split_whitespace().collect();
         match words.as_slice() {
-            ["format", f, _] => format = Some(f.to_string()),
-            ["element", "vertex", n] => {
-                vertices = Some(
-                    n.parse::<usize>()
-                        .map_err(|_| format!("bad vertex count {n}"))?,
-                );
-                in_vertex = true;
+            ["end_header"] => break,
+            ["comment" | "obj_info", ..] | [] => {}
+            ["format", f, _] => encoding = Some(parse_encoding(f)?),
+            ["element", name, n] => elements.push(Element {
+                name: name.to_string(),
+                rows: n
+                    .parse()
+                    .map_err(|_| format!("element {name}: bad count {n}"))?,
+                properties: Vec::new(),
+            }),
+            ["property", ..] => {
+                let element = elements.last_mut().ok_or("a property before any element")?;
+                element.properties.push(parse_property(&words)?);
             }
-            ["element", ..] => in_vertex = false,
-            ["property", "list", ..] if in_vertex => {
-                return Err("list properties on vertices are not supported".into())
-            }
-            ["property", ty, name] if in_vertex => props.push((
-                scalar(ty).ok_or(format!("unknown property type {ty}"))?,
-                name.to_string(),
-            )),
-            _ => {}
+            _ => return Err(format!("unknown header line {line:?}")),
         }
     }
-    let n = vertices.ok_or("no vertex element")?;
-    let find = |name: &str| props.iter().position(|(_, p)| p == name);
-    let (x, y, z) = (
-        find("x").ok_or("no x property")?,
-        find("y").ok_or("no y property")?,
-        find("z").ok_or("no z property")?,
-    );
-    let normal_idx = match (find("nx"), find("ny"), find("nz")) {
-        (Some(a), Some(b), Some(c)) => Some((a, b, c)),
-        _ => None,
+    Ok(Header {
+        encoding: encoding.ok_or("no format line")?,
+        elements,
+        body: at,
+    })
+}
+
+fn parse_encoding(name: &str) -> std::result::Result<Encoding, String> {
+    match name {
+        "ascii" => Ok(Encoding::Ascii),
+        "binary_little_endian" => Ok(Encoding::Binary { big_endian: false }),
+        "binary_big_endian" => Ok(Encoding::Binary { big_endian: true }),
+        other => Err(format!(
+            "unknown format {other} (ascii, binary_little_endian or binary_big_endian)"
+        )),
+    }
+}
+
+/// `property TYPE NAME` or `property list COUNT_TYPE ITEM_TYPE NAME`.
+fn parse_property(words: &[&str]) -> std::result::Result<(String, Kind), String> {
+    let scalar = |t: &str| Scalar::named(t).ok_or(format!("unknown property type {t}"));
+    match words {
+        ["property", "list", count, item, name] => Ok((
+            name.to_string(),
+            Kind::List {
+                count: scalar(count)?,
+                item: scalar(item)?,
+            },
+        )),
+        ["property", ty, name] => Ok((name.to_string(), Kind::Scalar(scalar(ty)?))),
+        _ => Err(format!("bad property line {:?}", words.join(" "))),
+    }
+}
+
+/// Indices of x, y, z (and nx, ny, nz if all three are there) among the vertex properties.
+fn vertex_columns(vertex: &Element) -> std::result::Result<Vec<usize>, String> {
+    let find = |name: &str| {
+        vertex
+            .properties
+            .iter()
+            .position(|(n, _)| n == name)
+            .map(|i| match vertex.properties[i].1 {
+                Kind::Scalar(_) => Ok(i),
+                Kind::List { .. } => Err(format!("vertex property {name} is a list")),
+            })
     };
-    let mut rows: Vec<Vec<f64>> = Vec::with_capacity(n);
-    match format.as_deref() {
-        Some("ascii") => {
-            let text = std::str::from_utf8(&bytes[body..]).map_err(|_| "body is not text")?;
-            let mut values = text.split_whitespace();
-            for v in 0..n {
-                let mut row = Vec::with_capacity(props.len());
-                for _ in &props {
-                    let word = values
-                        .next()
-                        .ok_or(format!("vertex {v}: file ends early"))?;
-                    row.push(
-                        word.parse::<f64>()
-                            .map_err(|_| format!("vertex {v}: bad number {word}"))?,
-                    );
-                }
-                rows.push(row);
-            }
-        }
-        Some("binary_little_endian") => {
-            let mut at = body;
-            for v in 0..n {
-                let mut row = Vec::with_capacity(props.len());
-                for (ty, _) in &props {
-                    let size = match ty {
-                        Scalar::F32 => 4,
-                        Scalar::F64 => 8,
-                        Scalar::Other(s) => *s,
-                    };
-                    let chunk = bytes
-                        .get(at..at + size)
-                        .ok_or(format!("vertex {v}: file ends early"))?;
-                    row.push(match ty {
-                        Scalar::F32 => {
-                            f32::from_le_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]) as f64
-                        }
-                        Scalar::F64 => {
-                            f64::from_le_bytes(chunk.try_into().map_err(|_| "bad double")?)
-                        }
-                        Scalar::Other(_) => 0.0,
-                    });
-                    at += size;
-                }
-                rows.push(row);
-            }
-        }
-        other => {
-            return Err(format!(
-                "unsupported format {other:?} (ascii or binary_little_endian)"
+    let mut columns = Vec::with_capacity(6);
+    for name in ["x", "y", "z"] {
+        columns.push(find(name).ok_or(format!("no {name} property"))??);
+    }
+    if let (Some(a), Some(b), Some(c)) = (find("nx"), find("ny"), find("nz")) {
+        columns.extend([a?, b?, c?]);
+    }
+    Ok(columns)
+}
+
+/// The data after the header, read element by element.
+struct Body<'a> {
+    bytes: &'a [u8],
+    at: usize,
+    encoding: Encoding,
+    /// The ASCII body's words (empty for binary).
+    words: std::str::SplitAsciiWhitespace<'a>,
+}
+
+impl<'a> Body<'a> {
+    fn new(bytes: &'a [u8], header: &Header) -> std::result::Result<Self, String> {
+        let rest = &bytes[header.body.min(bytes.len())..];
+        let words = match header.encoding {
+            Encoding::Ascii => std::str::from_utf8(rest).map_err(|_| "body is not text")?,
+            Encoding::Binary { .. } => "",
+        };
+        Ok(Self {
+            bytes,
+            at: header.body,
+            encoding: header.encoding,
+            words: words.split_ascii_whitespace(),
+        })
+    }
+
+    /// `Err` if `element`'s rows cannot fit in what is left of the file (so a huge declared
+    /// count is refused before anything is allocated for it).
+    fn check_fits(&self, element: &Element) -> std::result::Result<(), String> {
+        let left = self.bytes.len().saturating_sub(self.at);
+        // An ASCII value takes at least one character and one separator.
+        let min_row = match self.encoding {
+            Encoding::Ascii => 2 * element.properties.len(),
+            Encoding::Binary { .. } => element.min_row_bytes(),
+        };
+        let fits = match (element.rows.checked_mul(min_row), self.encoding) {
+            (Some(need), Encoding::Ascii) => need <= left + 1,
+            (Some(need), Encoding::Binary { .. }) => need <= left,
+            (None, _) => false,
+        };
+        if fits {
+            Ok(())
+        } else {
+            Err(format!(
+                "element {} declares {} rows, more than the file's remaining {left} bytes can hold",
+                element.name, element.rows
             ))
         }
     }
-    let points: Vec<Point3<f64>> = rows.iter().map(|r| Point3::new(r[x], r[y], r[z])).collect();
-    let cloud = match normal_idx {
-        Some((a, b, c)) => PointCloud::with_normals(
-            points,
-            rows.iter()
-                .map(|r| Vector3::new(r[a], r[b], r[c]))
-                .collect(),
-        ),
-        None => PointCloud::new(points),
-    };
-    cloud.map_err(|e| e.to_string())
+
+    /// The next value of type `ty`.
+    fn value(&mut self, ty: Scalar) -> Option<f64> {
+        match self.encoding {
+            Encoding::Ascii => self.words.next()?.parse().ok(),
+            Encoding::Binary { big_endian } => {
+                let chunk = self.bytes.get(self.at..self.at + ty.size())?;
+                self.at += ty.size();
+                Some(ty.decode(chunk, big_endian))
+            }
+        }
+    }
+
+    /// One row of `element`: every scalar property's value (lists are read past and give NaN).
+    fn row(&mut self, element: &Element, row: usize) -> std::result::Result<Vec<f64>, String> {
+        let ends = || {
+            format!(
+                "element {} row {row}: file ends early or bad number",
+                element.name
+            )
+        };
+        let mut out = Vec::with_capacity(element.properties.len());
+        for (_, kind) in &element.properties {
+            match *kind {
+                Kind::Scalar(ty) => out.push(self.value(ty).ok_or_else(ends)?),
+                Kind::List { count, item } => {
+                    let n = self.value(count).ok_or_else(ends)?;
+                    if !(n >= 0.0 && n.fract() == 0.0) {
+                        return Err(format!(
+                            "element {} row {row}: bad list length {n}",
+                            element.name
+                        ));
+                    }
+                    for _ in 0..n as usize {
+                        self.value(item).ok_or_else(ends)?;
+                    }
+                    out.push(f64::NAN);
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Reads past every row of `element`.
+    fn skip(&mut self, element: &Element) -> std::result::Result<(), String> {
+        self.check_fits(element)?;
+        if element.properties.is_empty() {
+            return Ok(());
+        }
+        for r in 0..element.rows {
+            self.row(element, r)?;
+        }
+        Ok(())
+    }
+
+    /// Every row of `element`, keeping the values of `columns`.
+    fn read_rows(
+        &mut self,
+        element: &Element,
+        columns: &[usize],
+    ) -> std::result::Result<Vec<Vec<f64>>, String> {
+        self.check_fits(element)?;
+        let mut rows = Vec::with_capacity(element.rows);
+        for r in 0..element.rows {
+            let row = self.row(element, r)?;
+            rows.push(columns.iter().map(|&c| row[c]).collect());
+        }
+        Ok(rows)
+    }
 }
 
 /// Writes a cloud (and its normals) as PLY.

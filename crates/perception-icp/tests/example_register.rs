@@ -61,7 +61,7 @@ fn register_prints_the_pose_as_json_and_rejects_bad_input() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "model_from_scan",
         "fitness",
@@ -69,14 +69,15 @@ fn register_prints_the_pose_as_json_and_rejects_bad_input() {
         "status",
         "stage_ms",
     ] {
-        assert!(text.contains(key), "{text}");
+        assert!(json.get(key).is_some(), "{json}");
     }
+    assert_eq!(json["status"], "Ok");
     // The printed matrix maps a scan point onto the model: check one.
-    let start = text.find("\"model_from_scan\": [").unwrap() + 20;
-    let end = text[start..].find("]],").unwrap() + start + 1;
-    let numbers: Vec<f64> = text[start..end]
-        .split(['[', ']', ','])
-        .filter_map(|s| s.trim().parse().ok())
+    let numbers: Vec<f64> = json["model_from_scan"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|row| row.as_array().unwrap().iter().map(|v| v.as_f64().unwrap()))
         .collect();
     assert_eq!(numbers.len(), 16);
     let m = nalgebra::Matrix4::from_row_slice(&numbers);

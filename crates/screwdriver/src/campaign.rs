@@ -1,19 +1,23 @@
 //! The experiment campaign: paired, seeded trials of several methods, in parallel, each trial
-//! appended to a JSONL file the moment it finishes, resumable after an interruption.
+//! appended to `DIR/trials.jsonl` the moment it finishes (`trial_log.rs`), resumable after a
+//! kill, and divisible into shards that run on other machines (`campaign_merge.rs` joins them).
 
 use std::collections::BTreeSet;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::campaign_settings::{settings_path, CampaignSettings};
 use crate::closed_loop::ClosedLoop;
 use crate::error::{file_error, Result, TaskError};
-use crate::execution::Execution;
 use crate::method::Method;
 use crate::record::EpisodeRecord;
+use crate::trial_log::{no_hook, recover, TrialAppender, WriteHook};
+
+/// How far trial i's diffusion noise seed is from its initial-state seed.
+pub const NOISE_SEED_OFFSET: u64 = 1_000_000;
 
 /// One trial: one initial state and one diffusion noise seed, every method run from them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -30,21 +34,82 @@ pub struct TrialRecord {
     pub failures: Vec<(String, String)>,
 }
 
+impl TrialRecord {
+    /// The record with every stage time zeroed: what a re-run of the trial reproduces.
+    pub fn without_timings(&self) -> Self {
+        let mut t = self.clone();
+        for s in t.episodes.iter_mut().flat_map(|e| e.steps.iter_mut()) {
+            s.ms = Default::default();
+        }
+        t
+    }
+}
+
+/// The share `index`/`count` of a campaign's trials: those whose index is `index` modulo
+/// `count` (`--shard K/N`, K in 0..N). Trial indices, and so seeds, are the whole campaign's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// K, in 0..count.
+    pub index: usize,
+    /// N, at least 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Whether trial `trial` is this shard's.
+    pub fn holds(&self, trial: usize) -> bool {
+        trial % self.count == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = TaskError;
+
+    /// `K/N` with N >= 1 and K < N.
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = |reason: String| TaskError::Invalid {
+            name: "--shard",
+            reason,
+        };
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| bad(format!("{s:?} is not K/N (for example 0/4)")))?;
+        let parse = |v: &str| {
+            v.trim()
+                .parse::<usize>()
+                .map_err(|_| bad(format!("{s:?}: {v:?} is not a whole number")))
+        };
+        let (index, count) = (parse(k)?, parse(n)?);
+        if count == 0 || index >= count {
+            return Err(bad(format!("{s:?}: need N >= 1 and K in 0..N")));
+        }
+        Ok(Self { index, count })
+    }
+}
+
 /// What to run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CampaignConfig {
     /// Methods, run in this order within each trial.
     pub methods: Vec<Method>,
-    /// Trials.
+    /// Trials of the whole campaign (a shard runs its share of them).
     pub trials: usize,
     /// Trial i uses initial-state seed `seed + i` and noise seed `seed + i + 1_000_000`.
     pub seed: u64,
     /// Worker threads.
     pub jobs: usize,
-    /// Output directory (`trials.jsonl` inside).
+    /// Output directory (`trials.jsonl`, `campaign.json` and `campaign.lock` inside).
     pub out: PathBuf,
     /// Continue a campaign whose `trials.jsonl` exists (otherwise that is an error).
     pub resume: bool,
+    /// Run only this shard's trials (None: all).
+    pub shard: Option<Shard>,
 }
 
 /// The campaign's JSONL file in `dir`.
@@ -52,182 +117,197 @@ pub fn trials_path(dir: &Path) -> PathBuf {
     dir.join("trials.jsonl")
 }
 
-/// The campaign's settings file in `dir`, written when it starts.
-pub fn settings_path(dir: &Path) -> PathBuf {
-    dir.join("campaign.json")
+/// Trial `trial`'s (initial-state seed, noise seed) from the campaign's `seed`; `Err` if they
+/// do not fit in a u64 (they would wrap round to other trials' seeds).
+pub fn trial_seeds(seed: u64, trial: usize) -> Result<(u64, u64)> {
+    let state = seed.checked_add(trial as u64);
+    let noise = state.and_then(|s| s.checked_add(NOISE_SEED_OFFSET));
+    match (state, noise) {
+        (Some(s), Some(n)) => Ok((s, n)),
+        _ => Err(TaskError::Invalid {
+            name: "seed",
+            reason: format!(
+                "seed {seed} + trial {trial} (+ {NOISE_SEED_OFFSET} for the noise) is past the largest seed, {}",
+                u64::MAX
+            ),
+        }),
+    }
 }
 
-/// The settings that decide a campaign's trials (`DIR/campaign.json`): a resumed campaign
-/// must be run with the same ones, or its trials would not be paired and comparable.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct CampaignSettings {
-    /// Method names, in run order.
-    pub methods: Vec<String>,
-    /// Seed of trial 0.
-    pub seed: u64,
-    /// The loop's steps per episode.
-    pub steps: usize,
-    /// The loop's step length (s).
-    pub step_secs: f64,
-    /// The projection's press depth (m).
-    pub press_depth_m: f64,
-    /// Upright's press depth (m; absent in settings written before it was separate, when it
-    /// was `press_depth_m`).
-    #[serde(default)]
-    pub upright_press_depth_m: Option<f64>,
-    /// What the plan's actions were added to (absent in settings written before the choice
-    /// existed, when it was always the encoders).
-    #[serde(default)]
-    pub execution: Option<Execution>,
-    /// The planner's settings and model ([`crate::Planner::describe`]; absent in settings
-    /// written before it was recorded).
-    #[serde(default)]
-    pub planner: Option<String>,
-    /// Every setting of the loop (its `Debug`: camera, projection, LP + DS, expert; absent in
-    /// settings written before it was recorded).
-    #[serde(default)]
-    pub loop_config: Option<String>,
+/// `Err` unless there is a method, a trial and a job, and every trial's seeds fit.
+fn check_config(methods: &[Method], trials: usize, seed: u64, jobs: usize) -> Result<()> {
+    if methods.is_empty() || trials == 0 || jobs == 0 {
+        return Err(TaskError::Invalid {
+            name: "campaign",
+            reason: format!(
+                "need at least one method, one trial and one job (got {} methods, {trials} trials, {jobs} jobs)",
+                methods.len()
+            ),
+        });
+    }
+    trial_seeds(seed, trials - 1).map(|_| ())
 }
 
-impl CampaignSettings {
-    /// The settings of `config` run by `closed_loop`.
-    pub fn of(closed_loop: &ClosedLoop<'_>, config: &CampaignConfig) -> Self {
-        let l = closed_loop.config();
-        Self {
-            methods: config
-                .methods
-                .iter()
-                .map(|m| m.name().to_string())
-                .collect(),
-            seed: config.seed,
-            steps: l.steps,
-            step_secs: l.step_secs,
-            press_depth_m: l.press_depth_m,
-            upright_press_depth_m: Some(l.upright_depth()),
-            execution: Some(l.execution),
-            planner: Some(closed_loop.planner().describe()),
-            loop_config: Some(format!("{l:?}")),
-        }
-    }
+/// Runs `trials` (indices) of `methods` from the campaign `seed` on `jobs` threads, handing
+/// each finished trial to `on_trial` (which may record it) before it is kept; returns them
+/// sorted by index. `Err` on bad settings, or the first `Err` of `on_trial`.
+pub fn run_trials(
+    closed_loop: &ClosedLoop<'_>,
+    methods: &[Method],
+    trials: &[usize],
+    seed: u64,
+    jobs: usize,
+    on_trial: &(dyn Fn(&TrialRecord) -> Result<()> + Sync),
+) -> Result<Vec<TrialRecord>> {
+    let last = trials.iter().copied().max().unwrap_or(0);
+    check_config(methods, last + 1, seed, jobs)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| TaskError::Invalid {
+            name: "jobs",
+            reason: e.to_string(),
+        })?;
+    let mut done = pool.install(|| {
+        trials
+            .par_iter()
+            .map(|&trial| {
+                let record = run_trial(closed_loop, methods, trial, seed)?;
+                on_trial(&record)?;
+                Ok(record)
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    done.sort_by_key(|t| t.trial);
+    Ok(done)
+}
 
-    /// The settings recorded in `dir` (`DIR/campaign.json`); `None` if there is no such file
-    /// (campaigns from before it), `Err` naming the file if it cannot be read or parsed.
-    pub fn read(dir: &Path) -> Result<Option<Self>> {
-        let path = settings_path(dir);
-        if !path.exists() {
-            return Ok(None);
-        }
-        let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
-        serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| file_error(&path, format!("not a campaign settings file: {e}")))
-    }
+/// Runs the campaign; `on_trial(done, total, record)` after each trial is on disk (for
+/// progress; `total` counts this shard's trials). Returns every trial recorded, old and new,
+/// sorted by trial index. While it runs, `DIR/campaign.lock` keeps a second campaign out of
+/// the directory.
+pub fn run_campaign(
+    closed_loop: &ClosedLoop<'_>,
+    config: &CampaignConfig,
+    on_trial: &(dyn Fn(usize, usize, &TrialRecord) + Sync),
+) -> Result<Vec<TrialRecord>> {
+    run_campaign_hooked(closed_loop, config, on_trial, &no_hook)
+}
 
-    /// The settings a reader of the summary needs, in one line: seed, steps, execution and
-    /// press depths (a file from before the execution was recorded ran from the encoders).
-    pub fn describe(&self) -> String {
-        let execution = self.execution.map_or_else(
-            || "encoders (recorded before the choice existed)".to_string(),
-            |e| e.to_string(),
-        );
-        format!(
-            "seed {}, {} steps of {} s, execution {execution}, press depth {} mm, upright press depth {} mm",
-            self.seed,
-            self.steps,
-            self.step_secs,
-            1e3 * self.press_depth_m,
-            1e3 * self.upright_press_depth_m.unwrap_or(self.press_depth_m)
-        )
+/// [`run_campaign`] with a hook before each write to the trial log (tests stand a kill there).
+pub(crate) fn run_campaign_hooked(
+    closed_loop: &ClosedLoop<'_>,
+    config: &CampaignConfig,
+    on_trial: &(dyn Fn(usize, usize, &TrialRecord) + Sync),
+    hook: WriteHook<'_>,
+) -> Result<Vec<TrialRecord>> {
+    check_config(&config.methods, config.trials, config.seed, config.jobs)?;
+    std::fs::create_dir_all(&config.out).map_err(|e| file_error(&config.out, e))?;
+    let _lock = lock_directory(&config.out)?;
+    let path = trials_path(&config.out);
+    let settings = CampaignSettings::of(closed_loop, config);
+    let mut done = Vec::new();
+    if path.exists() {
+        if !config.resume {
+            return Err(file_error(&path, "exists: pass --resume to continue it"));
+        }
+        check_settings(&settings, &config.out)?;
+        done = recover(&path, hook)?;
+        check_trials(&settings, &path, &done)?;
     }
-
-    /// `Err` naming the first setting in which `self` (this run's) differs from `recorded`.
-    fn check_against(&self, recorded: &Self, path: &Path) -> Result<()> {
-        let differs = |name: &str, was: String, now: String| {
-            Err(file_error(
-                path,
-                format!("the campaign ran with {name} {was}, this run asks for {now}: resume it with the same settings or use another --out"),
-            ))
-        };
-        if self.methods != recorded.methods {
-            return differs(
-                "methods",
-                recorded.methods.join(","),
-                self.methods.join(","),
-            );
-        }
-        if self.seed != recorded.seed {
-            return differs("seed", recorded.seed.to_string(), self.seed.to_string());
-        }
-        if (self.steps, self.step_secs) != (recorded.steps, recorded.step_secs) {
-            return differs(
-                "steps x step length",
-                format!("{} x {} s", recorded.steps, recorded.step_secs),
-                format!("{} x {} s", self.steps, self.step_secs),
-            );
-        }
-        if self.press_depth_m != recorded.press_depth_m {
-            return differs(
-                "press depth",
-                format!("{} mm", 1e3 * recorded.press_depth_m),
-                format!("{} mm", 1e3 * self.press_depth_m),
-            );
-        }
-        let upright = |s: &Self| s.upright_press_depth_m.unwrap_or(s.press_depth_m);
-        if upright(self) != upright(recorded) {
-            return differs(
-                "upright press depth",
-                format!("{} mm", 1e3 * upright(recorded)),
-                format!("{} mm", 1e3 * upright(self)),
-            );
-        }
-        let execution = |s: &Self| s.execution.unwrap_or(Execution::Encoders);
-        if execution(self) != execution(recorded) {
-            return differs(
-                "--execution",
-                execution(recorded).to_string(),
-                execution(self).to_string(),
-            );
-        }
-        // Older settings files did not record these; what they did record still binds.
-        let changed = |now: &Option<String>, was: &Option<String>| {
-            was.as_ref().is_some_and(|was| Some(was) != now.as_ref())
-        };
-        if changed(&self.planner, &recorded.planner) {
-            return differs(
-                "the planner",
-                format!("{:?}", recorded.planner.as_deref().unwrap_or_default()),
-                format!("{:?}", self.planner.as_deref().unwrap_or_default()),
-            );
-        }
-        if changed(&self.loop_config, &recorded.loop_config) {
-            return differs(
-                "the loop settings",
-                format!("{:?}", recorded.loop_config.as_deref().unwrap_or_default()),
-                format!("{:?}", self.loop_config.as_deref().unwrap_or_default()),
-            );
-        }
+    // A new campaign's settings replace any left by one that never finished a trial; a
+    // resume's differ at most in the trial count, which covers every trial recorded.
+    let recorded = done.iter().map(|t| t.trial + 1).max().unwrap_or(0);
+    CampaignSettings {
+        trials: settings.trials.max(recorded),
+        ..settings.clone()
+    }
+    .write(&config.out)?;
+    let finished: BTreeSet<usize> = done.iter().map(|t| t.trial).collect();
+    let mine: Vec<usize> = (0..config.trials)
+        .filter(|&i| config.shard.is_none_or(|s| s.holds(i)))
+        .collect();
+    let todo: Vec<usize> = mine
+        .iter()
+        .copied()
+        .filter(|i| !finished.contains(i))
+        .collect();
+    let total = mine.len();
+    let log = Mutex::new((TrialAppender::open(&path)?, total - todo.len()));
+    let record = |t: &TrialRecord| -> Result<()> {
+        let mut guard = log.lock().map_err(|_| TaskError::Invalid {
+            name: "campaign",
+            reason: "a worker panicked while writing".into(),
+        })?;
+        guard.0.append(t, hook)?;
+        guard.1 += 1;
+        on_trial(guard.1, total, t);
         Ok(())
+    };
+    let new = run_trials(
+        closed_loop,
+        &config.methods,
+        &todo,
+        config.seed,
+        config.jobs,
+        &record,
+    )?;
+    done.extend(new);
+    done.sort_by_key(|t| t.trial);
+    Ok(done)
+}
+
+/// Holds an exclusive lock on `DIR/campaign.lock` until dropped (the system drops it with the
+/// process); `Err` if another campaign holds it.
+fn lock_directory(dir: &Path) -> Result<std::fs::File> {
+    let path = dir.join("campaign.lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| file_error(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(file_error(
+            &path,
+            "another campaign is running in this directory: wait for it, or use another --out",
+        )),
+        Err(std::fs::TryLockError::Error(e)) => Err(file_error(&path, e)),
     }
 }
 
-/// Checks a resumed campaign against what it recorded: its settings file if it has one (older
-/// campaigns have none), and in any case each recorded trial's seed and methods.
-fn check_resume(settings: &CampaignSettings, dir: &Path, done: &[TrialRecord]) -> Result<()> {
-    if let Some(recorded) = CampaignSettings::read(dir)? {
-        settings.check_against(&recorded, &settings_path(dir))?;
+/// A resume must find the settings its trials ran with, and run with the same ones.
+fn check_settings(settings: &CampaignSettings, dir: &Path) -> Result<()> {
+    match CampaignSettings::read(dir)? {
+        Some(recorded) => settings.check_against(&recorded, &settings_path(dir)),
+        None => Err(file_error(
+            &settings_path(dir),
+            format!(
+                "missing, so the settings of the trials in {} are unknown: restore it, or start the campaign again in another --out",
+                trials_path(dir).display()
+            ),
+        )),
     }
-    let trials = trials_path(dir);
+}
+
+/// Each recorded trial must have run from this campaign's seeds, shard and methods.
+fn check_trials(settings: &CampaignSettings, trials: &Path, done: &[TrialRecord]) -> Result<()> {
     for t in done {
-        if t.seed != settings.seed + t.trial as u64 {
+        let (seed, _) = trial_seeds(settings.seed, t.trial)?;
+        if t.seed != seed {
             return Err(file_error(
-                &trials,
+                trials,
                 format!(
-                    "trial {} ran from seed {}, but --seed {} gives it {}: resume with the campaign's seed",
-                    t.trial,
-                    t.seed,
-                    settings.seed,
-                    settings.seed + t.trial as u64
+                    "trial {} ran from seed {}, but --seed {} gives it {seed}: resume with the campaign's seed",
+                    t.trial, t.seed, settings.seed
                 ),
+            ));
+        }
+        if let Some(shard) = settings.shard.filter(|s| !s.holds(t.trial)) {
+            return Err(file_error(
+                trials,
+                format!("trial {} is not shard {shard}'s", t.trial),
             ));
         }
         let ran = t
@@ -240,7 +320,7 @@ fn check_resume(settings: &CampaignSettings, dir: &Path, done: &[TrialRecord]) -
             .find(|m| !settings.methods.iter().any(|s| s == m))
         {
             return Err(file_error(
-                &trials,
+                trials,
                 format!(
                     "trial {} ran method {other}, which is not in this run's {}",
                     t.trial,
@@ -252,109 +332,16 @@ fn check_resume(settings: &CampaignSettings, dir: &Path, done: &[TrialRecord]) -
     Ok(())
 }
 
-/// Reads the trials recorded in `path`, sorted by trial index (the file is in completion
-/// order); a last line cut by an interruption is skipped (that trial is run again). `Err` naming the file if an earlier line is not a trial.
-pub fn read_trials(path: &Path) -> Result<Vec<TrialRecord>> {
-    let text = std::fs::read_to_string(path).map_err(|e| file_error(path, e))?;
-    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
-    let mut out = Vec::with_capacity(lines.len());
-    for (i, line) in lines.iter().enumerate() {
-        match serde_json::from_str::<TrialRecord>(line) {
-            Ok(t) => out.push(t),
-            Err(_) if i + 1 == lines.len() && !text.ends_with('\n') => {}
-            Err(e) => return Err(file_error(path, format!("line {}: {e}", i + 1))),
-        }
-    }
-    out.sort_by_key(|t| t.trial);
-    Ok(out)
-}
-
-/// Runs the campaign; `on_trial(done, total, record)` after each trial (for progress).
-/// Returns every trial recorded, old and new, sorted by trial index.
-pub fn run_campaign(
-    closed_loop: &ClosedLoop<'_>,
-    config: &CampaignConfig,
-    on_trial: &(dyn Fn(usize, usize, &TrialRecord) + Sync),
-) -> Result<Vec<TrialRecord>> {
-    if config.methods.is_empty() || config.trials == 0 || config.jobs == 0 {
-        return Err(TaskError::Invalid {
-            name: "campaign",
-            reason: "need at least one method, one trial and one job".into(),
-        });
-    }
-    std::fs::create_dir_all(&config.out).map_err(|e| file_error(&config.out, e))?;
-    let path = trials_path(&config.out);
-    let settings = CampaignSettings::of(closed_loop, config);
-    let mut done = Vec::new();
-    let resuming = path.exists();
-    if resuming {
-        if !config.resume {
-            return Err(file_error(&path, "exists: pass --resume to continue it"));
-        }
-        done = read_trials(&path)?;
-        check_resume(&settings, &config.out, &done)?;
-        // Drop a partial last line so appends start on a fresh line.
-        let text = std::fs::read_to_string(&path).map_err(|e| file_error(&path, e))?;
-        if !text.is_empty() && !text.ends_with('\n') {
-            let keep = text.rfind('\n').map_or(0, |i| i + 1);
-            std::fs::write(&path, &text[..keep]).map_err(|e| file_error(&path, e))?;
-        }
-    }
-    // A new campaign's settings replace any left by one that never finished a trial; a resumed
-    // campaign's are checked above, and written if it predates the file.
-    let settings_file = settings_path(&config.out);
-    if !resuming || !settings_file.exists() {
-        let text =
-            serde_json::to_string_pretty(&settings).map_err(|e| file_error(&settings_file, e))?;
-        std::fs::write(&settings_file, text).map_err(|e| file_error(&settings_file, e))?;
-    }
-    let finished: BTreeSet<usize> = done.iter().map(|t| t.trial).collect();
-    let todo: Vec<usize> = (0..config.trials)
-        .filter(|i| !finished.contains(i))
-        .collect();
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&path)
-        .map_err(|e| file_error(&path, e))?;
-    let sink = Mutex::new((file, finished.len()));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.jobs)
-        .build()
-        .map_err(|e| TaskError::Invalid {
-            name: "jobs",
-            reason: e.to_string(),
-        })?;
-    let new: Vec<TrialRecord> = pool.install(|| {
-        todo.par_iter()
-            .map(|&trial| {
-                let record = run_trial(closed_loop, &config.methods, trial, config.seed);
-                let line = serde_json::to_string(&record).map_err(|e| file_error(&path, e))?;
-                let mut guard = sink.lock().map_err(|_| TaskError::Invalid {
-                    name: "campaign",
-                    reason: "a worker panicked while writing".into(),
-                })?;
-                writeln!(guard.0, "{line}").map_err(|e| file_error(&path, e))?;
-                guard.0.flush().map_err(|e| file_error(&path, e))?;
-                guard.1 += 1;
-                on_trial(guard.1, config.trials, &record);
-                Ok(record)
-            })
-            .collect::<Result<Vec<_>>>()
-    })?;
-    done.extend(new);
-    done.sort_by_key(|t| t.trial);
-    Ok(done)
-}
-
+/// Runs every method on trial `trial`: its initial state from seed `seed + trial`, its plan
+/// noise from that + 1,000,000. An episode that errs or whose state is not finite is recorded
+/// as a failure.
 fn run_trial(
     closed_loop: &ClosedLoop<'_>,
     methods: &[Method],
     trial: usize,
     seed: u64,
-) -> TrialRecord {
-    let seed = seed + trial as u64;
-    let noise_seed = seed + 1_000_000;
+) -> Result<TrialRecord> {
+    let (seed, noise_seed) = trial_seeds(seed, trial)?;
     let mut episodes = Vec::new();
     let mut failures = Vec::new();
     for &m in methods {
@@ -370,11 +357,11 @@ fn run_trial(
             Err(e) => failures.push((m.name().to_string(), e.to_string())),
         }
     }
-    TrialRecord {
+    Ok(TrialRecord {
         trial,
         seed,
         noise_seed,
         episodes,
         failures,
-    }
+    })
 }

@@ -158,15 +158,10 @@ pub fn collect_demos(
 }
 
 impl DemoFile {
-    /// Writes the file atomically (temporary file, then rename).
+    /// Writes the file atomically ([`crate::write_atomically`]).
     pub fn save(&self, path: &Path) -> Result<()> {
-        if let Some(dir) = path.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| file_error(dir, e))?;
-        }
         let text = serde_json::to_string(self).map_err(|e| file_error(path, e))?;
-        let tmp = path.with_extension("tmp");
-        std::fs::write(&tmp, text).map_err(|e| file_error(&tmp, e))?;
-        std::fs::rename(&tmp, path).map_err(|e| file_error(path, e))
+        crate::write_atomically(path, text.as_bytes())
     }
 
     /// Reads a file written by [`DemoFile::save`]; `Err` naming the file if it is missing, not

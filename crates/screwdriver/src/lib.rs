@@ -14,10 +14,14 @@
 //! - [`expert_step`] and [`collect_demos`]: demonstrations; [`train_model`]: the shipped model.
 //! - [`ClosedLoop`] with a [`Method`]: baseline, projection, lp-ds, both, upright and tracking
 //!   (beyond the paper), expert.
-//! - [`run_campaign`], [`summarise`] and [`write_figures`]: the paper's experiments (paired,
-//!   seeded, resumable), the summary table and the figures.
+//! - [`run_campaign`], [`read_campaign`], [`summarise`] and [`write_figures`]: the paper's
+//!   experiments (paired, seeded, resumable, in shards if asked), the summary table and the
+//!   figures.
 
+mod atomic_file;
 mod campaign;
+mod campaign_merge;
+mod campaign_settings;
 mod closed_loop;
 mod demos;
 mod error;
@@ -40,11 +44,15 @@ mod report;
 mod slip;
 mod task_world;
 mod training;
+mod trial_log;
 
+pub use atomic_file::write_atomically;
 pub use campaign::{
-    read_trials, run_campaign, settings_path, trials_path, CampaignConfig, CampaignSettings,
-    TrialRecord,
+    run_campaign, run_trials, trial_seeds, trials_path, CampaignConfig, Shard, TrialRecord,
+    NOISE_SEED_OFFSET,
 };
+pub use campaign_merge::{read_campaign, Campaign};
+pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
 pub use closed_loop::{ClosedLoop, LoopConfig, PRESS_DEPTH};
 pub use demos::{collect_demos, expert_episode, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 pub use error::{Result, TaskError};
@@ -71,6 +79,7 @@ pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Sum
 pub use slip::{fingertip_slip, FingertipSlip};
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
+pub use trial_log::read_trials;
 
 /// The shipped model's directory: `assets/model` of the workspace.
 pub fn default_model_dir() -> std::path::PathBuf {

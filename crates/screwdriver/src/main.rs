@@ -12,10 +12,10 @@ use anyhow::{bail, Context};
 use clap::{Parser, Subcommand};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, default_model_dir, median, read_trials, run_campaign, summarise,
-    task_model_config, train_model, trials_path, write_figures, CampaignConfig, CampaignSettings,
+    collect_demos, default_model_dir, median, read_campaign, run_campaign, run_trials, summarise,
+    task_model_config, train_model, trials_path, write_atomically, write_figures, CampaignConfig,
     ClosedLoop, DemoFile, DiffusionPlanner, EpisodeRecord, Execution, ExpertConfig, LoopConfig,
-    Method, PlannerConfig, TaskAssets, TrialRecord,
+    Method, PlannerConfig, Shard, TaskAssets, TrialRecord, NOISE_SEED_OFFSET,
 };
 
 #[derive(Parser, Debug)]
@@ -68,9 +68,9 @@ enum Command {
         /// Comma-separated methods, or all (default baseline,projection,lp-ds).
         #[arg(long, default_value = "baseline,projection,lp-ds")]
         methods: String,
-        /// Trials.
+        /// Trials (at least 1).
         #[arg(long, default_value_t = 12)]
-        trials: u64,
+        trials: usize,
         /// First seed.
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -105,6 +105,10 @@ enum Command {
         /// Continue the campaign in --out instead of refusing to overwrite it.
         #[arg(long)]
         resume: bool,
+        /// Run only the trials whose index is K modulo N (K/N, e.g. 0/4), as one task of a
+        /// batch job; `report DIR...` joins the shards' directories.
+        #[arg(long)]
+        shard: Option<Shard>,
         /// How far inside the screwdriver's surface the projection puts the fingertips (mm;
         /// default 4, `PRESS_DEPTH`).
         #[arg(long, default_value_t = 1e3 * screwdriver::PRESS_DEPTH)]
@@ -115,10 +119,16 @@ enum Command {
         #[command(flatten)]
         execution: ExecutionFlag,
     },
-    /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory.
+    /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory, or of the
+    /// shards of one campaign joined (their settings must agree and every trial be in one).
     Report {
-        /// The campaign's directory.
-        dir: PathBuf,
+        /// The campaign's directory, or its shards' directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Where to write the summary and figures (default: the one directory; required when
+        /// joining several).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Run the expert from seeded random grasps and write the demonstrations.
     Demos {
@@ -190,22 +200,27 @@ fn main() -> anyhow::Result<()> {
             jobs,
             out,
             resume,
+            shard,
             press_depth_mm,
             upright_press_depth_mm,
             execution,
         } => experiment(
             &methods,
-            trials,
-            seed,
-            jobs,
-            out,
-            resume,
+            CampaignConfig {
+                methods: Vec::new(),
+                trials,
+                seed,
+                jobs,
+                out,
+                resume,
+                shard,
+            },
             experiment_loop(
                 (press_depth_mm, upright_press_depth_mm),
                 execution.execution,
             )?,
         ),
-        Command::Report { dir } => report(&dir),
+        Command::Report { dirs, out } => report(&dirs, out),
         Command::Demos {
             episodes,
             seed,
@@ -280,11 +295,7 @@ fn run(
         );
     }
     if let Some(path) = json {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        }
-        std::fs::write(&path, serde_json::to_string_pretty(&records)?)
-            .with_context(|| format!("writing {}", path.display()))?;
+        write_atomically(&path, serde_json::to_string_pretty(&records)?.as_bytes())?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -292,13 +303,12 @@ fn run(
 
 fn compare(
     methods: &str,
-    trials: u64,
+    trials: usize,
     first: u64,
     ddim_steps: usize,
     lp_gravity: bool,
     execution: Execution,
 ) -> anyhow::Result<()> {
-    use rayon::prelude::*;
     let methods = parse_methods(methods)?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let sampler = if ddim_steps == 0 {
@@ -325,41 +335,19 @@ fn compare(
         loop_config.lp_ds.gravity = Some(screwdriver::GravityModel::default());
     }
     let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
+    if trials == 0 {
+        bail!("--trials must be at least 1");
+    }
     let start = Instant::now();
-    let results: Vec<Vec<EpisodeRecord>> = (first..first + trials)
-        .into_par_iter()
-        .map(|seed| {
-            methods
-                .iter()
-                .map(|&m| closed_loop.run(m, seed, seed))
-                .collect::<screwdriver::Result<Vec<_>>>()
-        })
-        .collect::<screwdriver::Result<Vec<_>>>()?;
+    let indices: Vec<usize> = (0..trials).collect();
+    let jobs = rayon::current_num_threads();
+    let done = run_trials(&closed_loop, &methods, &indices, first, jobs, &|_| Ok(()))?;
+    let names: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
     println!(
-        "{trials} trials from seed {first} in {:.0} s",
+        "{trials} trials from seed {first} in {:.0} s (trial i: seed {first} + i, noise seed + {NOISE_SEED_OFFSET})",
         start.elapsed().as_secs_f64()
     );
-    println!(
-        "{:<11} {:>10} {:>8} {:>9} {:>10}",
-        "method", "mean yaw", "drops", "contacts", "beats base"
-    );
-    for (i, m) in methods.iter().enumerate() {
-        let yaw = mean(results.iter().map(|r| r[i].final_yaw_change));
-        let drops = results.iter().filter(|r| r[i].dropped).count();
-        let contacts = mean(results.iter().map(|r| r[i].contact_share()));
-        let wins = results
-            .iter()
-            .filter(|r| r[i].final_yaw_change < r[0].final_yaw_change)
-            .count();
-        println!(
-            "{:<11} {:>10.3} {:>8} {:>8.0}% {:>10}",
-            m.name(),
-            yaw,
-            drops,
-            100.0 * contacts,
-            wins
-        );
-    }
+    print!("{}", summarise(&done, &names)?.markdown());
     Ok(())
 }
 
@@ -385,27 +373,18 @@ fn experiment_loop(
     })
 }
 
+/// Runs the campaign `config` of `methods` (its own `methods` are replaced), then the report.
 fn experiment(
     methods: &str,
-    trials: usize,
-    seed: u64,
-    jobs: usize,
-    out: PathBuf,
-    resume: bool,
+    mut config: CampaignConfig,
     loop_config: LoopConfig,
 ) -> anyhow::Result<()> {
     let methods = parse_methods(methods)?;
+    config.methods = methods.clone();
+    let (trials, out) = (config.trials, config.out.clone());
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
     let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
-    let config = CampaignConfig {
-        methods: methods.clone(),
-        trials,
-        seed,
-        jobs,
-        out: out.clone(),
-        resume,
-    };
     let start = Instant::now();
     let sums = std::sync::Mutex::new(vec![(0.0, 0usize); methods.len()]);
     let fresh = AtomicUsize::new(0);
@@ -432,6 +411,7 @@ fn experiment(
             .map(|(m, (s, n))| format!("{m} {:.3}", s / (*n).max(1) as f64))
             .collect();
         if !bar.is_hidden() {
+            bar.set_length(total as u64);
             bar.set_position(done as u64);
             bar.set_message(means.join(", "));
             if !t.failures.is_empty() {
@@ -453,57 +433,69 @@ fn experiment(
     };
     let all = run_campaign(&closed_loop, &config, &on_trial)?;
     bar.finish();
+    let failed: usize = all.iter().map(|t| t.failures.len()).sum();
     println!(
-        "{} trials ({} new) in {:.0} s, written to {}",
+        "{} trials ({} new) in {:.0} s, written to {}{}",
         all.len(),
         fresh.load(Ordering::Relaxed),
         start.elapsed().as_secs_f64(),
-        trials_path(&out).display()
-    );
-    report(&out)
-}
-
-/// The campaign's recorded settings as the summary's first line (empty if `dir` has no
-/// settings file, as campaigns from before it).
-fn settings_line(dir: &std::path::Path) -> anyhow::Result<String> {
-    Ok(CampaignSettings::read(dir)?.map_or_else(String::new, |s| {
-        format!("Settings (campaign.json): {}.\n\n", s.describe())
-    }))
-}
-
-fn report(dir: &std::path::Path) -> anyhow::Result<()> {
-    let trials = read_trials(&trials_path(dir))?;
-    let mut methods: Vec<String> = Vec::new();
-    for t in &trials {
-        for e in &t.episodes {
-            if !methods.contains(&e.method) {
-                methods.push(e.method.clone());
-            }
+        trials_path(&out).display(),
+        if failed > 0 {
+            format!("; {failed} episodes FAILED (listed in the summary)")
+        } else {
+            String::new()
         }
-    }
+    );
+    report(&[out], None)
+}
+
+/// Writes the summary (Markdown and JSON) and figures of the campaign in `dirs` (one
+/// directory, or the shards of one campaign joined) to `out` (default: the one directory).
+fn report(dirs: &[PathBuf], out: Option<PathBuf>) -> anyhow::Result<()> {
+    let out = match (out, dirs) {
+        (Some(out), _) => out,
+        (None, [one]) => one.clone(),
+        (None, _) => bail!(
+            "joining {} campaign directories needs --out DIR for the summary and figures",
+            dirs.len()
+        ),
+    };
+    let campaign = read_campaign(dirs)?;
+    let mut methods = campaign.settings.methods.clone();
     if let Some(i) = methods.iter().position(|m| m == "baseline") {
         let b = methods.remove(i);
         methods.insert(0, b);
     }
-    let summary = summarise(&trials, &methods);
-    let md = format!("{}{}", settings_line(dir)?, summary.markdown());
-    std::fs::write(dir.join("summary.md"), &md)
-        .with_context(|| format!("writing {}", dir.join("summary.md").display()))?;
-    std::fs::write(
-        dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?,
-    )
-    .with_context(|| format!("writing {}", dir.join("summary.json").display()))?;
-    let figures = write_figures(&trials, &methods, dir)?;
+    let summary = summarise(&campaign.trials, &methods).with_context(|| {
+        format!(
+            "summarising {}",
+            dirs.iter()
+                .map(|d| trials_path(d).display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    let shard = campaign
+        .settings
+        .shard
+        .map_or_else(String::new, |s| format!(", shard {s} alone"));
+    let md = format!(
+        "Settings (campaign.json): {}{shard}.\n\n{}",
+        campaign.settings.describe(),
+        summary.markdown()
+    );
+    let (md_path, json_path) = (out.join("summary.md"), out.join("summary.json"));
+    write_atomically(&md_path, md.as_bytes())?;
+    write_atomically(
+        &json_path,
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    let figures = write_figures(&campaign.trials, &methods, &out)?;
     print!("{md}");
     for f in figures {
         println!("wrote {}", f.display());
     }
-    println!(
-        "wrote {} and {}",
-        dir.join("summary.md").display(),
-        dir.join("summary.json").display()
-    );
+    println!("wrote {} and {}", md_path.display(), json_path.display());
     Ok(())
 }
 

@@ -167,21 +167,19 @@ impl Canvas {
         }
     }
 
-    /// Writes the canvas as an 8-bit RGB PNG.
+    /// Writes the canvas as an 8-bit RGB PNG (atomically, [`crate::write_atomically`]).
     pub fn save(&self, path: &Path) -> Result<()> {
-        let file = std::fs::File::create(path).map_err(|e| file_error(path, e))?;
-        let mut enc = png::Encoder::new(
-            std::io::BufWriter::new(file),
-            self.width as u32,
-            self.height as u32,
-        );
+        let mut bytes = Vec::new();
+        let mut enc = png::Encoder::new(&mut bytes, self.width as u32, self.height as u32);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
         let mut writer = enc.write_header().map_err(|e| file_error(path, e))?;
         let data: Vec<u8> = self.pixels.iter().flatten().copied().collect();
         writer
             .write_image_data(&data)
-            .map_err(|e| file_error(path, e))
+            .map_err(|e| file_error(path, e))?;
+        writer.finish().map_err(|e| file_error(path, e))?;
+        crate::write_atomically(path, &bytes)
     }
 }
 

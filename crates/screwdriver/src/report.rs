@@ -5,6 +5,7 @@ use rand::{Rng, SeedableRng};
 use serde::Serialize;
 
 use crate::campaign::TrialRecord;
+use crate::error::{Result, TaskError};
 use crate::record::{median, EpisodeRecord};
 
 /// One method's row of the summary table. "Turned" is minus the final yaw change, so that
@@ -26,9 +27,9 @@ pub struct MethodSummary {
     /// 95% paired bootstrap interval of `improvement` (rad): the trials are resampled, each
     /// with both its episodes, so the interval is of the per-trial differences' mean.
     pub improvement_ci95: (f64, f64),
-    /// Share of trials where it turned more than the baseline.
+    /// Share of trials where it turned more than the baseline (NaN if none is paired).
     pub win_share: f64,
-    /// Share of episodes that dropped or tipped the screwdriver.
+    /// Share of episodes that dropped or tipped the screwdriver (NaN if none ran).
     pub drop_rate: f64,
     /// Share of (step, fingertip) pairs in contact after the step.
     pub contacts_held: f64,
@@ -62,11 +63,24 @@ pub struct PoseErrors {
     pub yaw_p95_deg: f64,
 }
 
+/// An episode that failed with an error instead of running.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Failure {
+    /// Trial index.
+    pub trial: usize,
+    /// Method name.
+    pub method: String,
+    /// The error.
+    pub error: String,
+}
+
 /// The whole summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Summary {
     /// Trials read.
     pub trials: usize,
+    /// Every failed episode, by trial.
+    pub failures: Vec<Failure>,
     /// One row per method, the baseline first if present.
     pub methods: Vec<MethodSummary>,
     /// Pose estimation.
@@ -135,18 +149,41 @@ fn episode_of<'a>(t: &'a TrialRecord, method: &str) -> Option<&'a EpisodeRecord>
     t.episodes.iter().find(|e| e.method == method)
 }
 
-/// Summarises trials for `methods` (names), the first being the reference for improvements.
-pub fn summarise(trials: &[TrialRecord], methods: &[String]) -> Summary {
-    let base = methods.first().cloned().unwrap_or_default();
+/// Summarises trials for `methods` (names), the first being the reference for improvements;
+/// `Err` if there is no trial or no method (nothing to summarise).
+pub fn summarise(trials: &[TrialRecord], methods: &[String]) -> Result<Summary> {
+    let Some(base) = methods.first() else {
+        return Err(TaskError::Invalid {
+            name: "summary",
+            reason: "no method to summarise".into(),
+        });
+    };
+    if trials.is_empty() {
+        return Err(TaskError::Invalid {
+            name: "summary",
+            reason: "no trial is recorded".into(),
+        });
+    }
     let rows = methods
         .iter()
-        .map(|m| method_summary(trials, m, &base))
+        .map(|m| method_summary(trials, m, base))
         .collect();
-    Summary {
+    let failures = trials
+        .iter()
+        .flat_map(|t| {
+            t.failures.iter().map(|(method, error)| Failure {
+                trial: t.trial,
+                method: method.clone(),
+                error: error.clone(),
+            })
+        })
+        .collect();
+    Ok(Summary {
         trials: trials.len(),
+        failures,
         methods: rows,
         pose: pose_errors(trials),
-    }
+    })
 }
 
 fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSummary {
@@ -180,8 +217,8 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
         improvement,
         improvement_pct: 100.0 * improvement / base_mean.abs(),
         improvement_ci95: bootstrap_ci95(&differences, 11),
-        win_share: wins as f64 / paired.len().max(1) as f64,
-        drop_rate: eps.iter().filter(|e| e.dropped).count() as f64 / eps.len().max(1) as f64,
+        win_share: wins as f64 / paired.len() as f64,
+        drop_rate: eps.iter().filter(|e| e.dropped).count() as f64 / eps.len() as f64,
         contacts_held: mean(&eps.iter().map(|e| e.contact_share()).collect::<Vec<_>>()),
         grip_n: mean(&forces),
         grip_p95_n: percentile_95(&forces),
@@ -238,67 +275,100 @@ fn paper_column(method: &str) -> &'static str {
     }
 }
 
-/// A force for the table, "-" when the records have none.
-fn newtons(f: f64) -> String {
-    if f.is_finite() {
-        format!("{f:.1}")
+/// `v` with `digits` decimals, "-" when it is not a number (no episode, or no record of it).
+fn num(v: f64, digits: usize) -> String {
+    if v.is_finite() {
+        format!("{v:.digits$}")
     } else {
         "-".to_string()
     }
 }
 
+/// Failures listed in the Markdown summary before "and N more".
+const FAILURES_LISTED: usize = 20;
+
 impl Summary {
-    /// The table as Markdown.
+    /// The table as Markdown: a line on the trials (and on failed episodes, listed after the
+    /// pose line), a row per method; "-" where a method has no episode to measure.
     pub fn markdown(&self) -> String {
         let mut s = format!(
-            "{} trials. Turned = minus the final yaw change (rad; the goal is 1.571).\n\n",
+            "{} trials. Turned = minus the final yaw change (rad; the goal is 1.571).",
             self.trials
         );
-        s.push_str("| method | turned (95% CI) | vs baseline (95% CI) | wins | drops | contacts held | grip N: mean, p95 | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
+        if !self.failures.is_empty() {
+            s.push_str(&format!(
+                " **{} episodes failed** (listed below the table).",
+                self.failures.len()
+            ));
+        }
+        s.push_str("\n\n| method | turned (95% CI) | vs baseline (95% CI) | wins | drops | contacts held | grip N: mean, p95 | jerk | ms/step: perception, plan, correction, total | ms/episode | failures | paper |\n");
         s.push_str("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
         for (i, m) in self.methods.iter().enumerate() {
-            // The reference row (the first) is not compared with itself.
-            let (versus, wins) = if i == 0 {
-                ("-".to_string(), "-".to_string())
-            } else {
-                (
-                    format!(
-                        "{:+.3} ({:+.1}%; {:+.3}, {:+.3})",
-                        m.improvement,
-                        m.improvement_pct,
-                        m.improvement_ci95.0,
-                        m.improvement_ci95.1
-                    ),
-                    format!("{:.1}%", 100.0 * m.win_share),
-                )
-            };
-            s.push_str(&format!(
-                "| {} | {:.3} ({:.3}, {:.3}) | {} | {} | {:.1}% | {:.1}% | {}, {} | {:.4} | {:.1}, {:.1}, {:.2}, {:.1} | {:.0} | {} | {} |\n",
-                m.method,
-                m.mean_turned,
-                m.turned_ci95.0,
-                m.turned_ci95.1,
-                versus,
-                wins,
-                100.0 * m.drop_rate,
-                100.0 * m.contacts_held,
-                newtons(m.grip_n),
-                newtons(m.grip_p95_n),
-                m.jerk,
-                m.median_ms[0],
-                m.median_ms[1],
-                m.median_ms[2],
-                m.median_ms[3],
-                m.median_episode_ms,
-                m.failures,
-                paper_column(&m.method)
-            ));
+            s.push_str(&method_row(m, i == 0));
         }
         let p = &self.pose;
         s.push_str(&format!(
-            "\nPose estimation over {} steps (perception methods): mean |roll error| {:.3} deg, |pitch error| {:.3} deg, |yaw error| (modulo the half turn) {:.2} deg, 95th percentile {:.2} deg.\n",
-            p.steps, p.roll_deg, p.pitch_deg, p.yaw_deg, p.yaw_p95_deg
+            "\nPose estimation over {} steps (perception methods): mean |roll error| {} deg, |pitch error| {} deg, |yaw error| (modulo the half turn) {} deg, 95th percentile {} deg.\n",
+            p.steps, num(p.roll_deg, 3), num(p.pitch_deg, 3), num(p.yaw_deg, 2), num(p.yaw_p95_deg, 2)
         ));
+        if !self.failures.is_empty() {
+            s.push_str("\nFailed episodes:\n\n");
+            for f in self.failures.iter().take(FAILURES_LISTED) {
+                s.push_str(&format!("- trial {}, {}: {}\n", f.trial, f.method, f.error));
+            }
+            if self.failures.len() > FAILURES_LISTED {
+                s.push_str(&format!(
+                    "- and {} more (summary.json lists them all)\n",
+                    self.failures.len() - FAILURES_LISTED
+                ));
+            }
+        }
         s
     }
+}
+
+/// One method's row of the Markdown table; the reference row is not compared with itself.
+fn method_row(m: &MethodSummary, reference: bool) -> String {
+    let pct = |v: f64| {
+        if v.is_finite() {
+            format!("{:.1}%", 100.0 * v)
+        } else {
+            "-".to_string()
+        }
+    };
+    let (versus, wins) = if reference || !m.improvement.is_finite() {
+        ("-".to_string(), "-".to_string())
+    } else {
+        (
+            format!(
+                "{:+.3} ({:+.1}%; {:+.3}, {:+.3})",
+                m.improvement, m.improvement_pct, m.improvement_ci95.0, m.improvement_ci95.1
+            ),
+            pct(m.win_share),
+        )
+    };
+    let turned = if m.mean_turned.is_finite() {
+        format!(
+            "{:.3} ({:.3}, {:.3})",
+            m.mean_turned, m.turned_ci95.0, m.turned_ci95.1
+        )
+    } else {
+        "-".to_string()
+    };
+    format!(
+        "| {} | {turned} | {versus} | {wins} | {} | {} | {}, {} | {} | {}, {}, {}, {} | {} | {} | {} |\n",
+        m.method,
+        pct(m.drop_rate),
+        pct(m.contacts_held),
+        num(m.grip_n, 1),
+        num(m.grip_p95_n, 1),
+        num(m.jerk, 4),
+        num(m.median_ms[0], 1),
+        num(m.median_ms[1], 1),
+        num(m.median_ms[2], 2),
+        num(m.median_ms[3], 1),
+        num(m.median_episode_ms, 0),
+        m.failures,
+        paper_column(&m.method)
+    )
 }

@@ -1,9 +1,9 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use screwdriver::{
-    default_model_dir, read_trials, run_campaign, settings_path, summarise, trials_path,
-    write_figures, CampaignConfig, ClosedLoop, DiffusionPlanner, LoopConfig, Method, PlannerConfig,
-    TaskAssets,
+    default_model_dir, read_campaign, read_trials, run_campaign, settings_path, summarise,
+    trials_path, write_figures, CampaignConfig, ClosedLoop, DiffusionPlanner, LoopConfig, Method,
+    PlannerConfig, Shard, TaskAssets,
 };
 
 #[test]
@@ -27,6 +27,7 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         jobs: 2,
         out: dir.clone(),
         resume: false,
+        shard: None,
     };
     let first = run_campaign(&closed_loop, &config, &|_, _, _| {}).unwrap();
     assert_eq!(
@@ -90,6 +91,24 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         t
     };
     assert_eq!(strip(again(cut_trial.trial)), strip(cut_trial));
+    // A kill between a trial's JSON and its newline: the whole trial is kept, not run again,
+    // and the resume ends its line before appending.
+    let whole = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, whole.trim_end_matches('\n')).unwrap();
+    assert_eq!(read_trials(&path).unwrap().len(), 3);
+    let kept_all = run_campaign(&closed_loop, &config, &|_, _, _| {
+        panic!("all trials are done")
+    });
+    assert_eq!(kept_all.unwrap(), all);
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), whole);
+    // A second campaign in the same directory while one runs is refused (the lock is held).
+    let lock = std::fs::File::open(dir.join("campaign.lock")).unwrap();
+    lock.try_lock().unwrap();
+    let err = run_campaign(&closed_loop, &config, &|_, _, _| panic!("no trial may run"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("another campaign is running"), "{err}");
+    drop(lock);
     // A resume with other settings is refused before any trial runs, and the file is kept.
     let before = std::fs::read_to_string(&path).unwrap();
     let refused = |loop_: &ClosedLoop<'_>, c: &CampaignConfig| {
@@ -147,10 +166,7 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     // The planner and every loop setting are recorded too: another candidate count, or an
     // LP + DS setting the command line does not reach, is refused as well.
     assert!(
-        recorded
-            .planner
-            .as_deref()
-            .is_some_and(|p| p.contains("candidates: 16") && p.contains("fnv1a64")),
+        recorded.planner.contains("candidates: 16") && recorded.planner.contains("fnv1a64"),
         "{:?}",
         recorded.planner
     );
@@ -183,33 +199,17 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     });
     let err = refused(&other_lp_ds, &config);
     assert!(err.contains("the loop settings"), "{err}");
-    // A settings file from before the planner and the loop were recorded still resumes.
-    let mut older = recorded.clone();
-    older.planner = None;
-    older.loop_config = None;
-    std::fs::write(settings_path(&dir), serde_json::to_string(&older).unwrap()).unwrap();
-    let resumed = run_campaign(&closed_loop, &config, &|_, _, _| {
-        panic!("all trials are done")
-    });
-    assert_eq!(resumed.unwrap().len(), 3);
-    // Those older files ran the plan's steps from the encoders, the only execution then.
-    let before = std::fs::read_to_string(&path).unwrap();
-    older.execution = None;
-    assert!(older
-        .describe()
-        .contains("execution encoders (recorded before the choice existed)"));
-    std::fs::write(settings_path(&dir), serde_json::to_string(&older).unwrap()).unwrap();
-    let err = run_campaign(&closed_loop, &config, &|_, _, _| panic!("no trial may run"))
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("--execution encoders"), "{err}");
-    assert_eq!(std::fs::read_to_string(&path).unwrap(), before);
-    let encoders = one_step(LoopConfig {
-        execution: screwdriver::Execution::Encoders,
-        ..LoopConfig::default()
-    });
-    let resumed = run_campaign(&encoders, &config, &|_, _, _| panic!("all trials are done"));
-    assert_eq!(resumed.unwrap().len(), 3);
+    // An older settings file (before every setting was recorded) is refused with a clear
+    // error, and nothing runs.
+    let mut older: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(settings_path(&dir)).unwrap()).unwrap();
+    older.as_object_mut().unwrap().remove("version");
+    std::fs::write(settings_path(&dir), older.to_string()).unwrap();
+    let err = refused(&closed_loop, &config);
+    assert!(
+        err.contains("campaign.json") && err.contains("format version none"),
+        "{err}"
+    );
     // A settings file that is not one is an error naming it, and nothing runs.
     std::fs::write(settings_path(&dir), "not json").unwrap();
     let err = refused(&closed_loop, &config);
@@ -223,18 +223,25 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
             .to_string(),
         err
     );
-    // A campaign from before the settings file: the trials' own seeds and methods are checked.
+    // With campaign.json deleted, the trials' settings are unknown: a resume is refused, even
+    // with the same settings, and no settings file is written in its place.
     std::fs::remove_file(settings_path(&dir)).unwrap();
-    let err = refused(&closed_loop, &other_seed);
-    assert!(
-        err.contains("trials.jsonl") && err.contains("seed"),
-        "{err}"
-    );
-    let err = refused(&closed_loop, &other_methods);
-    assert!(err.contains("method projection"), "{err}");
+    for c in [&config, &other_seed, &other_methods] {
+        let err = refused(&closed_loop, c);
+        assert!(
+            err.contains("campaign.json") && err.contains("missing"),
+            "{err}"
+        );
+        assert!(!settings_path(&dir).exists());
+    }
+    recorded.write(&dir).unwrap();
+    let resumed = run_campaign(&closed_loop, &config, &|_, _, _| {
+        panic!("all trials are done")
+    });
+    assert_eq!(resumed.unwrap().len(), 3);
     // The report: a row per method, the baseline's improvement 0, figures written.
     let methods = vec!["baseline".to_string(), "projection".to_string()];
-    let summary = summarise(&all, &methods);
+    let summary = summarise(&all, &methods).unwrap();
     assert_eq!(summary.trials, 3);
     assert_eq!(summary.methods.len(), 2);
     assert_eq!(summary.methods[0].improvement, 0.0);
@@ -248,7 +255,7 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         let base = t.episodes[0].final_yaw_change;
         t.episodes[1].final_yaw_change = base - 0.1;
     }
-    let paired = &summarise(&shifted, &methods).methods[1];
+    let paired = &summarise(&shifted, &methods).unwrap().methods[1];
     assert!((paired.improvement - 0.1).abs() < 1e-12);
     let (lo, hi) = paired.improvement_ci95;
     assert!(
@@ -281,7 +288,7 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     assert!(!line.contains("normal_forces"));
     let reread: screwdriver::TrialRecord = serde_json::from_str(&line).unwrap();
     assert_eq!(reread, old[0]);
-    let old_summary = summarise(&old, &methods);
+    let old_summary = summarise(&old, &methods).unwrap();
     assert!(old_summary.methods[0].grip_n.is_nan());
     assert!(old_summary.markdown().contains("| -, - |"));
     let figures = write_figures(&all, &methods, &dir).unwrap();
@@ -305,4 +312,142 @@ fn bootstrap_interval_brackets_the_mean_and_is_reproducible() {
     let mean = values.iter().sum::<f64>() / 50.0;
     assert!(lo < mean && mean < hi && hi - lo < 1.0, "{lo} {mean} {hi}");
     assert_eq!(screwdriver::bootstrap_ci95(&values, 1), (lo, hi));
+}
+
+#[test]
+fn shards_joined_equal_the_whole_campaign_and_bad_joins_are_refused() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let closed_loop = ClosedLoop::new(
+        &assets,
+        &planner,
+        LoopConfig {
+            steps: 1,
+            ..LoopConfig::default()
+        },
+    );
+    let root = std::env::temp_dir().join(format!("screwdriver-shards-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let run = |name: &str, shard: Option<&str>, seed: u64| {
+        let config = CampaignConfig {
+            methods: vec![Method::Baseline, Method::Expert],
+            trials: 3,
+            seed,
+            jobs: 2,
+            out: root.join(name),
+            resume: false,
+            shard: shard.map(|s| s.parse::<Shard>().unwrap()),
+        };
+        run_campaign(&closed_loop, &config, &|_, _, _| {}).unwrap();
+        root.join(name)
+    };
+    let whole = run("whole", None, 60);
+    let (s0, s1) = (run("s0", Some("0/2"), 60), run("s1", Some("1/2"), 60));
+    let trial_ids = |dir: &std::path::Path| -> Vec<usize> {
+        read_trials(&trials_path(dir))
+            .unwrap()
+            .iter()
+            .map(|t| t.trial)
+            .collect()
+    };
+    assert_eq!(trial_ids(&s0), vec![0, 2]);
+    assert_eq!(trial_ids(&s1), vec![1]);
+    let unsharded = read_campaign(std::slice::from_ref(&whole)).unwrap();
+    let joined = read_campaign(&[s1.clone(), s0.clone()]).unwrap();
+    assert_eq!(joined.settings, unsharded.settings);
+    let strip = |c: &screwdriver::Campaign| {
+        c.trials
+            .iter()
+            .map(|t| t.without_timings())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(strip(&joined), strip(&unsharded));
+    let names = vec!["baseline".to_string(), "expert".to_string()];
+    assert_eq!(
+        summarise(&strip(&joined), &names).unwrap(),
+        summarise(&strip(&unsharded), &names).unwrap()
+    );
+    // One shard alone reads (a partial campaign), but does not join as a whole one.
+    assert_eq!(
+        read_campaign(std::slice::from_ref(&s0))
+            .unwrap()
+            .trials
+            .len(),
+        2
+    );
+    let err = read_campaign(&[s0.clone(), whole.clone()])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("also in") && err.contains("trial 0"), "{err}");
+    let s0_again = root.join("s0_again");
+    std::fs::create_dir_all(&s0_again).unwrap();
+    for f in ["trials.jsonl", "campaign.json"] {
+        std::fs::copy(s0.join(f), s0_again.join(f)).unwrap();
+    }
+    let err = read_campaign(&[s0.clone(), s0_again])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("trial 0 is also in"), "{err}");
+    let other = run("other_seed", Some("1/2"), 61);
+    let err = read_campaign(&[s0.clone(), other]).unwrap_err().to_string();
+    assert!(
+        err.contains("other_seed") && err.contains("seed 61") && err.contains("seed 60"),
+        "{err}"
+    );
+    // A shard whose last trial is missing (killed in flight) leaves a gap that is named.
+    let text = std::fs::read_to_string(trials_path(&s0)).unwrap();
+    let first_line = text.lines().find(|l| l.contains("\"trial\":0")).unwrap();
+    std::fs::write(trials_path(&s0), format!("{first_line}\n")).unwrap();
+    let err = read_campaign(&[s0, s1]).unwrap_err().to_string();
+    assert!(
+        err.contains("trial 2 (shard 0/2's) of 3 is in none"),
+        "{err}"
+    );
+    assert!(read_campaign(&[]).is_err());
+    // Bad shards are refused by name.
+    for bad in ["2/2", "0/0", "1", "a/2"] {
+        let err = bad.parse::<Shard>().unwrap_err().to_string();
+        assert!(err.contains("--shard"), "{bad}: {err}");
+    }
+    let _ = std::fs::remove_dir_all(&root);
+}
+
+#[test]
+fn nothing_to_summarise_is_an_error_and_failures_are_listed() {
+    assert!(summarise(&[], &["baseline".to_string()]).is_err());
+    let failed = screwdriver::TrialRecord {
+        trial: 4,
+        seed: 4,
+        noise_seed: 1_000_004,
+        episodes: Vec::new(),
+        failures: vec![
+            ("baseline".into(), "perception: no points".into()),
+            ("lp-ds".into(), "grasp-lp: not optimal".into()),
+        ],
+    };
+    let names = vec!["baseline".to_string(), "lp-ds".to_string()];
+    let summary = summarise(std::slice::from_ref(&failed), &names).unwrap();
+    let md = summary.markdown();
+    assert!(md.contains("2 episodes failed"), "{md}");
+    assert!(
+        md.contains("- trial 4, lp-ds: grasp-lp: not optimal"),
+        "{md}"
+    );
+    assert!(md.contains("| baseline | - | - | - | - |"), "{md}");
+    assert!(!md.contains("NaN"), "{md}");
+    assert_eq!(summary.methods[1].failures, 1);
+}
+
+#[test]
+fn seeds_that_would_wrap_are_refused() {
+    assert_eq!(
+        screwdriver::trial_seeds(5, 2).unwrap(),
+        (7, 7 + screwdriver::NOISE_SEED_OFFSET)
+    );
+    let err = screwdriver::trial_seeds(u64::MAX, 1)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("largest seed"), "{err}");
+    assert!(screwdriver::trial_seeds(u64::MAX - screwdriver::NOISE_SEED_OFFSET, 0).is_ok());
+    assert!(screwdriver::trial_seeds(u64::MAX - screwdriver::NOISE_SEED_OFFSET, 1).is_err());
 }

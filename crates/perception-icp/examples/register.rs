@@ -32,16 +32,16 @@ struct Args {
     /// The model (PLY).
     model: String,
     /// world_from_object prior: x,y,z,qx,qy,qz,qw (m; a quaternion of any non-zero length).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     prior: Option<String>,
     /// Voxel size for both clouds (m; default 0.005).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     voxel: Option<f64>,
     /// Sensor position x,y,z for orienting the scan's normals (m).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     viewpoint: Option<String>,
     /// Symmetry axis of the model: px,py,pz,ax,ay,az (a point and a direction).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     axis: Option<String>,
     /// Runs of the estimate; the one of median total time is reported.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]

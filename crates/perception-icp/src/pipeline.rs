@@ -39,7 +39,7 @@ pub struct RegistrationConfig {
     /// Rotations about a symmetry axis to try after ICP (default none, as the paper).
     pub axis_sweep: Option<AxisSweep>,
     /// The fine ICP fitness below which an estimate's status is [`EstimateStatus::PoorFit`]
-    /// (default 0.3). Fitness cannot tell a pose turned about a symmetry axis from the true
+    /// (default 0.2). Fitness cannot tell a pose turned about a symmetry axis from the true
     /// one: give `axis_sweep` for a symmetric object.
     pub min_fitness: f64,
 }
@@ -71,7 +71,7 @@ impl Default for RegistrationConfig {
             fine: IcpConfig::fine(),
             alpha: 0.01,
             axis_sweep: None,
-            min_fitness: 0.3,
+            min_fitness: 0.2,
         }
     }
 }

@@ -152,6 +152,9 @@ fn parse_ply(bytes: &[u8]) -> std::result::Result<PointCloud, String> {
         body.skip(element)?;
     }
     let rows = body.read_rows(&header.elements[vertex], &columns)?;
+    if rows.is_empty() {
+        return Err("the vertex element has no rows: an empty cloud".into());
+    }
     let point = |r: &[f64]| Point3::new(r[0], r[1], r[2]);
     let points = rows.iter().map(|r| point(r)).collect();
     let cloud = if columns.len() == 6 {

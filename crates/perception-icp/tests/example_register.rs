@@ -98,4 +98,38 @@ fn register_prints_the_pose_as_json_and_rejects_bad_input() {
         .unwrap();
     assert_eq!(missing.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&missing.stderr).contains("nonexistent"));
+    // A prior of zeros or NaN is refused, not printed as NaN.
+    for prior in ["0,0,0,0,0,0,0", "0,0,0,nan,0,0,1"] {
+        let out = Command::new(example())
+            .args([scan_path.to_str().unwrap(), model_path.to_str().unwrap()])
+            .args(["--prior", prior])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{prior}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--prior"));
+    }
+    // A model whose normals point inwards: the estimate runs, its status says the fit is
+    // poor, and the exit code is 1 (the JSON is still printed, and valid).
+    let mut flipped = common::model();
+    if let Some(normals) = flipped.normals.as_mut() {
+        normals.iter_mut().for_each(|n| *n = -*n);
+    }
+    let flipped_path = dir.join("flipped.ply");
+    write_ply(
+        flipped_path.to_str().unwrap(),
+        &flipped,
+        PlyFormat::BinaryLittleEndian,
+    )
+    .unwrap();
+    let out = Command::new(example())
+        .args([scan_path.to_str().unwrap(), flipped_path.to_str().unwrap()])
+        .args([
+            "--viewpoint",
+            &format!("{},{},{}", camera.x, camera.y, camera.z),
+        ])
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_ne!(json["status"], "Ok", "{json}");
+    assert_eq!(out.status.code(), Some(1), "{json}");
 }

@@ -7,3 +7,4 @@ pub mod inverse_kinematics;
 pub mod point_jacobian;
 pub mod robot_model;
 pub mod urdf_loader;
+mod urdf_numbers;

@@ -10,6 +10,7 @@ use nalgebra::{
 use super::robot_model::{
     Collision, Geometry, Inertial, Joint, JointKind, JointLimits, Link, RobotModel,
 };
+use super::urdf_numbers::check_urdf_numbers;
 use crate::error::{HandSimError, Result};
 
 impl RobotModel {
@@ -23,8 +24,11 @@ impl RobotModel {
         Self::from_urdf_str(&path.display().to_string(), &text)
     }
 
-    /// Parses URDF text; `source_name` appears in every error.
+    /// Parses URDF text; `source_name` appears in every error. Every number must be finite
+    /// (masses, damping, efforts and velocities also >= 0), every vector three numbers, every
+    /// revolute or prismatic joint must have a `<limit>`, and names must be unique.
     pub fn from_urdf_str(source_name: &str, text: &str) -> Result<Self> {
+        check_urdf_numbers(source_name, text)?;
         let robot = urdf_rs::read_from_string(text).map_err(|e| HandSimError::Urdf {
             source_name: source_name.to_owned(),
             message: format!("malformed: {e}"),
@@ -60,6 +64,10 @@ impl Builder<'_> {
             if by_name.insert(l.name.clone(), i).is_some() {
                 return Err(self.error(format!("link \"{}\"", l.name), "is defined twice"));
             }
+        }
+        let mut joint_names = std::collections::HashSet::new();
+        if let Some(j) = robot.joints.iter().find(|j| !joint_names.insert(&j.name)) {
+            return Err(self.error(format!("joint \"{}\"", j.name), "is defined twice"));
         }
         let mut joints = Vec::with_capacity(robot.joints.len());
         for (i, j) in robot.joints.iter().enumerate() {

@@ -1,6 +1,7 @@
-//! Loads both URDFs, prints the joint table and the fingertips at the reference default pose.
+//! Loads both URDFs, prints the joint table and the fingertips at the reference default pose;
+//! or, given a path, loads that URDF and prints its joint table.
 //!
-//! `cargo run -p hand-sim --example robot_model`
+//! `cargo run -p hand-sim --example robot_model [-- ROBOT.urdf]`
 
 use hand_sim::{Finger, HandScrewdriverModel, RobotModel};
 
@@ -29,6 +30,10 @@ fn handle_distance(p: &nalgebra::Point3<f64>) -> f64 {
 }
 
 fn main() -> anyhow::Result<()> {
+    if let Some(path) = std::env::args().nth(1) {
+        print_joints(&RobotModel::from_urdf_file(&path)?);
+        return Ok(());
+    }
     let model = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir())?;
     print_joints(&model.hand);
     print_joints(&model.screwdriver);

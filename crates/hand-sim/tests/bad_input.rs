@@ -124,3 +124,82 @@ fn unknown_names_are_errors() {
     assert!(m.hand.link_index("no_such_link").is_err());
     assert!(m.hand.dof_index("palm_link").is_err());
 }
+
+/// `urdf` with joint j1 (a -> b) given by `j1` and a plain j2 (b -> c).
+fn with_j1(j1: &str) -> String {
+    urdf(&format!("{j1}{}", joint("j2", "revolute", "b", "c")))
+}
+
+#[test]
+fn non_finite_or_garbled_numbers_name_the_element() {
+    let origin = |xyz: &str| {
+        with_j1(&format!(
+            r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><origin xyz="{xyz}"/>
+               <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+        ))
+    };
+    for (xyz, what) in [
+        ("0 nan 0", "not finite"),
+        ("inf 0 0", "not finite"),
+        ("0 zero 0.0204 1", "4 values"),
+        ("0 zero 0.0204", "not a number"),
+        ("0 0", "2 values"),
+    ] {
+        let text = error_text("origin.urdf", &origin(xyz));
+        assert!(
+            text.contains("origin.urdf") && text.contains("j1") && text.contains(what),
+            "{xyz}: {text}"
+        );
+    }
+}
+
+#[test]
+fn a_revolute_joint_needs_finite_limits() {
+    let no_limit = with_j1(
+        r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>"#,
+    );
+    let text = error_text("nolimit.urdf", &no_limit);
+    assert!(text.contains("j1") && text.contains("<limit>"), "{text}");
+    for limit in [
+        r#"lower="nan" upper="1" effort="1" velocity="1""#,
+        r#"lower="-1" upper="1" effort="-1" velocity="1""#,
+    ] {
+        let bad = with_j1(&format!(
+            r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit {limit}/></joint>"#
+        ));
+        let text = error_text("limit.urdf", &bad);
+        assert!(text.contains("j1") && text.contains("<limit"), "{text}");
+    }
+    // A continuous or fixed joint needs none.
+    let fine = with_j1(
+        r#"<joint name="j1" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>"#,
+    );
+    assert!(RobotModel::from_urdf_str("fine.urdf", &fine).is_ok());
+}
+
+#[test]
+fn negative_mass_or_damping_and_twice_named_joints_are_errors() {
+    let mass = |value: &str| {
+        format!(
+            r#"<robot name="r"><link name="a"><inertial><mass value="{value}"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial></link></robot>"#
+        )
+    };
+    for value in ["-1", "nan"] {
+        let text = error_text("mass.urdf", &mass(value));
+        assert!(
+            text.contains("link \"a\"") && text.contains("mass"),
+            "{text}"
+        );
+    }
+    let damping = with_j1(
+        r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/><dynamics damping="-0.1"/></joint>"#,
+    );
+    let text = error_text("damping.urdf", &damping);
+    assert!(text.contains("j1") && text.contains("damping"), "{text}");
+    let twice = urdf(&(joint("j1", "revolute", "a", "b") + &joint("j1", "revolute", "b", "c")));
+    let text = error_text("twice.urdf", &twice);
+    assert!(
+        text.contains("joint \"j1\"") && text.contains("defined twice"),
+        "{text}"
+    );
+}

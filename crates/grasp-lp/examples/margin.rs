@@ -1,7 +1,9 @@
 //! Solves the grasp-margin problem of a JSON grasp file and prints the result as JSON.
 //!
 //! `cargo run --release -p grasp-lp --example margin -- GRASP.json`
-//! (the file format: `grasp_lp::parse_grasp_file`). Exit code 2 on a bad file.
+//! (the file format: `grasp_lp::parse_grasp_file`). Exit code 0 when the solver's status is
+//! solved, 1 when it is not (the JSON, with the status, is printed all the same), 2 on a bad
+//! file.
 
 use std::process::ExitCode;
 
@@ -13,9 +15,14 @@ fn main() -> ExitCode {
         return ExitCode::from(2);
     };
     match run(&path) {
-        Ok(json) => {
+        Ok((json, solved)) => {
             println!("{json}");
-            ExitCode::SUCCESS
+            if solved {
+                ExitCode::SUCCESS
+            } else {
+                eprintln!("margin: {path}: the solver did not reach an optimum (see status)");
+                ExitCode::from(1)
+            }
         }
         Err(message) => {
             eprintln!("margin: {path}: {message}");
@@ -24,7 +31,8 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(path: &str) -> Result<String, String> {
+/// The solution as JSON, and whether the solver's status is solved.
+fn run(path: &str) -> Result<(String, bool), String> {
     let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
     let (grasp, config) = parse_grasp_file(&text).map_err(|e| e.to_string())?;
     let mut solver = MarginSolver::new(config).map_err(|e| e.to_string())?;
@@ -38,5 +46,6 @@ fn run(path: &str) -> Result<String, String> {
         "iterations": s.iterations,
         "solve_us": s.solve_secs * 1e6,
     });
-    serde_json::to_string_pretty(&out).map_err(|e| e.to_string())
+    let text = serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?;
+    Ok((text, s.status.is_solved()))
 }

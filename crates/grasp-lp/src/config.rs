@@ -73,18 +73,54 @@ impl Default for GraspConfig {
     }
 }
 
+/// The most facets a friction pyramid may have (the LP has a row per facet per contact).
+pub const MAX_FACETS: usize = 64;
+
+/// The largest friction coefficient accepted (rubber on rubber is about 1-2).
+pub const MAX_MU: f64 = 10.0;
+
+/// The largest normal-force bound accepted (N).
+pub const MAX_NORMAL_FORCE: f64 = 1e6;
+
+/// `Err` unless `mu` is in (0, [`MAX_MU`]].
+pub(crate) fn check_mu(name: &'static str, mu: f64) -> Result<()> {
+    check_positive(name, mu)?;
+    if mu > MAX_MU {
+        return Err(GraspError::InvalidParameter {
+            name,
+            value: mu,
+            reason: "a friction coefficient must be at most 10",
+        });
+    }
+    Ok(())
+}
+
+/// `Err` unless `force` is in (0, [`MAX_NORMAL_FORCE`]] N.
+pub(crate) fn check_force_bound(name: &'static str, force: f64) -> Result<()> {
+    check_positive(name, force)?;
+    if force > MAX_NORMAL_FORCE {
+        return Err(GraspError::InvalidParameter {
+            name,
+            value: force,
+            reason: "a normal-force bound must be at most 1e6 N",
+        });
+    }
+    Ok(())
+}
+
 impl GraspConfig {
-    /// `Err` naming the first invalid field.
+    /// `Err` naming the first invalid field: `mu` in (0, [`MAX_MU`]], `facets` in
+    /// 3..=[`MAX_FACETS`], `max_normal_force` in (0, [`MAX_NORMAL_FORCE`]] N.
     pub fn validate(&self) -> Result<()> {
-        check_positive("mu", self.mu)?;
-        if self.facets < 3 {
+        check_mu("mu", self.mu)?;
+        if !(3..=MAX_FACETS).contains(&self.facets) {
             return Err(GraspError::InvalidParameter {
                 name: "facets",
                 value: self.facets as f64,
-                reason: "a friction pyramid needs k >= 3",
+                reason: "a friction pyramid needs 3 to 64 facets",
             });
         }
-        check_positive("max_normal_force", self.max_normal_force)?;
+        check_force_bound("max_normal_force", self.max_normal_force)?;
         if !(self.gap_tolerance.is_finite() && self.gap_tolerance > 0.0 && self.gap_tolerance < 1.0)
         {
             return Err(GraspError::InvalidParameter {

@@ -2,7 +2,8 @@
 
 use nalgebra::{Matrix3, Point3, Vector3, Vector6};
 
-use crate::error::{check_positive, GraspError, Result};
+use crate::config::{check_force_bound, check_mu};
+use crate::error::{GraspError, Result};
 
 /// A fingertip contact in the world frame. `normal` is the unit direction in which the finger
 /// pushes (into the object); it is normalised on use.
@@ -89,9 +90,9 @@ impl Grasp {
                 c.position.coords.as_slice(),
             )?;
             check_normal("environment", i, &c.normal)?;
-            check_positive("environment contact mu", c.mu)?;
+            check_mu("environment contact mu", c.mu)?;
             if let Some(bound) = c.max_normal_force {
-                check_positive("environment contact max_normal_force", bound)?;
+                check_force_bound("environment contact max_normal_force", bound)?;
             }
         }
         if let Some(w) = &self.external_wrench {

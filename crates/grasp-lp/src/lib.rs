@@ -39,7 +39,9 @@ mod problem;
 mod quality;
 mod solution;
 
-pub use config::{ConeModel, Formulation, GraspConfig, WrenchSpace};
+pub use config::{
+    ConeModel, Formulation, GraspConfig, WrenchSpace, MAX_FACETS, MAX_MU, MAX_NORMAL_FORCE,
+};
 pub use contact::{contact_frame, Contact, EnvironmentContact, Grasp};
 pub use error::{GraspError, Result};
 pub use ferrari_canny::{FerrariCanny, MAX_SUBSETS};

@@ -179,3 +179,55 @@ fn bad_grasp_files_are_clear_errors() {
         );
     }
 }
+
+#[test]
+fn out_of_range_facets_friction_and_forces_are_refused_before_solving() {
+    let contact = r#""contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}]"#;
+    let env = |field: &str| {
+        format!(
+            r#"{{{contact}, "environment": [{{"position": [0, 0, 0], "normal": [0, 0, 1], {field}}}]}}"#
+        )
+    };
+    for (text, needle) in [
+        (
+            format!(r#"{{{contact}, "facets": 1000000000000}}"#),
+            "facets",
+        ),
+        (format!(r#"{{{contact}, "facets": 65}}"#), "facets"),
+        (format!(r#"{{{contact}, "mu": 1e300}}"#), "mu"),
+        (
+            format!(r#"{{{contact}, "max_normal_force": 1e300}}"#),
+            "max_normal_force",
+        ),
+        (env(r#""mu": 1e300"#), "environment contact mu"),
+        (
+            env(r#""mu": 1, "max_normal_force": 1e300"#),
+            "environment contact max_normal_force",
+        ),
+    ] {
+        let err = match parse_grasp_file(&text) {
+            Err(e) => e.to_string(),
+            Ok((grasp, config)) => grasp_lp::MarginSolver::new(config)
+                .and_then(|mut s| s.solve(&grasp))
+                .expect_err(&text)
+                .to_string(),
+        };
+        assert!(err.contains(needle), "{text}: {err}");
+    }
+    // At the bounds the three-finger example still solves to an optimum.
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/three_fingers.json"
+    ))
+    .unwrap()
+    .replace("\"mu\": 0.3", "\"mu\": 10.0")
+    .replace("\"facets\": 4", "\"facets\": 64")
+    .replace("\"max_normal_force\": 10.0", "\"max_normal_force\": 1e6");
+    let (grasp, config) = parse_grasp_file(&text).unwrap();
+    assert_eq!((config.mu, config.facets), (10.0, 64));
+    let solution = grasp_lp::MarginSolver::new(config)
+        .unwrap()
+        .solve(&grasp)
+        .unwrap();
+    assert!(solution.status.is_solved(), "{:?}", solution.status);
+}

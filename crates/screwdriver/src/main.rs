@@ -309,6 +309,10 @@ fn compare(
     lp_gravity: bool,
     execution: Execution,
 ) -> anyhow::Result<()> {
+    if trials == 0 {
+        bail!("--trials must be at least 1");
+    }
+    screwdriver::trial_seeds(first, trials - 1)?;
     let methods = parse_methods(methods)?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let sampler = if ddim_steps == 0 {
@@ -335,9 +339,6 @@ fn compare(
         loop_config.lp_ds.gravity = Some(screwdriver::GravityModel::default());
     }
     let closed_loop = ClosedLoop::new(&assets, &planner, loop_config);
-    if trials == 0 {
-        bail!("--trials must be at least 1");
-    }
     let start = Instant::now();
     let indices: Vec<usize> = (0..trials).collect();
     let jobs = rayon::current_num_threads();

@@ -1,0 +1,65 @@
+//! The command line refuses what would run nothing or wrong trials, before running any.
+#![allow(clippy::expect_used, clippy::unwrap_used)]
+
+use std::process::Command;
+
+fn screwdriver(args: &[&str]) -> (Option<i32>, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_screwdriver"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("screwdriver-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn compare_refuses_no_trials_and_seeds_that_wrap() {
+    let (code, err) = screwdriver(&["compare", "--trials", "0"]);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("--trials"), "{err}");
+    let (code, err) = screwdriver(&["compare", "--seed", "18446744073709551615", "--trials", "2"]);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("largest seed"), "{err}");
+}
+
+#[test]
+fn experiment_refuses_seeds_that_wrap_and_bad_shards_and_writes_nothing() {
+    let out = temp_dir("wrap");
+    let out_arg = out.to_str().unwrap();
+    let max = u64::MAX.to_string();
+    for args in [
+        &["--seed", &max, "--trials", "2"][..],
+        &["--trials", "0"][..],
+        &["--shard", "2/2"][..],
+    ] {
+        let mut all = vec!["experiment", "--out", out_arg];
+        all.extend_from_slice(args);
+        let (code, err) = screwdriver(&all);
+        assert_ne!(code, Some(0), "{args:?}");
+        assert!(
+            err.contains("seed") || err.contains("trial") || err.contains("--shard"),
+            "{args:?}: {err}"
+        );
+        assert!(!out.join("trials.jsonl").exists(), "{args:?}");
+    }
+}
+
+#[test]
+fn report_refuses_an_empty_campaign_and_a_join_without_out() {
+    let dir = temp_dir("empty");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, err) = screwdriver(&["report", dir.to_str().unwrap()]);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("campaign.json"), "{err}");
+    let (code, err) = screwdriver(&["report", "a", "b"]);
+    assert_ne!(code, Some(0));
+    assert!(err.contains("--out"), "{err}");
+}

@@ -28,7 +28,7 @@ impl TimeConv {
         stride: usize,
         vb: VarBuilder<'_>,
     ) -> candle_core::Result<Self> {
-        if k % 2 == 0 || !(stride == 1 || stride == 2) {
+        if k.is_multiple_of(2) || !(stride == 1 || stride == 2) {
             return Err(candle_core::Error::Msg(format!(
                 "time convolution: kernel {k} must be odd and stride {stride} 1 or 2"
             )));

@@ -161,7 +161,7 @@ impl UNetDenoiser {
     ) -> candle_core::Result<Self> {
         let d = config.base_width;
         let g = config.groups;
-        if g == 0 || d % g != 0 || config.time_embedding < 2 {
+        if g == 0 || !d.is_multiple_of(g) || config.time_embedding < 2 {
             return Err(candle_core::Error::Msg(format!(
                 "U-Net: groups ({g}) must divide the base width ({d}), and the step embedding \
                  ({}) must be at least 2",

@@ -40,7 +40,8 @@ fn load_edited(dir: &std::path::Path, edit: impl Fn(&mut serde_json::Value)) -> 
 #[test]
 fn bad_normalizers_and_schedules_are_refused_naming_the_file() {
     let (dir, _) = saved_model("normalizer");
-    let cases: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "std cut short",
             Box::new(|m| m["normalizer"]["std"] = serde_json::json!([1.0])),

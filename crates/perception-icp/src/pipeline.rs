@@ -382,7 +382,7 @@ impl PoseEstimator for RegistrationPipeline {
             EstimateStatus::GlobalRegistrationFailed
         } else if !fine.converged {
             EstimateStatus::NotConverged
-        } else if !(fine.fitness >= cfg.min_fitness) {
+        } else if fine.fitness.is_nan() || fine.fitness < cfg.min_fitness {
             EstimateStatus::PoorFit
         } else {
             EstimateStatus::Ok

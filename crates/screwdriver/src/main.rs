@@ -561,7 +561,7 @@ fn demos(episodes: usize, seed: u64, out: &std::path::Path) -> anyhow::Result<()
     let start = Instant::now();
     let file = collect_demos(&assets, episodes, seed, &config, &|e| {
         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if n % 50 == 0 || n == episodes {
+        if n.is_multiple_of(50) || n == episodes {
             eprintln!(
                 "demos: {n}/{episodes} in {:.0} s (last: seed {}, yaw {:.3}, kept {})",
                 start.elapsed().as_secs_f64(),

@@ -132,4 +132,15 @@ fn register_prints_the_pose_as_json_and_rejects_bad_input() {
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_ne!(json["status"], "Ok", "{json}");
     assert_eq!(out.status.code(), Some(1), "{json}");
+    // A degenerate scan (every point the same) is an error naming the scan.
+    let same = perception_icp::PointCloud::new(vec![Point3::new(0.1, 0.2, 0.3); 50]).unwrap();
+    let same_path = dir.join("degenerate_scan.ply");
+    write_ply(same_path.to_str().unwrap(), &same, PlyFormat::Ascii).unwrap();
+    let out = Command::new(example())
+        .args([same_path.to_str().unwrap(), model_path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("degenerate_scan.ply"), "{err}");
 }

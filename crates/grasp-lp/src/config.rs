@@ -82,30 +82,37 @@ pub const MAX_MU: f64 = 10.0;
 /// The largest normal-force bound accepted (N).
 pub const MAX_NORMAL_FORCE: f64 = 1e6;
 
-/// `Err` unless `mu` is in (0, [`MAX_MU`]].
-pub(crate) fn check_mu(name: &'static str, mu: f64) -> Result<()> {
-    check_positive(name, mu)?;
-    if mu > MAX_MU {
+/// `Err` unless `value` is in (0, `max`], saying `reason` when it is above.
+fn check_at_most(name: &'static str, value: f64, max: f64, reason: &'static str) -> Result<()> {
+    check_positive(name, value)?;
+    if value > max {
         return Err(GraspError::InvalidParameter {
             name,
-            value: mu,
-            reason: "a friction coefficient must be at most 10",
+            value,
+            reason,
         });
     }
     Ok(())
 }
 
+/// `Err` unless `mu` is in (0, [`MAX_MU`]].
+pub(crate) fn check_mu(name: &'static str, mu: f64) -> Result<()> {
+    check_at_most(
+        name,
+        mu,
+        MAX_MU,
+        "a friction coefficient must be at most 10",
+    )
+}
+
 /// `Err` unless `force` is in (0, [`MAX_NORMAL_FORCE`]] N.
 pub(crate) fn check_force_bound(name: &'static str, force: f64) -> Result<()> {
-    check_positive(name, force)?;
-    if force > MAX_NORMAL_FORCE {
-        return Err(GraspError::InvalidParameter {
-            name,
-            value: force,
-            reason: "a normal-force bound must be at most 1e6 N",
-        });
-    }
-    Ok(())
+    check_at_most(
+        name,
+        force,
+        MAX_NORMAL_FORCE,
+        "a normal-force bound must be at most 1e6 N",
+    )
 }
 
 impl GraspConfig {

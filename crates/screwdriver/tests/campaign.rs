@@ -6,18 +6,25 @@ use screwdriver::{
     PlannerConfig, Shard, TaskAssets,
 };
 
-#[test]
-fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
+/// The shipped assets and model.
+fn fixtures() -> (TaskAssets, DiffusionPlanner) {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
-    let closed_loop = ClosedLoop::new(
-        &assets,
-        &planner,
-        LoopConfig {
-            steps: 1,
-            ..LoopConfig::default()
-        },
-    );
+    (assets, planner)
+}
+
+/// Episodes of one step: a campaign test needs records, not turns.
+fn one_step() -> LoopConfig {
+    LoopConfig {
+        steps: 1,
+        ..LoopConfig::default()
+    }
+}
+
+#[test]
+fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
+    let (assets, planner) = fixtures();
+    let closed_loop = ClosedLoop::new(&assets, &planner, one_step());
     let dir = std::env::temp_dir().join(format!("screwdriver-campaign-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let mut config = CampaignConfig {
@@ -316,16 +323,8 @@ fn bootstrap_interval_brackets_the_mean_and_is_reproducible() {
 
 #[test]
 fn shards_joined_equal_the_whole_campaign_and_bad_joins_are_refused() {
-    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
-    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
-    let closed_loop = ClosedLoop::new(
-        &assets,
-        &planner,
-        LoopConfig {
-            steps: 1,
-            ..LoopConfig::default()
-        },
-    );
+    let (assets, planner) = fixtures();
+    let closed_loop = ClosedLoop::new(&assets, &planner, one_step());
     let root = std::env::temp_dir().join(format!("screwdriver-shards-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     let run = |name: &str, shard: Option<&str>, seed: u64| {

@@ -6,7 +6,7 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use grasp_lp::{Formulation, GraspConfig, MarginSolver};
+use grasp_lp::{Formulation, MarginConfig, MarginSolver};
 
 fn bench(c: &mut Criterion) {
     let grasps = common::random_grasps(64, 9);
@@ -14,24 +14,24 @@ fn bench(c: &mut Criterion) {
     c.bench_function("LP k=4, new solver per grasp", |b| {
         b.iter(|| {
             k = (k + 1) % grasps.len();
-            MarginSolver::new(GraspConfig::default())
+            MarginSolver::new(MarginConfig::default())
                 .unwrap()
                 .solve(&grasps[k])
                 .unwrap()
         })
     });
     for (name, config) in [
-        ("LP k=4, reused structure", GraspConfig::default()),
+        ("LP k=4, reused structure", MarginConfig::default()),
         (
             "LP k=8, reused structure",
-            GraspConfig {
+            MarginConfig {
                 facets: 8,
                 ..Default::default()
             },
         ),
         (
             "SOCP exact cone, reused structure",
-            GraspConfig {
+            MarginConfig {
                 formulation: Formulation::Socp,
                 ..Default::default()
             },
@@ -47,7 +47,7 @@ fn bench(c: &mut Criterion) {
             })
         });
     }
-    let mut solver = MarginSolver::new(GraspConfig::default()).unwrap();
+    let mut solver = MarginSolver::new(MarginConfig::default()).unwrap();
     solver.solve(&grasps[0]).unwrap();
     c.bench_function("LP k=4, 12 solves (one 12-step trajectory)", |b| {
         b.iter(|| {

@@ -36,7 +36,7 @@ pub enum ConeModel {
 
 /// Parameters of the margin problem.
 #[derive(Debug, Clone, PartialEq)]
-pub struct GraspConfig {
+pub struct MarginConfig {
     /// Friction coefficient of the hand's contacts (default 0.3, the paper's LP).
     pub mu: f64,
     /// Facets k of the polyhedral cone, at angles 2 pi j / k (Eq. 16; default 4, the
@@ -58,7 +58,7 @@ pub struct GraspConfig {
     pub gap_tolerance: f64,
 }
 
-impl Default for GraspConfig {
+impl Default for MarginConfig {
     fn default() -> Self {
         Self {
             mu: 0.3,
@@ -115,7 +115,7 @@ pub(crate) fn check_force_bound(name: &'static str, force: f64) -> Result<()> {
     )
 }
 
-impl GraspConfig {
+impl MarginConfig {
     /// `Err` naming the first invalid field: `mu` in (0, [`MAX_MU`]], `facets` in
     /// 3..=[`MAX_FACETS`], `max_normal_force` in (0, [`MAX_NORMAL_FORCE`]] N.
     pub fn validate(&self) -> Result<()> {

@@ -3,7 +3,7 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::config::{GraspConfig, WrenchSpace};
+use crate::config::{MarginConfig, WrenchSpace};
 use crate::contact::{contact_frame, Grasp};
 use crate::error::{GraspError, Result};
 use crate::grasp_matrix::{contact_block, wrench_rows};
@@ -24,12 +24,12 @@ pub const MAX_SUBSETS: u64 = 2_000_000;
 #[derive(Debug, Clone)]
 pub struct FerrariCanny {
     /// mu, facets (edges) and the wrench space are read from here.
-    pub config: GraspConfig,
+    pub config: MarginConfig,
 }
 
 impl FerrariCanny {
     /// `Err` if the config is invalid.
-    pub fn new(config: GraspConfig) -> Result<Self> {
+    pub fn new(config: MarginConfig) -> Result<Self> {
         config.validate()?;
         Ok(Self { config })
     }

@@ -9,7 +9,7 @@
 //!  "external_wrench": [fx, fy, fz, tx, ty, tz]}
 //! ```
 //! Every field but `contacts` is optional: the reference point defaults to the contacts'
-//! centroid, the rest to [`GraspConfig::default`]; `environment` (supports, with their own
+//! centroid, the rest to [`MarginConfig::default`]; `environment` (supports, with their own
 //! friction coefficient and an optional normal bound) and `external_wrench` (N, N m about the
 //! reference point) default to none. `normal` is the direction the finger pushes, into the
 //! object; an environment normal is the direction the world pushes the object. Unknown fields
@@ -18,7 +18,7 @@
 use nalgebra::{Point3, Vector3, Vector6};
 use serde::Deserialize;
 
-use crate::config::{ConeModel, Formulation, GraspConfig, WrenchSpace};
+use crate::config::{ConeModel, Formulation, MarginConfig, WrenchSpace};
 use crate::contact::{Contact, EnvironmentContact, Grasp};
 use crate::error::{GraspError, Result};
 
@@ -70,7 +70,7 @@ enum FileCone {
 
 /// Parses a grasp file into the grasp and the config it asks for; `Err` naming what is wrong
 /// (bad JSON, a missing `contacts`, an unknown field, an invalid value).
-pub fn parse_grasp_file(json: &str) -> Result<(Grasp, GraspConfig)> {
+pub fn parse_grasp_file(json: &str) -> Result<(Grasp, MarginConfig)> {
     let file: FileGrasp =
         serde_json::from_str(json).map_err(|e| GraspError::InvalidFile(e.to_string()))?;
     if file.contacts.is_empty() {
@@ -89,8 +89,8 @@ pub fn parse_grasp_file(json: &str) -> Result<(Grasp, GraspConfig)> {
         .map(|c| c.position.coords)
         .sum::<Vector3<f64>>()
         / contacts.len() as f64;
-    let defaults = GraspConfig::default();
-    let config = GraspConfig {
+    let defaults = MarginConfig::default();
+    let config = MarginConfig {
         mu: file.mu.unwrap_or(defaults.mu),
         facets: file.facets.unwrap_or(defaults.facets),
         max_normal_force: file.max_normal_force.unwrap_or(defaults.max_normal_force),

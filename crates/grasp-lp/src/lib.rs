@@ -13,7 +13,7 @@
 //! - [`GraspQuality`]: implemented by [`MarginSolver`] (eta) and [`FerrariCanny`] (epsilon).
 //!
 //! ```
-//! use grasp_lp::{Contact, Grasp, GraspConfig, MarginSolver};
+//! use grasp_lp::{Contact, Grasp, MarginConfig, MarginSolver};
 //! use nalgebra::{Point3, Vector3};
 //! # fn main() -> grasp_lp::Result<()> {
 //! // Three fingers at 120 degrees around a cylinder of radius 2 cm, pushing inwards.
@@ -22,7 +22,7 @@
 //!     let out = Vector3::new(a.cos(), a.sin(), 0.0);
 //!     Contact { position: Point3::from(out * 0.02), normal: -out }
 //! }).collect();
-//! let mut solver = MarginSolver::new(GraspConfig::default())?;
+//! let mut solver = MarginSolver::new(MarginConfig::default())?;
 //! let solution = solver.solve(&Grasp::new(contacts, Point3::origin()))?;
 //! assert!(solution.status.is_solved() && solution.eta > 0.0);
 //! # Ok(()) }
@@ -40,7 +40,7 @@ mod quality;
 mod solution;
 
 pub use config::{
-    ConeModel, Formulation, GraspConfig, WrenchSpace, MAX_FACETS, MAX_MU, MAX_NORMAL_FORCE,
+    ConeModel, Formulation, MarginConfig, WrenchSpace, MAX_FACETS, MAX_MU, MAX_NORMAL_FORCE,
 };
 pub use contact::{contact_frame, Contact, EnvironmentContact, Grasp};
 pub use error::{GraspError, Result};

@@ -7,7 +7,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver};
 use nalgebra::Vector3;
 
-use crate::config::GraspConfig;
+use crate::config::MarginConfig;
 use crate::contact::Grasp;
 use crate::error::{GraspError, Result};
 use crate::problem::{build, PatternKey, ProblemData};
@@ -27,7 +27,7 @@ struct Pattern {
 /// The first call for a given number of contacts builds Clarabel's solver; later calls with the
 /// same counts update its A and b in place (same sparsity) and solve again.
 pub struct MarginSolver {
-    config: GraspConfig,
+    config: MarginConfig,
     pattern: Option<Pattern>,
 }
 
@@ -42,7 +42,7 @@ impl std::fmt::Debug for MarginSolver {
 
 impl MarginSolver {
     /// `Err` if the config is invalid.
-    pub fn new(config: GraspConfig) -> Result<Self> {
+    pub fn new(config: MarginConfig) -> Result<Self> {
         config.validate()?;
         Ok(Self {
             config,
@@ -51,7 +51,7 @@ impl MarginSolver {
     }
 
     /// The configuration.
-    pub fn config(&self) -> &GraspConfig {
+    pub fn config(&self) -> &MarginConfig {
         &self.config
     }
 

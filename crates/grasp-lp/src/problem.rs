@@ -12,7 +12,7 @@
 use clarabel::solver::SupportedConeT;
 use nalgebra::{Matrix3, Vector3};
 
-use crate::config::{Formulation, GraspConfig};
+use crate::config::{Formulation, MarginConfig};
 use crate::contact::{contact_frame, Grasp};
 use crate::grasp_matrix::{contact_block, wrench_rows};
 
@@ -79,7 +79,7 @@ fn facet_rows(
     })
 }
 
-pub(crate) fn build(grasp: &Grasp, config: &GraspConfig) -> ProblemData {
+pub(crate) fn build(grasp: &Grasp, config: &MarginConfig) -> ProblemData {
     let n = grasp.contacts.len();
     let m = grasp.environment.len();
     let eta = 3 * (n + m);

@@ -4,7 +4,7 @@ mod common;
 
 use common::around_cylinder;
 use grasp_lp::{
-    parse_grasp_file, Contact, EnvironmentContact, FerrariCanny, Grasp, GraspConfig, GraspError,
+    parse_grasp_file, Contact, EnvironmentContact, FerrariCanny, Grasp, MarginConfig, GraspError,
     MarginSolver,
 };
 use nalgebra::{Point3, Vector3, Vector6};
@@ -17,56 +17,56 @@ fn grasp() -> Grasp {
 fn bad_configs_are_errors_naming_the_field() {
     for (config, field) in [
         (
-            GraspConfig {
+            MarginConfig {
                 mu: 0.0,
                 ..Default::default()
             },
             "mu",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 mu: -0.3,
                 ..Default::default()
             },
             "mu",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 mu: f64::NAN,
                 ..Default::default()
             },
             "mu",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 facets: 2,
                 ..Default::default()
             },
             "facets",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 max_normal_force: 0.0,
                 ..Default::default()
             },
             "max_normal_force",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 max_normal_force: -1.0,
                 ..Default::default()
             },
             "max_normal_force",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 max_iterations: 0,
                 ..Default::default()
             },
             "max_iterations",
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 gap_tolerance: 0.0,
                 ..Default::default()
             },
@@ -81,7 +81,7 @@ fn bad_configs_are_errors_naming_the_field() {
 
 #[test]
 fn bad_grasps_are_errors() {
-    let mut solver = MarginSolver::new(GraspConfig::default()).unwrap();
+    let mut solver = MarginSolver::new(MarginConfig::default()).unwrap();
     let empty = Grasp::new(vec![], Point3::origin());
     assert_eq!(solver.solve(&empty).unwrap_err(), GraspError::NoContacts);
     for normal in [
@@ -131,7 +131,7 @@ fn bad_grasps_are_errors() {
     assert!(solver.solve(&g).unwrap_err().to_string().contains("mu"));
     // After errors the solver still works.
     assert!(solver.solve(&grasp()).unwrap().eta > 0.0);
-    let fc = FerrariCanny::new(GraspConfig::default()).unwrap();
+    let fc = FerrariCanny::new(MarginConfig::default()).unwrap();
     assert_eq!(fc.epsilon(&empty).unwrap_err(), GraspError::NoContacts);
     let _ = Contact {
         position: Point3::origin(),
@@ -145,7 +145,7 @@ fn bad_grasp_files_are_clear_errors() {
                               {"position": [-0.02, 0, 0], "normal": [1, 0, 0]}]}"#;
     let (g, c) = parse_grasp_file(ok).unwrap();
     assert_eq!(g.contacts.len(), 2);
-    assert_eq!(c, GraspConfig::default());
+    assert_eq!(c, MarginConfig::default());
     assert_eq!(g.reference_point, Point3::origin());
     for (text, needle) in [
         ("not json", "grasp file"),

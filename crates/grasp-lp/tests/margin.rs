@@ -4,12 +4,12 @@ mod common;
 
 use common::{around_cylinder, random_grasps, worst_violation};
 use grasp_lp::{
-    parse_grasp_file, ConeModel, Contact, EnvironmentContact, Formulation, Grasp, GraspConfig,
+    parse_grasp_file, ConeModel, Contact, EnvironmentContact, Formulation, Grasp, MarginConfig,
     GraspStatus, MarginSolver, WrenchSpace,
 };
 use nalgebra::{Point3, Vector3, Vector6};
 
-fn solve(grasp: &Grasp, config: GraspConfig) -> grasp_lp::GraspSolution {
+fn solve(grasp: &Grasp, config: MarginConfig) -> grasp_lp::GraspSolution {
     MarginSolver::new(config).unwrap().solve(grasp).unwrap()
 }
 
@@ -25,23 +25,23 @@ fn symmetric_three_finger_grasp_has_the_hand_derived_margin() {
         Point3::origin(),
     );
     for (config, expected) in [
-        (GraspConfig::default(), 3.0),
+        (MarginConfig::default(), 3.0),
         (
-            GraspConfig {
+            MarginConfig {
                 cone: ConeModel::Paper,
                 ..Default::default()
             },
             10.0,
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 formulation: Formulation::Socp,
                 ..Default::default()
             },
             3.0,
         ),
         (
-            GraspConfig {
+            MarginConfig {
                 wrench_space: WrenchSpace::Spatial,
                 facets: 8,
                 ..Default::default()
@@ -63,7 +63,7 @@ fn antipodal_pair_is_force_closed_in_the_plane_only_inside_the_cone() {
     // Two contacts at (+-R, 0) whose normals are tilted by alpha from the line between them.
     // Balance with two contacts forces f along that line, so f_t / f_n = tan(alpha) and the
     // margin is f_n (mu - tan alpha) = n_f (mu - tan alpha) while tan(alpha) < mu, else 0.
-    let config = GraspConfig::default();
+    let config = MarginConfig::default();
     for alpha_deg in [0.0f64, 5.0, 10.0, 15.0, 20.0, 25.0] {
         let alpha = alpha_deg.to_radians();
         let contacts = vec![
@@ -91,23 +91,23 @@ fn antipodal_pair_is_force_closed_in_the_plane_only_inside_the_cone() {
 #[test]
 fn every_solution_satisfies_its_constraints_on_1000_random_grasps() {
     let configs = [
-        GraspConfig::default(),
-        GraspConfig {
+        MarginConfig::default(),
+        MarginConfig {
             facets: 8,
             wrench_space: WrenchSpace::Spatial,
             ..Default::default()
         },
-        GraspConfig {
+        MarginConfig {
             cone: ConeModel::Paper,
             ..Default::default()
         },
-        GraspConfig {
+        MarginConfig {
             formulation: Formulation::Socp,
             mu: 0.6,
             ..Default::default()
         },
         // mu > 1: the normal row is no longer implied by the cone rows and is kept.
-        GraspConfig {
+        MarginConfig {
             mu: 1.5,
             ..Default::default()
         },
@@ -155,16 +155,16 @@ fn exact_cone_lies_inside_the_pyramid_and_fine_pyramids_approach_it() {
     for grasp in random_grasps(30, 2) {
         let socp = solve(
             &grasp,
-            GraspConfig {
+            MarginConfig {
                 formulation: Formulation::Socp,
                 ..Default::default()
             },
         )
         .eta;
-        let k4 = solve(&grasp, GraspConfig::default()).eta;
+        let k4 = solve(&grasp, MarginConfig::default()).eta;
         let k64 = solve(
             &grasp,
-            GraspConfig {
+            MarginConfig {
                 facets: 64,
                 ..Default::default()
             },
@@ -181,14 +181,14 @@ fn exact_cone_lies_inside_the_pyramid_and_fine_pyramids_approach_it() {
 
 #[test]
 fn reusing_the_solver_gives_the_same_answer_as_a_new_one() {
-    let mut reused = MarginSolver::new(GraspConfig::default()).unwrap();
+    let mut reused = MarginSolver::new(MarginConfig::default()).unwrap();
     for grasp in random_grasps(20, 3) {
         let a = reused.solve(&grasp).unwrap();
-        let b = solve(&grasp, GraspConfig::default());
+        let b = solve(&grasp, MarginConfig::default());
         // The optimal forces need not be unique (and the reused solver keeps the first grasp's
         // equilibration), so compare the optimum, and check the reused forces themselves.
         assert!((a.eta - b.eta).abs() < 1e-7, "{} vs {}", a.eta, b.eta);
-        assert!(worst_violation(&grasp, &GraspConfig::default(), &a) < 1e-7);
+        assert!(worst_violation(&grasp, &MarginConfig::default(), &a) < 1e-7);
     }
     // A different contact count rebuilds the structure.
     let two = Grasp::new(
@@ -226,7 +226,7 @@ fn held_screwdriver(with_table: bool, weight_n: f64) -> Grasp {
 
 #[test]
 fn environment_support_and_gravity_enter_the_balance() {
-    let config = GraspConfig {
+    let config = MarginConfig {
         wrench_space: WrenchSpace::Spatial,
         max_normal_force: 1.0,
         ..Default::default()
@@ -269,7 +269,7 @@ fn no_force_closure_gives_zero_margin() {
         .collect();
     let s = solve(
         &Grasp::new(contacts, Point3::origin()),
-        GraspConfig::default(),
+        MarginConfig::default(),
     );
     assert!(s.status.is_solved());
     assert!(s.eta.abs() < 1e-7, "{}", s.eta);

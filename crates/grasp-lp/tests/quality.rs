@@ -3,13 +3,13 @@
 mod common;
 
 use common::{around_cylinder, random_grasps};
-use grasp_lp::{FerrariCanny, Grasp, GraspConfig, GraspQuality, MarginSolver, WrenchSpace};
+use grasp_lp::{FerrariCanny, Grasp, MarginConfig, GraspQuality, MarginSolver, WrenchSpace};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 #[test]
 fn ferrari_canny_and_the_margin_agree_on_force_closure() {
     for space in [WrenchSpace::Planar, WrenchSpace::Spatial] {
-        let config = GraspConfig {
+        let config = MarginConfig {
             wrench_space: space,
             mu: 0.5,
             ..Default::default()
@@ -42,7 +42,7 @@ fn ferrari_canny_is_invariant_to_moving_the_whole_grasp_and_grows_with_friction(
         around_cylinder(&[0.1, third, 2.0 * third - 0.2], 0.02),
         Point3::origin(),
     );
-    let config = GraspConfig {
+    let config = MarginConfig {
         wrench_space: WrenchSpace::Spatial,
         ..Default::default()
     };
@@ -59,7 +59,7 @@ fn ferrari_canny_is_invariant_to_moving_the_whole_grasp_and_grows_with_friction(
         &Isometry3::from_parts(shift, UnitQuaternion::identity()),
     );
     assert!((fc.epsilon(&moved).unwrap() - eps).abs() < 1e-12);
-    let planar = FerrariCanny::new(GraspConfig {
+    let planar = FerrariCanny::new(MarginConfig {
         wrench_space: WrenchSpace::Planar,
         ..config.clone()
     })
@@ -73,7 +73,7 @@ fn ferrari_canny_is_invariant_to_moving_the_whole_grasp_and_grows_with_friction(
         planar.epsilon(&turned).unwrap(),
     );
     assert!(a > 0.0 && (a - b).abs() < 1e-9, "{a} vs {b}");
-    let more = FerrariCanny::new(GraspConfig { mu: 0.6, ..config })
+    let more = FerrariCanny::new(MarginConfig { mu: 0.6, ..config })
         .unwrap()
         .epsilon(&grasp)
         .unwrap();
@@ -104,7 +104,7 @@ fn ferrari_canny_of_one_finger_is_zero() {
         Point3::origin(),
     );
     assert_eq!(
-        FerrariCanny::new(GraspConfig::default())
+        FerrariCanny::new(MarginConfig::default())
             .unwrap()
             .epsilon(&grasp)
             .unwrap(),
@@ -116,7 +116,7 @@ fn ferrari_canny_of_one_finger_is_zero() {
 fn ferrari_canny_refuses_an_enumeration_too_large() {
     let angles: Vec<f64> = (0..10).map(|i| i as f64 * 0.6).collect();
     let grasp = Grasp::new(around_cylinder(&angles, 0.02), Point3::origin());
-    let config = GraspConfig {
+    let config = MarginConfig {
         wrench_space: WrenchSpace::Spatial,
         facets: 8,
         ..Default::default()

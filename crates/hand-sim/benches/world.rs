@@ -3,7 +3,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use hand_sim::{
-    CameraConfig, DepthCamera, GraspConfig, HandScrewdriverModel, HandWorld, InitialState,
+    CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState,
     SimConfig, Simulator,
 };
 
@@ -12,7 +12,7 @@ fn world() -> HandWorld {
         Ok(m) => m,
         Err(e) => panic!("assets: {e}"),
     };
-    match HandWorld::new(model, SimConfig::default(), GraspConfig::default()) {
+    match HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default()) {
         Ok(w) => w,
         Err(e) => panic!("world: {e}"),
     }

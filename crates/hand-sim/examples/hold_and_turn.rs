@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 
 use hand_sim::{
-    segment, turn_targets, CameraConfig, DepthCamera, GraspConfig, HandScrewdriverModel, HandWorld,
+    segment, turn_targets, CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel, HandWorld,
     InitialState, SimConfig, Simulator, TaskLayout,
 };
 
@@ -18,7 +18,7 @@ fn main() -> anyhow::Result<()> {
     );
     std::fs::create_dir_all(&out)?;
     let model = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir())?;
-    let mut world = HandWorld::new(model, SimConfig::default(), GraspConfig::default())?;
+    let mut world = HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default())?;
     let start = world.reset(&InitialState::nominal())?;
     println!(
         "settled: yaw {:.4} roll {:.4} pitch {:.4}",

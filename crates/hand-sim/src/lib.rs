@@ -33,8 +33,8 @@
 //! use hand_sim::*;
 //! # fn main() -> hand_sim::Result<()> {
 //! let model = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir())?;
-//! let mut world = HandWorld::new(model, SimConfig::default(), GraspConfig::default())?;
-//! let state = world.reset(&InitialState::random(7, &GraspConfig::default()))?;
+//! let mut world = HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default())?;
+//! let state = world.reset(&InitialState::random(7, &GraspClosingConfig::default()))?;
 //! let (targets, _) = turn_targets(world.model(), &state.q, -0.13, 4.0, world.config().joint_stiffness)?;
 //! world.set_joint_targets(&targets)?;
 //! let report = world.step(1.0)?;
@@ -78,7 +78,7 @@ pub use model::inverse_kinematics::{IkConfig, IkResult};
 pub use model::robot_model::{
     Collision, Geometry, Inertial, Joint, JointKind, JointLimits, Link, RobotModel,
 };
-pub use sim::grasp_closing::{closed_grasp, nearest_object_point, ClosedGrasp, GraspConfig};
+pub use sim::grasp_closing::{closed_grasp, nearest_object_point, ClosedGrasp, GraspClosingConfig};
 pub use sim::hand_world::HandWorld;
 pub use sim::scripted_turn::turn_targets;
 pub use sim::sim_config::SimConfig;

@@ -2,7 +2,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    nearest_object_point, segment, CameraConfig, DepthCamera, GraspConfig, HandScrewdriverModel,
+    nearest_object_point, segment, CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel,
     HandWorld, InitialState, RenderPrimitive, SimConfig, Simulator,
 };
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -86,9 +86,9 @@ fn rendered_screwdriver_pixels_back_project_onto_its_surface() {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
     let mut world =
-        HandWorld::new(model.clone(), SimConfig::default(), GraspConfig::default()).expect("world");
+        HandWorld::new(model.clone(), SimConfig::default(), GraspClosingConfig::default()).expect("world");
     let state = world
-        .reset(&InitialState::random(4, &GraspConfig::default()))
+        .reset(&InitialState::random(4, &GraspClosingConfig::default()))
         .expect("reset");
     let mut cam = DepthCamera::new(CameraConfig {
         depth_noise_std_m: 0.0,
@@ -140,7 +140,7 @@ fn hand_pixels_carry_hand_link_ids() {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
     let mut world =
-        HandWorld::new(model, SimConfig::default(), GraspConfig::default()).expect("world");
+        HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default()).expect("world");
     world.reset(&InitialState::nominal()).expect("reset");
     let mut cam = DepthCamera::new(CameraConfig::default()).expect("camera");
     let (_, ids) = cam.render(&world.render_primitives());

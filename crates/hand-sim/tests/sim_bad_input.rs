@@ -2,14 +2,14 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    CameraConfig, DepthCamera, GraspConfig, HandScrewdriverModel, HandSimError, HandWorld,
+    CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel, HandSimError, HandWorld,
     InitialState, SimConfig, Simulator,
 };
 
 fn world() -> HandWorld {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    HandWorld::new(model, SimConfig::default(), GraspConfig::default()).expect("world")
+    HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default()).expect("world")
 }
 
 #[test]
@@ -126,11 +126,11 @@ fn bad_sim_configs_are_errors() {
         },
     ];
     for config in bad {
-        assert!(HandWorld::new(model.clone(), config, GraspConfig::default()).is_err());
+        assert!(HandWorld::new(model.clone(), config, GraspClosingConfig::default()).is_err());
     }
-    let grasp = GraspConfig {
+    let grasp = GraspClosingConfig {
         grip_force_n: f64::NAN,
-        ..GraspConfig::default()
+        ..GraspClosingConfig::default()
     };
     assert!(HandWorld::new(model, SimConfig::default(), grasp).is_err());
 }

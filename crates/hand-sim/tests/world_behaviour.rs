@@ -2,11 +2,11 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    segment, turn_targets, GraspConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig,
+    segment, turn_targets, GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig,
     Simulator, TaskLayout, WorldStatus,
 };
 
-fn world(grasp: GraspConfig) -> HandWorld {
+fn world(grasp: GraspClosingConfig) -> HandWorld {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
     HandWorld::new(model, SimConfig::default(), grasp).expect("world")
@@ -14,11 +14,11 @@ fn world(grasp: GraspConfig) -> HandWorld {
 
 #[test]
 fn engine_link_poses_match_forward_kinematics_at_rest() {
-    let mut w = world(GraspConfig {
+    let mut w = world(GraspClosingConfig {
         settle_secs: 0.0,
-        ..GraspConfig::default()
+        ..GraspClosingConfig::default()
     });
-    let start = InitialState::random(3, &GraspConfig::default());
+    let start = InitialState::random(3, &GraspClosingConfig::default());
     let state = w.reset(&start).expect("reset");
     let kin = w.model().kinematics(&state.q).expect("fk");
     for link in 0..w.model().hand.links.len() {
@@ -42,9 +42,9 @@ fn engine_link_poses_match_forward_kinematics_at_rest() {
 /// 1.2 mm on the thumb tip before `SimConfig::joint_off_axis_inertia`.)
 #[test]
 fn pd_brings_joints_to_targets_in_free_space() {
-    let mut w = world(GraspConfig {
+    let mut w = world(GraspClosingConfig {
         settle_secs: 0.0,
-        ..GraspConfig::default()
+        ..GraspClosingConfig::default()
     });
     w.reset(&InitialState::nominal()).expect("reset");
     let mut open = InitialState::nominal().hand_q;
@@ -68,10 +68,10 @@ fn pd_brings_joints_to_targets_in_free_space() {
 /// before `joint_off_axis_inertia`).
 #[test]
 fn gripping_links_stay_on_forward_kinematics() {
-    let mut w = world(GraspConfig::default());
+    let mut w = world(GraspClosingConfig::default());
     for seed in 0..3 {
         let state = w
-            .reset(&InitialState::random(seed, &GraspConfig::default()))
+            .reset(&InitialState::random(seed, &GraspClosingConfig::default()))
             .expect("reset");
         let kin = w.model().kinematics(&state.q).expect("fk");
         for link in 0..w.model().hand.links.len() {
@@ -107,7 +107,7 @@ fn hold_five_seconds(w: &mut HandWorld, start: &InitialState) -> (f64, [bool; 3]
 
 #[test]
 fn nominal_grasp_holds_for_five_seconds() {
-    let mut w = world(GraspConfig::default());
+    let mut w = world(GraspClosingConfig::default());
     let (drift, lost) = hold_five_seconds(&mut w, &InitialState::nominal());
     assert!(drift < 0.02, "orientation drifted {drift} rad in 5 s");
     assert_eq!(
@@ -121,10 +121,10 @@ fn nominal_grasp_holds_for_five_seconds() {
 /// lost, worst drift 0.0086 rad.)
 #[test]
 fn random_grasps_hold_for_five_seconds() {
-    let mut w = world(GraspConfig::default());
+    let mut w = world(GraspClosingConfig::default());
     for seed in 0..10 {
         let (drift, lost) =
-            hold_five_seconds(&mut w, &InitialState::random(seed, &GraspConfig::default()));
+            hold_five_seconds(&mut w, &InitialState::random(seed, &GraspClosingConfig::default()));
         assert_eq!(
             lost, [false; 3],
             "seed {seed}: a fingertip lost contact (index, middle, thumb)"
@@ -135,7 +135,7 @@ fn random_grasps_hold_for_five_seconds() {
 
 #[test]
 fn scripted_turn_turns_the_commanded_way_without_dropping() {
-    let mut w = world(GraspConfig::default());
+    let mut w = world(GraspClosingConfig::default());
     let start = w.reset(&InitialState::nominal()).expect("reset").q[TaskLayout::YAW];
     let delta = -std::f64::consts::PI / 24.0;
     for step in 0..12 {
@@ -163,7 +163,7 @@ fn scripted_turn_turns_the_commanded_way_without_dropping() {
 
 #[test]
 fn link_contacts_agree_with_the_fingertip_report_and_show_the_other_links() {
-    let mut w = world(GraspConfig::default());
+    let mut w = world(GraspClosingConfig::default());
     w.reset(&InitialState::nominal()).expect("reset");
     let links = w.link_contacts();
     let model = w.model();
@@ -218,7 +218,7 @@ fn distal_boxes_on_the_object_take_the_index_load_from_its_tip() {
         distal_links_touch_object: true,
         ..SimConfig::default()
     };
-    let mut w = HandWorld::new(model, config, GraspConfig::default()).expect("world");
+    let mut w = HandWorld::new(model, config, GraspClosingConfig::default()).expect("world");
     w.reset(&InitialState::nominal()).expect("reset");
     let model = w.model();
     let force_on = |link: &str| -> f64 {

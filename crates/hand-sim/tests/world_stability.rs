@@ -2,7 +2,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    GraspConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig, Simulator, WorldStatus,
+    GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig, Simulator, WorldStatus,
 };
 use nalgebra::Vector3;
 use rand::{rngs::StdRng, Rng, SeedableRng};
@@ -14,10 +14,10 @@ use rayon::prelude::*;
 fn thousand_random_episodes_stay_finite_and_in_the_workspace() {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    let grasp = GraspConfig {
+    let grasp = GraspClosingConfig {
         settle_secs: 0.1,
         closing_passes: 1,
-        ..GraspConfig::default()
+        ..GraspClosingConfig::default()
     };
     let failures: Vec<String> = (0..1000u64)
         .into_par_iter()
@@ -65,7 +65,7 @@ fn thousand_random_episodes_stay_finite_and_in_the_workspace() {
 fn absurd_push_is_flagged_not_garbage() {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    let mut w = HandWorld::new(model, SimConfig::default(), GraspConfig::default()).expect("world");
+    let mut w = HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default()).expect("world");
     w.reset(&InitialState::nominal()).expect("reset");
     w.push_object(Vector3::new(50.0, 0.0, 0.0)).expect("push");
     let report = w.step(0.5).expect("step");

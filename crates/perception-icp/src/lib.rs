@@ -64,7 +64,7 @@ mod icp;
 mod kabsch;
 mod mesh_sampling;
 mod nearest_grid;
-mod neighbours;
+mod kd_tree;
 mod normals;
 mod pair_features;
 mod pipeline;
@@ -84,7 +84,7 @@ pub use icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
 pub use kabsch::kabsch;
 pub use mesh_sampling::sample_mesh_surface;
 pub use nearest_grid::{NearestGrid, NearestPoint};
-pub use neighbours::Neighbours;
+pub use kd_tree::KdTree;
 pub use normals::{estimate_normals, NormalConfig, NormalOrientation};
 pub use pipeline::{
     AxisSweep, Estimate, EstimateStatus, PoseEstimator, RegistrationConfig, RegistrationPipeline,

@@ -5,7 +5,7 @@ use nalgebra::{Point3, Vector3};
 use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
-use crate::neighbours::Neighbours;
+use crate::kd_tree::KdTree;
 
 /// Nearest point queries on a fixed point set.
 pub trait NearestPoint: Sync {
@@ -20,9 +20,9 @@ pub trait NearestPoint: Sync {
     }
 }
 
-impl NearestPoint for Neighbours {
+impl NearestPoint for KdTree {
     fn nearest(&self, p: &Point3<f64>) -> (usize, f64) {
-        Neighbours::nearest(self, p)
+        KdTree::nearest(self, p)
     }
 }
 
@@ -34,7 +34,7 @@ impl NearestPoint for Neighbours {
 #[derive(Debug)]
 pub struct NearestGrid {
     points: Vec<Point3<f64>>,
-    tree: Neighbours,
+    tree: KdTree,
     origin: Point3<f64>,
     inv_cell: f64,
     counts: [usize; 3],
@@ -49,7 +49,7 @@ impl NearestGrid {
     pub fn new(points: &[Point3<f64>], cell: f64, margin: f64) -> Result<Self> {
         check_positive("grid cell", cell)?;
         check_positive("grid margin", margin)?;
-        let tree = Neighbours::new(points)?;
+        let tree = KdTree::new(points)?;
         let mut lo = points[0];
         let mut hi = points[0];
         for p in points {

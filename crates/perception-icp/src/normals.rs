@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
-use crate::neighbours::Neighbours;
+use crate::kd_tree::KdTree;
 use crate::point_cloud::PointCloud;
 
 /// How to choose each normal's sign.
@@ -58,7 +58,7 @@ pub fn estimate_normals(
         });
     }
     check_not_degenerate(&cloud.points)?;
-    let tree = Neighbours::new(&cloud.points)?;
+    let tree = KdTree::new(&cloud.points)?;
     let inside = match orientation {
         NormalOrientation::AwayFrom(p) => p,
         NormalOrientation::TowardsSensor => cloud.centroid()?,

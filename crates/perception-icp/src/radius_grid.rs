@@ -2,14 +2,14 @@
 //! radius' size: each point scans the 27 cells around its own, and the three cells of a row
 //! are contiguous in memory (points are sorted by cell), so a query is 9 linear scans of
 //! packed coordinates. For the all-points queries of normals and FPFH this is several times
-//! cheaper than one k-d tree query per point; other queries use [`crate::Neighbours`]
+//! cheaper than one k-d tree query per point; other queries use [`crate::KdTree`]
 //! (kiddo), which is also the fallback when the cloud spans too many cells.
 
 use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::error::{check_positive, Result};
-use crate::neighbours::{keep_nearest, Neighbours};
+use crate::kd_tree::{keep_nearest, KdTree};
 
 /// Cells per radius: a query scans (2 REACH + 1)^3 cells, (2 + 1 / REACH)^3 radius-cubes
 /// in all. REACH 2 scans 58% of the candidates of REACH 1, in 25 rows of 5 cells, and was
@@ -50,7 +50,7 @@ impl Neighbourhoods {
     fn new(points: &[Point3<f64>], radius: f64, max_neighbours: usize) -> Result<Self> {
         check_positive("neighbourhood radius", radius)?;
         let Some(grid) = CellGrid::new(points, radius / REACH as f64) else {
-            let tree = Neighbours::new(points)?;
+            let tree = KdTree::new(points)?;
             return Ok(Self::by_runs(points, |_: &mut Scratch, p, found| {
                 tree.nearest_within(p, max_neighbours, radius, found);
             }));
@@ -275,7 +275,7 @@ mod tests {
                 )
             })
             .collect();
-        let tree = Neighbours::new(&points).unwrap_or_else(|e| panic!("{e}"));
+        let tree = KdTree::new(&points).unwrap_or_else(|e| panic!("{e}"));
         for (radius, k) in [(0.025, 100), (0.01, 30), (0.02, 5)] {
             let grid = radius_neighbourhoods(&points, radius, k).unwrap_or_else(|e| panic!("{e}"));
             let mut truncated = 0;
@@ -315,7 +315,7 @@ mod tests {
             })
             .collect();
         assert!(CellGrid::new(&points, 0.025).is_none());
-        let tree = Neighbours::new(&points).unwrap_or_else(|e| panic!("{e}"));
+        let tree = KdTree::new(&points).unwrap_or_else(|e| panic!("{e}"));
         let found = radius_neighbourhoods(&points, 0.025, 10).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(found.len(), points.len());
         for (i, p) in points.iter().enumerate() {

@@ -274,7 +274,7 @@ fn ransac_with_nothing_to_find_says_so() {
 fn nearest_grid_agrees_with_the_kd_tree() {
     let model = voxel_downsample(&common::model(), 0.005).unwrap();
     let grid = NearestGrid::new(&model.points, 0.002, 0.015).unwrap();
-    let tree = Neighbours::new(&model.points).unwrap();
+    let tree = KdTree::new(&model.points).unwrap();
     let mut rng = StdRng::seed_from_u64(4);
     for _ in 0..20_000 {
         let q = Point3::new(

@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p screwdriver --example expert_trace -- SEED`
 
-use grasp_lp::{GraspConfig, MarginSolver};
+use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout};
 use screwdriver::{expert_step, ExpertConfig, HandContactModel, TaskAssets};
 
@@ -14,7 +14,7 @@ fn main() -> anyhow::Result<()> {
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let mut world = assets.world()?;
     let cm = HandContactModel::new(&assets.model, &assets.composite);
-    let mut lp = MarginSolver::new(GraspConfig::default())?;
+    let mut lp = MarginSolver::new(MarginConfig::default())?;
     let config = ExpertConfig::default();
     let q0 = world.reset(&InitialState::random(seed, &assets.grasp))?.q;
     let yaw0 = q0[TaskLayout::YAW];

@@ -2,23 +2,22 @@
 
 use std::time::Instant;
 
-use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
 use hand_sim::{
-    CameraConfig, HandWorld, InitialState, SimState, Simulator, TaskLayout, WorldStatus,
-    HAND_TASK_DOF, TASK_DOF,
+    CameraConfig, InitialState, SimState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF,
+    TASK_DOF,
 };
 use sdf_contact::ProjectorConfig;
 
+use crate::episode::Episode;
 use crate::error::Result;
 use crate::execution::Execution;
-use crate::expert::{expert_step, ExpertConfig};
-use crate::hand_contact_model::HandContactModel;
+use crate::expert::ExpertConfig;
 use crate::layout::EPISODE_STEPS;
-use crate::lp_ds_correction::{LpDsConfig, LpDsCorrector, LpDsInput};
+use crate::lp_ds_correction::LpDsConfig;
 use crate::method::Method;
-use crate::planner::{Plan, Planner};
+use crate::methods::Command;
+use crate::planner::Planner;
 use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
-use crate::projection_correction::ProjectionCorrector;
 use crate::record::{EpisodeRecord, StageMs, StepRecord};
 use crate::task_world::TaskAssets;
 
@@ -83,14 +82,6 @@ impl LoopConfig {
 /// 0.949 rad, with drops rising from 49% to 77%.
 pub const PRESS_DEPTH: f64 = 0.004;
 
-/// What a method commands for one step.
-enum Command {
-    /// One set of targets held for the step.
-    Hold([f64; HAND_TASK_DOF]),
-    /// Targets at a fixed rate over the step.
-    Stream(Vec<[f64; HAND_TASK_DOF]>),
-}
-
 /// Runs episodes of any method against one planner.
 pub struct ClosedLoop<'a> {
     assets: &'a TaskAssets,
@@ -104,13 +95,6 @@ impl std::fmt::Debug for ClosedLoop<'_> {
             .field("config", &self.config)
             .finish()
     }
-}
-
-/// Per-step outputs of the correction besides the command.
-#[derive(Default)]
-struct Diagnostics {
-    lp_eta: Option<f64>,
-    projection: Option<(usize, f64)>,
 }
 
 impl<'a> ClosedLoop<'a> {
@@ -133,161 +117,65 @@ impl<'a> ClosedLoop<'a> {
         self.planner
     }
 
-    /// One episode of `method` from the random initial state of `seed`, diffusion noise from
-    /// `noise_seed`. A drop ends the episode early (recorded, not an error).
+    /// One episode of `method` in a fresh world of the assets' engine ([`TaskAssets::world`]);
+    /// see [`ClosedLoop::run_in`].
     pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {
-        let assets = self.assets;
-        let mut world = assets.world()?;
+        self.run_in(&mut self.assets.world()?, method, seed, noise_seed)
+    }
+
+    /// One episode of `method` in `world` (any engine), from the random initial state of
+    /// `seed`, diffusion noise from `noise_seed`. A drop ends the episode early (recorded,
+    /// not an error).
+    pub fn run_in(
+        &self,
+        world: &mut dyn Simulator,
+        method: Method,
+        seed: u64,
+        noise_seed: u64,
+    ) -> Result<EpisodeRecord> {
+        let mut tracker = self.tracker(seed)?;
+        let mut correction = method.correction(self.assets, &self.config)?;
+        let start = world.reset(&InitialState::random(seed, &self.assets.grasp))?;
+        let mut episode = Episode::start(method, (seed, noise_seed), &start, self.config.steps);
+        for t in 0..self.config.steps {
+            let truth = world.state();
+            let observation = tracker.observe(&*world)?; // render depth + segmentation, estimate
+            let q = measured_state(&truth, &observation); // joint encoders + estimated pose
+            let plan_ms = episode.plan(t, &q, self.planner, correction.follows_plan())?;
+            let ctx = episode.context(t, &q, (&truth, &observation), &*world, &self.config);
+            let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
+            let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
+            let ms = StageMs {
+                render: observation.render_ms,
+                perception: observation.perception_ms,
+                plan: plan_ms,
+                correction: correction_ms,
+                simulation: simulation_ms,
+            };
+            let diagnostics = (corrected.lp_eta, corrected.projection);
+            let record = step_record(t, (&truth, &observation), &*world, status, diagnostics);
+            if episode.record(StepRecord { ms, ..record }) {
+                break; // dropped
+            }
+        }
+        Ok(episode.finish(&world.state()))
+    }
+
+    /// The pose tracker of an episode, its camera noise drawn from `seed`.
+    fn tracker(&self, seed: u64) -> Result<PoseTracker> {
         let camera = CameraConfig {
             noise_seed: seed,
             ..self.config.camera
         };
-        let mut tracker = PoseTracker::sharing(
-            assets.registration()?,
+        PoseTracker::sharing(
+            self.assets.registration()?,
             camera,
-            assets.model.mounting.world_from_screwdriver_base,
-        )?;
-        let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-        let depth = match method {
-            Method::Upright => self.config.upright_depth(),
-            _ => self.config.press_depth_m,
-        };
-        let projection_model = HandContactModel::new(&assets.model, &assets.composite)
-            .one_sided()
-            .pressing(depth)?;
-        let projector = ProjectionCorrector::new(self.config.projector.clone())?;
-        let mut lp_ds = LpDsCorrector::new(self.config.lp_ds.clone())?;
-        let mut expert_lp = MarginSolver::new(LpConfig::default())?;
-        let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
-        let yaw0 = start.q[TaskLayout::YAW];
-        let mut plan: Option<Plan> = None;
-        let mut estimated_yaw0 = 0.0;
-        let mut steps = Vec::with_capacity(self.config.steps);
-        let mut dropped = false;
-        for t in 0..self.config.steps {
-            let before = world.state();
-            let obs = tracker.observe(&world)?; // render depth + segmentation, estimate pose
-            let q = measured_state(&before, &obs); // joint encoders + estimated pose
-            let t_plan = Instant::now();
-            if t == 0 {
-                estimated_yaw0 = q[TaskLayout::YAW];
-            }
-            if plan.is_none() && method != Method::Expert {
-                plan = Some(self.planner.plan(&q, noise_seed)?); // plan once, at the start
-            }
-            let plan_ms = ms(t_plan);
-            let row = plan.as_ref().and_then(|p| p.rows.get(t));
-            let action = row.map_or([0.0; HAND_TASK_DOF], |r| r.action);
-            // The configuration the plan's step starts from (the plan's joints or the encoders').
-            let origin = self.config.execution.origin(&q, row);
-            let t_corr = Instant::now();
-            let mut diag = Diagnostics::default();
-            let command = match method {
-                Method::Baseline => Command::Hold(add(&origin, &action)),
-                Method::Projection | Method::Upright => {
-                    let mut held = origin;
-                    if method == Method::Upright {
-                        held[TaskLayout::ROLL] = 0.0;
-                        held[TaskLayout::PITCH] = 0.0;
-                    }
-                    let (targets, p) = projector.correct_plan(&projection_model, &held, &action)?;
-                    diag.projection = Some((p.iterations, p.max_residual));
-                    Command::Hold(targets)
-                }
-                Method::LpDs | Method::Both => {
-                    let mut planned = add(&origin, &action);
-                    if method == Method::Both {
-                        let (targets, p) =
-                            projector.correct_plan(&projection_model, &origin, &action)?;
-                        diag.projection = Some((p.iterations, p.max_residual));
-                        planned = targets;
-                    }
-                    let input = LpDsInput {
-                        q: &q,
-                        planned: &planned,
-                        commanded: &world.commanded_targets(),
-                        report: &world.contacts(),
-                        reference_point: obs.cloud_centroid,
-                        duration_secs: self.config.step_secs,
-                    };
-                    let cmd = lp_ds.correct(&assets.model, &contact_model, &input)?;
-                    diag.lp_eta = cmd.eta;
-                    Command::Stream(cmd.targets)
-                }
-                Method::PoseTracking => {
-                    // The plan's yaw (relative to its start) as the reference and its grip,
-                    // executed from the estimated pose by the expert's sticking-contact IK to an
-                    // upright target.
-                    let (turn, grip) = plan
-                        .as_ref()
-                        .and_then(|p| p.reference(t))
-                        .unwrap_or((0.0, self.config.expert.grip_force_n));
-                    let config = ExpertConfig {
-                        grip_force_n: grip,
-                        ..self.config.expert
-                    };
-                    let step = expert_step(
-                        &assets.model,
-                        &contact_model,
-                        &q,
-                        estimated_yaw0 + turn,
-                        &config,
-                        assets.sim.joint_stiffness,
-                        &mut expert_lp,
-                    )?;
-                    diag.lp_eta = step.margin;
-                    Command::Hold(step.targets)
-                }
-                Method::Expert => {
-                    let yaw_target = yaw0
-                        + self.config.expert.goal_yaw * (t + 1) as f64 / self.config.steps as f64;
-                    let step = expert_step(
-                        &assets.model,
-                        &contact_model,
-                        &before.q,
-                        yaw_target,
-                        &self.config.expert,
-                        assets.sim.joint_stiffness,
-                        &mut expert_lp,
-                    )?;
-                    diag.lp_eta = step.margin;
-                    Command::Hold(step.targets)
-                }
-            };
-            let correction_ms = ms(t_corr);
-            let t_sim = Instant::now();
-            let status = self.execute(&mut world, command)?; // command, step 1 s
-            let simulation_ms = ms(t_sim);
-            let after = world.state();
-            let record = step_record(t, &before, &after, &obs, &world, status, diag);
-            let record = StepRecord {
-                ms: StageMs {
-                    render: obs.render_ms,
-                    perception: obs.perception_ms,
-                    plan: plan_ms,
-                    correction: correction_ms,
-                    simulation: simulation_ms,
-                },
-                ..record
-            };
-            dropped = record.dropped;
-            steps.push(record);
-            if dropped {
-                break;
-            }
-        }
-        Ok(EpisodeRecord {
-            method: method.name().to_string(),
-            seed,
-            noise_seed,
-            steps,
-            final_yaw_change: world.state().q[TaskLayout::YAW] - yaw0,
-            dropped,
-            plan: plan.map(|p| (p.candidate, p.cost)),
-        })
+            self.assets.model.mounting.world_from_screwdriver_base,
+        )
     }
 
-    fn execute(&self, world: &mut HandWorld, command: Command) -> Result<WorldStatus> {
+    /// Sends `command` to `world` and steps it for the step's length; the world's health.
+    fn execute(&self, world: &mut dyn Simulator, command: Command) -> Result<WorldStatus> {
         let mut status = WorldStatus::Ok;
         match command {
             Command::Hold(targets) => {
@@ -309,6 +197,13 @@ impl<'a> ClosedLoop<'a> {
     }
 }
 
+/// `f`'s value and its wall-clock time (ms).
+fn timed<T>(f: impl FnOnce() -> Result<T>) -> Result<(T, f64)> {
+    let start = Instant::now();
+    let value = f()?;
+    Ok((value, start.elapsed().as_secs_f64() * 1e3))
+}
+
 /// q from the joint encoders and the estimated pose (cap unobservable: 0).
 fn measured_state(state: &SimState, obs: &Observation) -> [f64; TASK_DOF] {
     let mut q = state.q;
@@ -319,28 +214,16 @@ fn measured_state(state: &SimState, obs: &Observation) -> [f64; TASK_DOF] {
     q
 }
 
-/// q's hand joints plus an action.
-fn add(q: &[f64; TASK_DOF], action: &[f64; HAND_TASK_DOF]) -> [f64; HAND_TASK_DOF] {
-    let mut out = [0.0; HAND_TASK_DOF];
-    for i in 0..HAND_TASK_DOF {
-        out[i] = q[i] + action[i];
-    }
-    out
-}
-
-fn ms(since: Instant) -> f64 {
-    since.elapsed().as_secs_f64() * 1e3
-}
-
+/// The step's record from the truth and observation before it and the world after it
+/// (stage times zero; the loop fills them in).
 fn step_record(
     step: usize,
-    before: &SimState,
-    after: &SimState,
-    obs: &Observation,
-    world: &HandWorld,
+    (before, obs): (&SimState, &Observation),
+    world: &dyn Simulator,
     status: WorldStatus,
-    diag: Diagnostics,
+    (lp_eta, projection): (Option<f64>, Option<(usize, f64)>),
 ) -> StepRecord {
+    let after = world.state();
     let truth = [
         before.q[TaskLayout::ROLL],
         before.q[TaskLayout::PITCH],
@@ -359,8 +242,8 @@ fn step_record(
         dropped: status != WorldStatus::Ok,
         handle_top_offset: world.handle_top_offset(),
         hand_q: after.q[..HAND_TASK_DOF].to_vec(),
-        lp_eta: diag.lp_eta,
-        projection: diag.projection,
+        lp_eta,
+        projection,
         fitness: obs.estimate.fitness,
         ms: StageMs::default(),
     }

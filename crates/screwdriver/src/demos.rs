@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -57,7 +57,7 @@ pub fn expert_episode(
 ) -> Result<DemoEpisode> {
     let mut world = assets.world()?;
     let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-    let mut lp = MarginSolver::new(LpConfig::default())?;
+    let mut lp = MarginSolver::new(MarginConfig::default())?;
     let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
     let yaw0 = start.q[TaskLayout::YAW];
     let shift = half_turn_shift(yaw0);

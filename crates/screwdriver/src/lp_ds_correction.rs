@@ -6,7 +6,7 @@ use ds_attractor::{
     dls_joint_velocity, joint_limit_weights, pd_compliance, weighted_dls_joint_velocity,
     AttractorBuilder, ContactStiffness, DynamicalSystem, FingertipDs, ForceMap, PassiveDsConfig,
 };
-use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{FingertipContact, HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
 use nalgebra::{DMatrix, DVector, Point3, Vector3};
 
@@ -18,7 +18,7 @@ use crate::hand_contact_model::HandContactModel;
 #[derive(Debug, Clone, PartialEq)]
 pub struct LpDsConfig {
     /// The LP (default: the paper's, mu 0.3, 4 facets, planar balance).
-    pub lp: LpConfig,
+    pub lp: MarginConfig,
     /// How the LP's forces become offsets, K_x^-1 of Eq. 22 (default [`Compliance::Hand`]
     /// with hand-sim's joint stiffness, 30 N m/rad).
     pub compliance: Compliance,
@@ -107,7 +107,7 @@ impl Default for GravityModel {
 impl Default for LpDsConfig {
     fn default() -> Self {
         Self {
-            lp: LpConfig::default(),
+            lp: MarginConfig::default(),
             stiffness: ContactStiffness {
                 tangential: 3000.0,
                 normal: 6000.0,

@@ -1,9 +1,21 @@
 //! The methods compared: the paper's baseline and two corrections, both together, our
 //! upright projection and pose tracking, the expert.
 
+use grasp_lp::{MarginConfig, MarginSolver};
 use serde::{Deserialize, Serialize};
 
-use crate::error::TaskError;
+use crate::closed_loop::LoopConfig;
+use crate::error::{Result, TaskError};
+use crate::hand_contact_model::HandContactModel;
+use crate::lp_ds_correction::LpDsCorrector;
+use crate::methods::baseline::Baseline;
+use crate::methods::expert::Expert;
+use crate::methods::lp_ds::LpDs;
+use crate::methods::projection::Projection;
+use crate::methods::tracking::Tracking;
+use crate::methods::Correction;
+use crate::projection_correction::ProjectionCorrector;
+use crate::task_world::TaskAssets;
 
 /// A closed-loop method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -23,7 +35,7 @@ pub enum Method {
     /// Beyond the paper: each step, the plan's yaw increment and grip executed from the
     /// estimated pose by sticking-contact IK to an upright target (the expert's mechanism, on
     /// perception instead of ground truth).
-    PoseTracking,
+    Tracking,
     /// The demonstrator with ground truth (the upper reference, not a perception method).
     Expert,
 }
@@ -36,7 +48,7 @@ impl Method {
         Method::LpDs,
         Method::Both,
         Method::Upright,
-        Method::PoseTracking,
+        Method::Tracking,
         Method::Expert,
     ];
 
@@ -48,7 +60,7 @@ impl Method {
             Method::LpDs => "lp-ds",
             Method::Both => "both",
             Method::Upright => "upright",
-            Method::PoseTracking => "tracking",
+            Method::Tracking => "tracking",
             Method::Expert => "expert",
         }
     }
@@ -57,7 +69,7 @@ impl Method {
 impl std::str::FromStr for Method {
     type Err = TaskError;
 
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
         Method::ALL
             .into_iter()
             .find(|m| m.name() == s)
@@ -67,6 +79,52 @@ impl std::str::FromStr for Method {
                     "`{s}` is not one of baseline, projection, lp-ds, both, upright, tracking, expert"
                 ),
             })
+    }
+}
+
+impl Method {
+    /// The method's code for one episode over `assets` with the loop's `config`: the one
+    /// place where a `Method` becomes a [`Correction`].
+    pub fn correction<'a>(
+        self,
+        assets: &'a TaskAssets,
+        config: &LoopConfig,
+    ) -> Result<Box<dyn Correction + 'a>> {
+        let projection = |depth: f64, upright: bool| -> Result<Projection<'a>> {
+            Ok(Projection {
+                projector: ProjectionCorrector::new(config.projector.clone())?,
+                model: HandContactModel::new(&assets.model, &assets.composite)
+                    .one_sided()
+                    .pressing(depth)?,
+                upright,
+            })
+        };
+        let lp_ds = |project_first: Option<Projection<'a>>| -> Result<LpDs<'a>> {
+            Ok(LpDs {
+                corrector: LpDsCorrector::new(config.lp_ds.clone())?,
+                model: &assets.model,
+                contacts: HandContactModel::new(&assets.model, &assets.composite),
+                project_first,
+            })
+        };
+        let tracking = || -> Result<Tracking<'a>> {
+            Ok(Tracking {
+                model: &assets.model,
+                contacts: HandContactModel::new(&assets.model, &assets.composite),
+                expert: config.expert,
+                joint_stiffness: assets.sim.joint_stiffness,
+                lp: MarginSolver::new(MarginConfig::default())?,
+            })
+        };
+        Ok(match self {
+            Method::Baseline => Box::new(Baseline),
+            Method::Projection => Box::new(projection(config.press_depth_m, false)?),
+            Method::Upright => Box::new(projection(config.upright_depth(), true)?),
+            Method::LpDs => Box::new(lp_ds(None)?),
+            Method::Both => Box::new(lp_ds(Some(projection(config.press_depth_m, false)?))?),
+            Method::Tracking => Box::new(tracking()?),
+            Method::Expert => Box::new(Expert(tracking()?)),
+        })
     }
 }
 

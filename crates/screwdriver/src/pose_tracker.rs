@@ -4,7 +4,7 @@
 use std::sync::Arc;
 use std::time::Instant;
 
-use hand_sim::{segment, CameraConfig, DepthCamera, HandWorld};
+use hand_sim::{segment, CameraConfig, DepthCamera, Simulator};
 use nalgebra::{Isometry3, Point3, Rotation3};
 use perception_icp::{
     depth_to_cloud, AxisSweep, DepthImage, DepthMask, Estimate, Intrinsics, PointCloud,
@@ -170,7 +170,7 @@ impl PoseTracker {
     }
 
     /// Renders `world` and estimates the screwdriver's pose.
-    pub fn observe(&mut self, world: &HandWorld) -> Result<Observation> {
+    pub fn observe(&mut self, world: &dyn Simulator) -> Result<Observation> {
         let t = Instant::now();
         let (depth, seg) = self.camera.render(&world.render_primitives());
         let render_ms = t.elapsed().as_secs_f64() * 1e3;

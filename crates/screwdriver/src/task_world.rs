@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
-use hand_sim::{GraspConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF};
+use hand_sim::{GraspClosingConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF};
 use sdf_contact::Composite;
 
 use crate::error::{file_error, Result};
@@ -21,7 +21,7 @@ pub struct TaskAssets {
     /// Physics settings.
     pub sim: SimConfig,
     /// Initial-state and grasp-closing settings.
-    pub grasp: GraspConfig,
+    pub grasp: GraspClosingConfig,
     /// Where the URDFs were read from.
     pub dir: PathBuf,
     /// The pose tracker's registration pipelines, prepared at first use and shared.
@@ -48,7 +48,7 @@ impl TaskAssets {
             model,
             composite,
             sim: SimConfig::default(),
-            grasp: GraspConfig::default(),
+            grasp: GraspClosingConfig::default(),
             dir: dir.to_path_buf(),
             registration: OnceLock::new(),
         })

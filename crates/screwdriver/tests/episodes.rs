@@ -82,7 +82,7 @@ fn the_baseline_executes_the_plans_own_targets_or_the_encoders_plus_its_steps() 
         );
     }
     // The methods that do not follow the plan's joints do not depend on it.
-    for method in [Method::PoseTracking, Method::Expert] {
+    for method in [Method::Tracking, Method::Expert] {
         assert_eq!(
             run(Execution::Planned, method),
             run(Execution::Encoders, method),

@@ -1,7 +1,7 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 //! The shipped model against the expert it was trained on, from grasps it never saw.
 
-use grasp_lp::{GraspConfig as LpConfig, MarginSolver};
+use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout};
 use screwdriver::layout::EPISODE_STEPS;
 use screwdriver::{
@@ -20,7 +20,7 @@ fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
     let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-    let mut lp = MarginSolver::new(LpConfig::default()).unwrap();
+    let mut lp = MarginSolver::new(MarginConfig::default()).unwrap();
     let config = ExpertConfig::default();
     let (mut error, mut size) = (0.0, 0.0);
     for seed in 7_000_000..7_000_008u64 {

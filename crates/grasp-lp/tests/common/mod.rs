@@ -2,7 +2,7 @@
 #![allow(dead_code, clippy::expect_used, clippy::unwrap_used)]
 
 use grasp_lp::{
-    contact_frame, grasp_matrix, ConeModel, Contact, Formulation, Grasp, GraspConfig, GraspSolution,
+    contact_frame, grasp_matrix, ConeModel, Contact, Formulation, Grasp, MarginConfig, GraspSolution,
 };
 use nalgebra::{DVector, Point3, Vector3};
 use rand::rngs::StdRng;
@@ -59,7 +59,7 @@ pub fn random_grasps(count: usize, seed: u64) -> Vec<Grasp> {
 
 /// The largest violation of G lambda = 0, F lambda >= eta 1, 0 <= n . lambda <= n_f and eta >= 0,
 /// with F built here from the documented rows (not from the crate's problem builder).
-pub fn worst_violation(grasp: &Grasp, config: &GraspConfig, s: &GraspSolution) -> f64 {
+pub fn worst_violation(grasp: &Grasp, config: &MarginConfig, s: &GraspSolution) -> f64 {
     let positions: Vec<_> = grasp.contacts.iter().map(|c| c.position).collect();
     let g = grasp_matrix(&positions, &grasp.reference_point, config.wrench_space);
     let lambda = DVector::from_iterator(

@@ -11,7 +11,7 @@ use crate::model::inverse_kinematics::{IkConfig, IkResult};
 
 /// How initial states are drawn and how the grasp is closed.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct GraspConfig {
+pub struct GraspClosingConfig {
     /// Half-width of the uniform roll and pitch noise (default: 0.05 rad).
     pub tilt_noise: f64,
     /// Half-width of the uniform noise on each hand joint about the default pose
@@ -28,7 +28,7 @@ pub struct GraspConfig {
     pub closing_passes: usize,
 }
 
-impl Default for GraspConfig {
+impl Default for GraspClosingConfig {
     fn default() -> Self {
         Self {
             tilt_noise: 0.05,
@@ -40,12 +40,12 @@ impl Default for GraspConfig {
     }
 }
 
-impl GraspConfig {
+impl GraspClosingConfig {
     /// Checks the fields once; [`crate::HandWorld::new`] calls it.
     pub fn validate(&self) -> Result<()> {
         let checks = [
-            ("GraspConfig.grip_force_n", self.grip_force_n),
-            ("GraspConfig.settle_secs", self.settle_secs),
+            ("GraspClosingConfig.grip_force_n", self.grip_force_n),
+            ("GraspClosingConfig.settle_secs", self.settle_secs),
         ];
         for (what, value) in checks {
             if !(value >= 0.0 && value.is_finite()) {
@@ -76,7 +76,7 @@ impl InitialState {
 
     /// A seeded random start: yaw uniform in [-pi, pi], roll and pitch uniform within
     /// `tilt_noise`, hand joints within `hand_noise` of the default pose.
-    pub fn random(seed: u64, config: &GraspConfig) -> Self {
+    pub fn random(seed: u64, config: &GraspClosingConfig) -> Self {
         let mut rng = StdRng::seed_from_u64(seed);
         let mut state = Self::nominal();
         let pi = std::f64::consts::PI;

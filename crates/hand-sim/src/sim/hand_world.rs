@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d_f64::prelude::*;
 
 use super::contact_report::{fingertip_contacts, link_contacts};
-use super::grasp_closing::{closed_grasp, GraspConfig};
+use super::grasp_closing::{closed_grasp, GraspClosingConfig};
 use super::joint_readout::{
     apply_pd_torques, finger_joints, object_joints, task_vectors, unwrap_angle,
 };
@@ -58,7 +58,7 @@ impl TargetRamp {
 pub struct HandWorld {
     model: HandScrewdriverModel,
     config: SimConfig,
-    grasp: GraspConfig,
+    grasp: GraspClosingConfig,
     physics: Physics,
     handles: WorldHandles,
     ramp: TargetRamp,
@@ -69,7 +69,7 @@ pub struct HandWorld {
 
 impl HandWorld {
     /// A world at the nominal start (fingers at the default pose, not yet closed).
-    pub fn new(model: HandScrewdriverModel, config: SimConfig, grasp: GraspConfig) -> Result<Self> {
+    pub fn new(model: HandScrewdriverModel, config: SimConfig, grasp: GraspClosingConfig) -> Result<Self> {
         config.validate()?;
         grasp.validate()?;
         let initial = InitialState::nominal();
@@ -94,18 +94,13 @@ impl HandWorld {
     }
 
     /// The grasp settings.
-    pub fn grasp_config(&self) -> &GraspConfig {
+    pub fn grasp_config(&self) -> &GraspClosingConfig {
         &self.grasp
     }
 
     /// The physics settings.
     pub fn config(&self) -> &SimConfig {
         &self.config
-    }
-
-    /// The joint targets the motors track at this instant (task order).
-    pub fn commanded_targets(&self) -> [f64; HAND_TASK_DOF] {
-        self.ramp.current()
     }
 
     /// Every hand link in contact with the screwdriver or the table: (link index in the hand
@@ -141,25 +136,6 @@ impl HandWorld {
         Ok(())
     }
 
-    /// Distance of the handle top from its upright position (m).
-    pub fn handle_top_offset(&self) -> f64 {
-        let nominal =
-            self.model.mounting.world_from_screwdriver_base * Point3::new(0.0, 0.0, HANDLE_TOP);
-        (self.object_pose() * Point3::new(0.0, 0.0, HANDLE_TOP) - nominal).norm()
-    }
-
-    /// Every collider with its world pose and segmentation id, for the camera.
-    pub fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive> {
-        self.physics
-            .colliders
-            .iter()
-            .map(|(_, c)| crate::camera::RenderPrimitive {
-                shape: c.shared_shape().clone(),
-                world_from_shape: *c.position(),
-                segment: u16::try_from(c.user_data).unwrap_or(u16::MAX),
-            })
-            .collect()
-    }
 
     fn apply_targets(&mut self) {
         let targets = self.ramp.current();
@@ -211,6 +187,31 @@ impl HandWorld {
 }
 
 impl Simulator for HandWorld {
+    /// The joint targets the motors track at this instant (task order).
+    fn commanded_targets(&self) -> [f64; HAND_TASK_DOF] {
+        self.ramp.current()
+    }
+
+    /// Distance of the handle top from its upright position (m).
+    fn handle_top_offset(&self) -> f64 {
+        let nominal =
+            self.model.mounting.world_from_screwdriver_base * Point3::new(0.0, 0.0, HANDLE_TOP);
+        (self.object_pose() * Point3::new(0.0, 0.0, HANDLE_TOP) - nominal).norm()
+    }
+
+    /// Every collider with its world pose and segmentation id, for the camera.
+    fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive> {
+        self.physics
+            .colliders
+            .iter()
+            .map(|(_, c)| crate::camera::RenderPrimitive {
+                shape: c.shared_shape().clone(),
+                world_from_shape: *c.position(),
+                segment: u16::try_from(c.user_data).unwrap_or(u16::MAX),
+            })
+            .collect()
+    }
+
     fn reset(&mut self, initial: &InitialState) -> Result<SimState> {
         check_finite("initial hand q", &initial.hand_q)?;
         check_finite(

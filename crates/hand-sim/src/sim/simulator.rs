@@ -117,4 +117,11 @@ pub trait Simulator {
     fn contacts(&self) -> [FingertipContact; 3];
     /// Ground-truth `world_from_object` (for evaluation only: perception must not use it).
     fn object_pose(&self) -> Isometry3<f64>;
+    /// The joint targets the motors track at this instant (task order, rad).
+    fn commanded_targets(&self) -> [f64; HAND_TASK_DOF];
+    /// Distance of the handle top from its upright position (m): the drop test.
+    fn handle_top_offset(&self) -> f64;
+    /// Every shape in the world at its current pose with its segmentation id, for the
+    /// ray-cast camera ([`crate::DepthCamera::render`]).
+    fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive>;
 }

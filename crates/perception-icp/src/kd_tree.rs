@@ -8,20 +8,20 @@ use nalgebra::Point3;
 use crate::error::{PerceptionError, Result};
 
 /// A k-d tree over a fixed set of points; items are indices into that set.
-pub struct Neighbours {
+pub struct KdTree {
     tree: ImmutableKdTree<f64, 3>,
     len: usize,
 }
 
-impl std::fmt::Debug for Neighbours {
+impl std::fmt::Debug for KdTree {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Neighbours")
+        f.debug_struct("KdTree")
             .field("points", &self.len)
             .finish()
     }
 }
 
-impl Neighbours {
+impl KdTree {
     /// Builds the tree; `Err` on an empty set.
     pub fn new(points: &[Point3<f64>]) -> Result<Self> {
         if points.is_empty() {

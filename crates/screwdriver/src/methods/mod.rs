@@ -1,0 +1,105 @@
+//! The methods as the closed loop runs them: each a [`Correction`] that turns one step's
+//! context (the estimate, the plan's row, the world's contacts) into a command. `Method`
+//! maps to them in one place, [`crate::Method::correction`].
+
+pub(crate) mod baseline;
+pub(crate) mod expert;
+pub(crate) mod lp_ds;
+pub(crate) mod projection;
+pub(crate) mod tracking;
+
+use hand_sim::{SimState, Simulator, HAND_TASK_DOF, TASK_DOF};
+
+use crate::error::Result;
+use crate::planner::Plan;
+use crate::pose_tracker::Observation;
+
+/// What a method sees at step `t`.
+pub struct StepContext<'a> {
+    /// Step index (0-based).
+    pub t: usize,
+    /// Steps in the episode.
+    pub steps: usize,
+    /// How long the command is held (s).
+    pub step_secs: f64,
+    /// The joint encoders and the estimated pose (cap 0): what a real robot would know.
+    pub q: &'a [f64; TASK_DOF],
+    /// The configuration the plan's step starts from ([`crate::Execution::origin`]).
+    pub origin: [f64; TASK_DOF],
+    /// The plan's action at step t (zero without a plan or past its end; rad).
+    pub action: [f64; HAND_TASK_DOF],
+    /// The plan, made at step 0 (None for a method that follows none).
+    pub plan: Option<&'a Plan>,
+    /// This step's observation (the estimate and the scan's centroid).
+    pub observation: &'a Observation,
+    /// The estimated yaw at step 0 (rad).
+    pub estimated_yaw0: f64,
+    /// Ground truth before the step: for the expert alone, the upper reference.
+    pub truth: &'a SimState,
+    /// The true yaw at the start of the episode (rad): for the expert alone.
+    pub true_yaw0: f64,
+    /// The world, for what the hand itself senses (commanded targets, fingertip contacts).
+    pub world: &'a dyn Simulator,
+}
+
+impl std::fmt::Debug for StepContext<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StepContext")
+            .field("t", &self.t)
+            .field("q", self.q)
+            .field("origin", &self.origin)
+            .field("action", &self.action)
+            .finish_non_exhaustive()
+    }
+}
+
+/// What a method commands for one step.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// One set of joint targets held for the step (task order, rad).
+    Hold([f64; HAND_TASK_DOF]),
+    /// Joint targets at a fixed rate over the step.
+    Stream(Vec<[f64; HAND_TASK_DOF]>),
+}
+
+/// A step's command with what the correction reports about itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Corrected {
+    /// The command.
+    pub command: Command,
+    /// The grasp LP's margin, where the method solves one.
+    pub lp_eta: Option<f64>,
+    /// The projection's iterations and final max |SDF|, where the method projects.
+    pub projection: Option<(usize, f64)>,
+}
+
+impl Corrected {
+    /// `command` with nothing to report.
+    pub fn plain(command: Command) -> Self {
+        Self {
+            command,
+            lp_eta: None,
+            projection: None,
+        }
+    }
+}
+
+/// One method's step: the context in, the command out.
+pub trait Correction {
+    /// Whether the method samples a diffusion plan at step 0 (the expert does not).
+    fn follows_plan(&self) -> bool {
+        true
+    }
+
+    /// The command for the step of `ctx`.
+    fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected>;
+}
+
+/// `q`'s hand joints plus an action.
+pub(crate) fn add(q: &[f64; TASK_DOF], action: &[f64; HAND_TASK_DOF]) -> [f64; HAND_TASK_DOF] {
+    let mut out = [0.0; HAND_TASK_DOF];
+    for i in 0..HAND_TASK_DOF {
+        out[i] = q[i] + action[i];
+    }
+    out
+}

@@ -4,7 +4,7 @@ mod common;
 
 use common::around_cylinder;
 use grasp_lp::{
-    parse_grasp_file, Contact, EnvironmentContact, FerrariCanny, Grasp, MarginConfig, GraspError,
+    parse_grasp_file, Contact, EnvironmentContact, FerrariCanny, Grasp, GraspError, MarginConfig,
     MarginSolver,
 };
 use nalgebra::{Point3, Vector3, Vector6};

@@ -4,8 +4,8 @@ mod common;
 
 use common::{around_cylinder, random_grasps, worst_violation};
 use grasp_lp::{
-    parse_grasp_file, ConeModel, Contact, EnvironmentContact, Formulation, Grasp, MarginConfig,
-    GraspStatus, MarginSolver, WrenchSpace,
+    parse_grasp_file, ConeModel, Contact, EnvironmentContact, Formulation, Grasp, GraspStatus,
+    MarginConfig, MarginSolver, WrenchSpace,
 };
 use nalgebra::{Point3, Vector3, Vector6};
 

@@ -3,7 +3,7 @@
 mod common;
 
 use common::{around_cylinder, random_grasps};
-use grasp_lp::{FerrariCanny, Grasp, MarginConfig, GraspQuality, MarginSolver, WrenchSpace};
+use grasp_lp::{FerrariCanny, Grasp, GraspQuality, MarginConfig, MarginSolver, WrenchSpace};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 #[test]

@@ -6,8 +6,8 @@
 use std::path::PathBuf;
 
 use hand_sim::{
-    segment, turn_targets, CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel, HandWorld,
-    InitialState, SimConfig, Simulator, TaskLayout,
+    segment, turn_targets, CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel,
+    HandWorld, InitialState, SimConfig, Simulator, TaskLayout,
 };
 
 fn main() -> anyhow::Result<()> {

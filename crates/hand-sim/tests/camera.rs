@@ -2,8 +2,8 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    nearest_object_point, segment, CameraConfig, DepthCamera, GraspClosingConfig, HandScrewdriverModel,
-    HandWorld, InitialState, RenderPrimitive, SimConfig, Simulator,
+    nearest_object_point, segment, CameraConfig, DepthCamera, GraspClosingConfig,
+    HandScrewdriverModel, HandWorld, InitialState, RenderPrimitive, SimConfig, Simulator,
 };
 use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::shape::SharedShape;
@@ -85,8 +85,12 @@ fn depth_of_the_upright_handle_matches_the_cylinder() {
 fn rendered_screwdriver_pixels_back_project_onto_its_surface() {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    let mut world =
-        HandWorld::new(model.clone(), SimConfig::default(), GraspClosingConfig::default()).expect("world");
+    let mut world = HandWorld::new(
+        model.clone(),
+        SimConfig::default(),
+        GraspClosingConfig::default(),
+    )
+    .expect("world");
     let state = world
         .reset(&InitialState::random(4, &GraspClosingConfig::default()))
         .expect("reset");

@@ -2,8 +2,8 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    segment, turn_targets, GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig,
-    Simulator, TaskLayout, WorldStatus,
+    segment, turn_targets, GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState,
+    SimConfig, Simulator, TaskLayout, WorldStatus,
 };
 
 fn world(grasp: GraspClosingConfig) -> HandWorld {
@@ -123,8 +123,10 @@ fn nominal_grasp_holds_for_five_seconds() {
 fn random_grasps_hold_for_five_seconds() {
     let mut w = world(GraspClosingConfig::default());
     for seed in 0..10 {
-        let (drift, lost) =
-            hold_five_seconds(&mut w, &InitialState::random(seed, &GraspClosingConfig::default()));
+        let (drift, lost) = hold_five_seconds(
+            &mut w,
+            &InitialState::random(seed, &GraspClosingConfig::default()),
+        );
         assert_eq!(
             lost, [false; 3],
             "seed {seed}: a fingertip lost contact (index, middle, thumb)"

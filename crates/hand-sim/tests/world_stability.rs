@@ -2,7 +2,8 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig, Simulator, WorldStatus,
+    GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig, Simulator,
+    WorldStatus,
 };
 use nalgebra::Vector3;
 use rand::{rngs::StdRng, Rng, SeedableRng};
@@ -65,7 +66,8 @@ fn thousand_random_episodes_stay_finite_and_in_the_workspace() {
 fn absurd_push_is_flagged_not_garbage() {
     let model =
         HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    let mut w = HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default()).expect("world");
+    let mut w =
+        HandWorld::new(model, SimConfig::default(), GraspClosingConfig::default()).expect("world");
     w.reset(&InitialState::nominal()).expect("reset");
     w.push_object(Vector3::new(50.0, 0.0, 0.0)).expect("push");
     let report = w.step(0.5).expect("step");

@@ -15,9 +15,7 @@ pub struct KdTree {
 
 impl std::fmt::Debug for KdTree {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("KdTree")
-            .field("points", &self.len)
-            .finish()
+        f.debug_struct("KdTree").field("points", &self.len).finish()
     }
 }
 

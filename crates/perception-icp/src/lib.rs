@@ -62,9 +62,9 @@ mod feature_matching;
 mod fpfh;
 mod icp;
 mod kabsch;
+mod kd_tree;
 mod mesh_sampling;
 mod nearest_grid;
-mod kd_tree;
 mod normals;
 mod pair_features;
 mod pipeline;
@@ -82,9 +82,9 @@ pub use feature_matching::match_features;
 pub use fpfh::{compute_fpfh, Fpfh, FpfhConfig};
 pub use icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
 pub use kabsch::kabsch;
+pub use kd_tree::KdTree;
 pub use mesh_sampling::sample_mesh_surface;
 pub use nearest_grid::{NearestGrid, NearestPoint};
-pub use kd_tree::KdTree;
 pub use normals::{estimate_normals, NormalConfig, NormalOrientation};
 pub use pipeline::{
     AxisSweep, Estimate, EstimateStatus, PoseEstimator, RegistrationConfig, RegistrationPipeline,

@@ -49,13 +49,23 @@ pub struct DemoFile {
     pub episodes: Vec<DemoEpisode>,
 }
 
-/// Runs the expert from the random initial state of `seed`.
+/// Runs the expert from the random initial state of `seed` in a fresh world of the assets'
+/// engine; see [`expert_episode_in`].
 pub fn expert_episode(
     assets: &TaskAssets,
     seed: u64,
     config: &ExpertConfig,
 ) -> Result<DemoEpisode> {
-    let mut world = assets.world()?;
+    expert_episode_in(&mut assets.world()?, assets, seed, config)
+}
+
+/// Runs the expert in `world` (any engine) from the random initial state of `seed`.
+pub fn expert_episode_in(
+    world: &mut dyn Simulator,
+    assets: &TaskAssets,
+    seed: u64,
+    config: &ExpertConfig,
+) -> Result<DemoEpisode> {
     let contact_model = HandContactModel::new(&assets.model, &assets.composite);
     let mut lp = MarginSolver::new(MarginConfig::default())?;
     let start = world.reset(&InitialState::random(seed, &assets.grasp))?;

@@ -4,7 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
-use hand_sim::{GraspClosingConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF};
+use hand_sim::{
+    GraspClosingConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF,
+};
 use sdf_contact::Composite;
 
 use crate::error::{file_error, Result};

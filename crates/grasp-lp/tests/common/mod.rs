@@ -2,7 +2,8 @@
 #![allow(dead_code, clippy::expect_used, clippy::unwrap_used)]
 
 use grasp_lp::{
-    contact_frame, grasp_matrix, ConeModel, Contact, Formulation, Grasp, MarginConfig, GraspSolution,
+    contact_frame, grasp_matrix, ConeModel, Contact, Formulation, Grasp, GraspSolution,
+    MarginConfig,
 };
 use nalgebra::{DVector, Point3, Vector3};
 use rand::rngs::StdRng;

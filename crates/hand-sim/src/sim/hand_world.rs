@@ -69,7 +69,11 @@ pub struct HandWorld {
 
 impl HandWorld {
     /// A world at the nominal start (fingers at the default pose, not yet closed).
-    pub fn new(model: HandScrewdriverModel, config: SimConfig, grasp: GraspClosingConfig) -> Result<Self> {
+    pub fn new(
+        model: HandScrewdriverModel,
+        config: SimConfig,
+        grasp: GraspClosingConfig,
+    ) -> Result<Self> {
         config.validate()?;
         grasp.validate()?;
         let initial = InitialState::nominal();
@@ -135,7 +139,6 @@ impl HandWorld {
         }
         Ok(())
     }
-
 
     fn apply_targets(&mut self) {
         let targets = self.ramp.current();

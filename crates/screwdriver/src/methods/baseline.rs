@@ -9,6 +9,9 @@ pub(crate) struct Baseline;
 
 impl Correction for Baseline {
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
-        Ok(Corrected::plain(Command::Hold(add(&ctx.origin, &ctx.action))))
+        Ok(Corrected::plain(Command::Hold(add(
+            &ctx.origin,
+            &ctx.action,
+        ))))
     }
 }

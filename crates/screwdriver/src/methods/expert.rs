@@ -17,8 +17,7 @@ impl Correction for Expert<'_> {
 
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
         let e = &mut self.0;
-        let yaw_target =
-            ctx.true_yaw0 + e.expert.goal_yaw * (ctx.t + 1) as f64 / ctx.steps as f64;
+        let yaw_target = ctx.true_yaw0 + e.expert.goal_yaw * (ctx.t + 1) as f64 / ctx.steps as f64;
         let step = expert_step(
             e.model,
             &e.contacts,

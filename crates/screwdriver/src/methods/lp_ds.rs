@@ -26,7 +26,9 @@ impl Correction for LpDs<'_> {
         let mut planned = add(&ctx.origin, &ctx.action);
         let mut projection = None;
         if let Some(p) = &self.project_first {
-            let (targets, result) = p.projector.correct_plan(&p.model, &ctx.origin, &ctx.action)?;
+            let (targets, result) = p
+                .projector
+                .correct_plan(&p.model, &ctx.origin, &ctx.action)?;
             projection = Some((result.iterations, result.max_residual));
             planned = targets;
         }

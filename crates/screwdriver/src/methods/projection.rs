@@ -26,7 +26,9 @@ impl Correction for Projection<'_> {
             held[TaskLayout::ROLL] = 0.0;
             held[TaskLayout::PITCH] = 0.0;
         }
-        let (targets, p) = self.projector.correct_plan(&self.model, &held, &ctx.action)?;
+        let (targets, p) = self
+            .projector
+            .correct_plan(&self.model, &held, &ctx.action)?;
         Ok(Corrected {
             projection: Some((p.iterations, p.max_residual)),
             ..Corrected::plain(Command::Hold(targets))

@@ -1,0 +1,108 @@
+//! `screwdriver run`: one episode per method, a per-step table and a summary.
+
+use screwdriver::{default_model_dir, write_atomically, EpisodeRecord, LoopConfig, PlannerConfig};
+
+use crate::setup::Setup;
+use crate::{mean, parse_methods, RunArgs};
+
+/// Runs `args.method` (or every method) once from `args.seed` and prints the tables.
+pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let methods = parse_methods(&args.method)?;
+    let (seed, noise_seed) = (args.seed, args.noise_seed.unwrap_or(args.seed));
+    let model_dir = args.model.clone().unwrap_or_else(default_model_dir);
+    let loop_config = LoopConfig {
+        execution: args.execution.execution,
+        ..LoopConfig::default()
+    };
+    let setup = Setup::load(&model_dir, PlannerConfig::default(), loop_config)?;
+    let closed_loop = setup.closed_loop();
+    let mut records = Vec::new();
+    for m in methods {
+        let record = closed_loop
+            .run(m, seed, noise_seed)
+            .with_context(|| format!("method {m}, seed {seed}"))?;
+        if !args.quiet {
+            print_steps(&record);
+        }
+        records.push(record);
+    }
+    print_summary(&records, seed, noise_seed);
+    if let Some(path) = &args.json {
+        write_atomically(path, serde_json::to_string_pretty(&records)?.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// One line per episode: turned, dropped, contacts, compute, pose errors.
+fn print_summary(records: &[EpisodeRecord], seed: u64, noise_seed: u64) {
+    println!("\nseed {seed}, noise seed {noise_seed}: summary (goal -1.571 rad)");
+    println!(
+        "{:<11} {:>10} {:>8} {:>9} {:>12} {:>12} {:>10}",
+        "method", "yaw (rad)", "dropped", "contacts", "compute ms", "roll/pitch°", "yaw err°"
+    );
+    for r in records {
+        let tilt = mean(r.steps.iter().map(|s| {
+            0.5 * ((s.estimate_rpy[0] - s.truth_rpy[0]).abs()
+                + (s.estimate_rpy[1] - s.truth_rpy[1]).abs())
+        }));
+        let yaw_err = mean(r.steps.iter().map(|s| s.yaw_error.abs()));
+        println!(
+            "{:<11} {:>10.3} {:>8} {:>8.0}% {:>12.2} {:>12.2} {:>10.2}",
+            r.method,
+            r.final_yaw_change,
+            r.dropped,
+            100.0 * r.contact_share(),
+            r.median_compute_ms(),
+            tilt.to_degrees(),
+            yaw_err.to_degrees()
+        );
+    }
+}
+
+fn print_steps(r: &EpisodeRecord) {
+    println!(
+        "\n{} (seed {}, plan candidate {:?})",
+        r.method,
+        r.seed,
+        r.plan.map(|p| p.0)
+    );
+    println!(
+        "{:>4} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} {:>8}",
+        "step",
+        "roll",
+        "r est",
+        "pitch",
+        "p est",
+        "yaw",
+        "y est",
+        "dyaw",
+        "touch",
+        "perc ms",
+        "corr ms",
+        "sim ms"
+    );
+    for s in &r.steps {
+        let touch: String = s
+            .contacts_held
+            .iter()
+            .map(|&c| if c { 'x' } else { '.' })
+            .collect();
+        println!(
+            "{:>4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>7} {:>8.2} {:>8.2} {:>8.1}",
+            s.step,
+            s.truth_rpy[0],
+            s.estimate_rpy[0],
+            s.truth_rpy[1],
+            s.estimate_rpy[1],
+            s.truth_rpy[2],
+            s.estimate_rpy[2],
+            s.yaw_change,
+            touch,
+            s.ms.perception,
+            s.ms.correction + s.ms.plan,
+            s.ms.simulation
+        );
+    }
+}

@@ -1,0 +1,214 @@
+//! `screwdriver`: the paper's closed loop, its experiments, the demonstrations and training.
+//!
+//! - `screwdriver run [--method M|all] [--seed N] [--json FILE]`: one episode per method,
+//!   a per-step table and a summary.
+//! - `screwdriver compare [--methods ...] [--trials N]`: a quick paired comparison in memory.
+//! - `screwdriver experiment [--methods ...] [--trials N] [--out DIR] [--resume] [--shard K/N]`:
+//!   the paper's experiments as a resumable campaign, then its report.
+//! - `screwdriver report DIR... [--out DIR]`: the summary and figures of a campaign or of its
+//!   shards joined.
+//! - `screwdriver demos [--episodes N] [--seed S] [--out FILE]`: expert demonstrations.
+//! - `screwdriver train [--demos FILE] [--out DIR] [--steps N] [--seed S]`: the shipped model.
+
+mod campaign;
+mod episodes;
+mod setup;
+mod training;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+use screwdriver::{Execution, Method, Shard};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "screwdriver",
+    about = "In-hand screwdriver turning: the paper's closed loop"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// `--execution`, shared by the commands that run episodes.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct ExecutionFlag {
+    /// What the plan's actions are added to: planned (the plan's own joints, the paper's
+    /// open-loop execution) or encoders (the measured joints).
+    #[arg(long, default_value = "planned")]
+    pub execution: Execution,
+}
+
+/// `screwdriver run`.
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    /// baseline, projection, lp-ds, both, upright, tracking, expert, or all (default all).
+    #[arg(long, default_value = "all")]
+    pub method: String,
+    /// Seed of the initial state and the camera noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Seed of the diffusion noise (default: the seed).
+    #[arg(long)]
+    pub noise_seed: Option<u64>,
+    /// The model directory (default: assets/model).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Write the episode records (a JSON array) to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Print only the summaries.
+    #[arg(long)]
+    pub quiet: bool,
+    #[command(flatten)]
+    pub execution: ExecutionFlag,
+}
+
+/// `screwdriver compare`.
+#[derive(clap::Args, Debug)]
+pub struct CompareArgs {
+    /// Comma-separated methods, or all (default baseline,projection,lp-ds).
+    #[arg(long, default_value = "baseline,projection,lp-ds")]
+    pub methods: String,
+    /// Trials (at least 1).
+    #[arg(long, default_value_t = 12)]
+    pub trials: usize,
+    /// Seed of trial 0 (trial i: seed + i, noise seed + 1000000).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// DDIM steps of the planner (0: DDPM over all 256 steps, with x0 clipping).
+    #[arg(long, default_value_t = 16)]
+    pub ddim_steps: usize,
+    /// LP + DS balances gravity with the tip as a support (beyond the paper).
+    #[arg(long)]
+    pub lp_gravity: bool,
+    #[command(flatten)]
+    pub execution: ExecutionFlag,
+}
+
+/// `screwdriver experiment`.
+#[derive(clap::Args, Debug)]
+pub struct ExperimentArgs {
+    /// Comma-separated methods, the first being the reference (default
+    /// baseline,projection,lp-ds).
+    #[arg(long, default_value = "baseline,projection,lp-ds")]
+    pub methods: String,
+    /// Trials (default 120).
+    #[arg(long, default_value_t = 120)]
+    pub trials: usize,
+    /// Seed of trial 0 (trial i: seed + i).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Worker threads (default 2).
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
+    /// Output directory.
+    #[arg(long, default_value = "out/experiment")]
+    pub out: PathBuf,
+    /// Continue the campaign in --out instead of refusing to overwrite it.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run only the trials whose index is K modulo N (K/N, e.g. 0/4), as one task of a
+    /// batch job; `report DIR...` joins the shards' directories.
+    #[arg(long)]
+    pub shard: Option<Shard>,
+    /// How far inside the screwdriver's surface the projection puts the fingertips (mm;
+    /// default 4, `PRESS_DEPTH`).
+    #[arg(long, default_value_t = 1e3 * screwdriver::PRESS_DEPTH)]
+    pub press_depth_mm: f64,
+    /// The same for the upright method alone (mm; default: --press-depth-mm).
+    #[arg(long)]
+    pub upright_press_depth_mm: Option<f64>,
+    #[command(flatten)]
+    pub execution: ExecutionFlag,
+}
+
+/// `screwdriver report`.
+#[derive(clap::Args, Debug)]
+pub struct ReportArgs {
+    /// The campaign's directory, or its shards' directories.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Where to write the summary and figures (default: the one directory; required when
+    /// joining several).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// `screwdriver demos`.
+#[derive(clap::Args, Debug)]
+pub struct DemosArgs {
+    /// Episodes (default 1700: about 1,100 are kept, the expert stalls on the nub in a
+    /// third of the initial yaws).
+    #[arg(long, default_value_t = 1700)]
+    pub episodes: usize,
+    /// Seed of the first episode (episodes use seed, seed + 1, ...).
+    #[arg(long, default_value_t = 1_000_000)]
+    pub seed: u64,
+    /// Output file (default out/demos.json).
+    #[arg(long, default_value = "out/demos.json")]
+    pub out: PathBuf,
+}
+
+/// `screwdriver train`.
+#[derive(clap::Args, Debug)]
+pub struct TrainArgs {
+    /// Demonstrations (default out/demos.json).
+    #[arg(long, default_value = "out/demos.json")]
+    pub demos: PathBuf,
+    /// Output directory (default assets/model).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Optimiser steps (default 8000).
+    #[arg(long, default_value_t = 8000)]
+    pub steps: usize,
+    /// Seed of batches and noise.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one episode per method on one seed and print a per-step table and a summary.
+    Run(RunArgs),
+    /// Run methods over seeds `seed..seed+trials` in parallel and print the summary table
+    /// (paired: every method runs from the same initial state and plan noise of a trial).
+    Compare(CompareArgs),
+    /// The paper's experiments: paired seeded trials of several methods in parallel, each
+    /// appended to DIR/trials.jsonl as it finishes; then the report.
+    Experiment(ExperimentArgs),
+    /// Summary table (Markdown, JSON) and figures (PNG) of a campaign directory, or of the
+    /// shards of one campaign joined (their settings must agree and every trial be in one).
+    Report(ReportArgs),
+    /// Run the expert from seeded random grasps and write the demonstrations.
+    Demos(DemosArgs),
+    /// Train the diffusion model on the demonstrations and save it.
+    Train(TrainArgs),
+}
+
+fn main() -> anyhow::Result<()> {
+    match Cli::parse().command {
+        Command::Run(args) => episodes::run(&args),
+        Command::Compare(args) => campaign::compare(&args),
+        Command::Experiment(args) => campaign::experiment(&args),
+        Command::Report(args) => campaign::report(&args.dirs, args.out.clone()),
+        Command::Demos(args) => training::demos(&args),
+        Command::Train(args) => training::train(&args),
+    }
+}
+
+/// The methods of `--method(s)`: comma-separated names, or all.
+pub fn parse_methods(arg: &str) -> anyhow::Result<Vec<Method>> {
+    if arg == "all" {
+        return Ok(Method::ALL.to_vec());
+    }
+    arg.split(',')
+        .map(|m| m.trim().parse::<Method>().map_err(anyhow::Error::from))
+        .collect()
+}
+
+/// The mean of `values` (0 for none).
+pub fn mean(values: impl Iterator<Item = f64>) -> f64 {
+    let v: Vec<f64> = values.collect();
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}

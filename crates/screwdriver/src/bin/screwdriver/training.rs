@@ -1,0 +1,78 @@
+//! `screwdriver demos` and `screwdriver train`: the expert's demonstrations and the shipped
+//! model.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use anyhow::bail;
+use diffusion_traj::TrainConfig;
+use screwdriver::{
+    collect_demos, default_model_dir, median, task_model_config, train_model, DemoFile,
+    ExpertConfig, TaskAssets,
+};
+
+use crate::{mean, DemosArgs, TrainArgs};
+
+/// Runs the expert `args.episodes` times and writes the demonstrations.
+pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
+    let (episodes, seed, out) = (args.episodes, args.seed, &args.out);
+    if episodes == 0 {
+        bail!("--episodes must be at least 1");
+    }
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let config = ExpertConfig::default();
+    let done = AtomicUsize::new(0);
+    let start = Instant::now();
+    let file = collect_demos(&assets, episodes, seed, &config, &|e| {
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if n.is_multiple_of(50) || n == episodes {
+            eprintln!(
+                "demos: {n}/{episodes} in {:.0} s (last: seed {}, yaw {:.3}, kept {})",
+                start.elapsed().as_secs_f64(),
+                e.seed,
+                e.yaw_change,
+                e.kept
+            );
+        }
+    });
+    file.save(out)?;
+    let yaws: Vec<f64> = file.episodes.iter().map(|e| e.yaw_change).collect();
+    let kept = file.kept().count();
+    let dropped = file.episodes.iter().filter(|e| e.dropped).count();
+    println!(
+        "expert: {episodes} episodes in {:.0} s; kept {kept}; dropped {dropped} ({:.1}%); yaw change mean {:.3} rad, median {:.3}, min {:.3}, max {:.3}",
+        start.elapsed().as_secs_f64(),
+        100.0 * dropped as f64 / episodes as f64,
+        mean(yaws.iter().copied()),
+        median(yaws.clone()),
+        yaws.iter().copied().fold(f64::INFINITY, f64::min),
+        yaws.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+    );
+    println!("wrote {}", out.display());
+    Ok(())
+}
+
+/// Trains the model on the demonstrations and saves it.
+pub fn train(args: &TrainArgs) -> anyhow::Result<()> {
+    let out = args.out.clone().unwrap_or_else(default_model_dir);
+    let (demos, steps, seed) = (&args.demos, args.steps, args.seed);
+    let file = DemoFile::load(demos)?;
+    let config = TrainConfig {
+        steps,
+        seed,
+        validate_every: 500,
+        progress: true,
+        ..TrainConfig::default()
+    };
+    let (_, summary) = train_model(&file, task_model_config(), &config, &out)?;
+    println!(
+        "trained on {} episodes: {} steps in {:.0} s, final loss {:.4}, best validation loss {:?}",
+        file.kept().count(),
+        summary.steps,
+        summary.secs,
+        summary.final_loss,
+        summary.best_validation_loss
+    );
+    println!("wrote {}", out.display());
+    Ok(())
+}

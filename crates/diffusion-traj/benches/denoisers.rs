@@ -55,15 +55,16 @@ fn bench(c: &mut Criterion) {
                 seed += 1;
                 model
                     .sample(
-                        &start,
-                        Some(&[1.0]),
-                        16,
-                        Sampler::Ddim {
-                            steps: 16,
-                            eta: 0.0,
-                        },
-                        1.0,
-                        seed,
+                        &SampleRequest::new(
+                            &start,
+                            16,
+                            Sampler::Ddim {
+                                steps: 16,
+                                eta: 0.0,
+                            },
+                            seed,
+                        )
+                        .with_context(&[1.0], 1.0),
                     )
                     .unwrap()
             })

@@ -14,8 +14,8 @@
 use std::f64::consts::FRAC_PI_2;
 
 use diffusion_traj::{
-    DiffusionModel, MlpConfig, ModelConfig, Result, Sampler, TrainConfig, TrajectoryDataset,
-    TrajectorySample,
+    DiffusionModel, MlpConfig, ModelConfig, Result, SampleRequest, Sampler, TrainConfig,
+    TrajectoryDataset, TrajectorySample,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -92,17 +92,15 @@ fn main() -> Result<()> {
     let model = DiffusionModel::load(&dir)?;
 
     let start = [0.0, -0.8]; // angle -pi/2, radius 0.8
-    let candidates = model.sample(
+    let candidates = model.sample(&SampleRequest::new(
         &start,
-        None,
         16,
         Sampler::Ddim {
             steps: 16,
             eta: 0.0,
         },
-        1.0,
         7,
-    )?;
+    ))?;
     let mut anticlockwise = 0;
     for (i, c) in candidates.iter().enumerate() {
         let (off, turn) = judge(c);

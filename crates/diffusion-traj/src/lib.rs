@@ -25,5 +25,6 @@ pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample, MIN_STD};
 pub use denoiser::{Denoiser, MlpConfig, MlpDenoiser};
 pub use error::{DiffusionError, Result};
 pub use model::DiffusionModel;
+pub use sampling::SampleRequest;
 pub use schedule::{NoiseSchedule, ScheduleKind, MAX_DIFFUSION_STEPS};
 pub use unet::{UNetConfig, UNetDenoiser};

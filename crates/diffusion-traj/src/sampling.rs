@@ -9,10 +9,131 @@ use crate::denoiser::Denoiser;
 use crate::error::{check_finite, DiffusionError, Result};
 use crate::model::{normal_vec, DiffusionModel, Network};
 
+/// What to sample: `count` trajectories from `start` (the condition, exactly reproduced), with
+/// `context` if the model has one, by `sampler` with guidance weight `guidance` (1: plain
+/// conditional), reproducible for `seed`. [`SampleRequest::new`] gives no context and
+/// guidance 1.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampleRequest<'a> {
+    /// The first `condition_dim` values of step 0 (data units).
+    pub start: &'a [f64],
+    /// The context (`context_dim` values), or None for the unconditional model.
+    pub context: Option<&'a [f64]>,
+    /// Trajectories to sample (at least 1).
+    pub count: usize,
+    /// DDPM or DDIM.
+    pub sampler: Sampler,
+    /// Classifier-free guidance weight (1: plain conditional).
+    pub guidance: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl<'a> SampleRequest<'a> {
+    /// `count` trajectories from `start` by `sampler` from `seed`, without context, guidance 1.
+    pub fn new(start: &'a [f64], count: usize, sampler: Sampler, seed: u64) -> Self {
+        Self {
+            start,
+            context: None,
+            count,
+            sampler,
+            guidance: 1.0,
+            seed,
+        }
+    }
+
+    /// The same request with `context` and guidance weight `guidance`.
+    pub fn with_context(self, context: &'a [f64], guidance: f64) -> Self {
+        Self {
+            context: Some(context),
+            guidance,
+            ..self
+        }
+    }
+
+    /// `Err` naming the first field that does not fit `m`.
+    fn check(&self, m: &Metadata) -> Result<()> {
+        if self.start.len() != m.condition_dim {
+            return Err(DiffusionError::WrongLength {
+                what: "start state",
+                expected: m.condition_dim,
+                got: self.start.len(),
+            });
+        }
+        check_finite("start state", self.start)?;
+        if let Some(c) = self.context {
+            if c.len() != m.context_dim {
+                return Err(DiffusionError::WrongLength {
+                    what: "context",
+                    expected: m.context_dim,
+                    got: c.len(),
+                });
+            }
+            check_finite("context", c)?;
+        }
+        if self.count == 0 {
+            return Err(DiffusionError::InvalidParameter {
+                name: "candidates",
+                value: 0.0,
+                reason: "must be >= 1",
+            });
+        }
+        if !self.guidance.is_finite() {
+            return Err(DiffusionError::InvalidParameter {
+                name: "guidance",
+                value: self.guidance,
+                reason: "must be finite",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The normalised, f32 inputs of one sampling run.
+struct Conditioning {
+    /// The normalised start values written into every trajectory (inpainting).
+    given: Vec<f32>,
+    /// The context rows (with the flag 1), one per trajectory.
+    context: Vec<f32>,
+    /// The null-context rows (flag 0), one per trajectory.
+    null: Vec<f32>,
+    /// Whether classifier-free guidance mixes the two.
+    guided: bool,
+}
+
+impl Conditioning {
+    fn new(m: &Metadata, request: &SampleRequest<'_>) -> Self {
+        let mut given = vec![0.0; m.horizon * m.dim];
+        given[..m.condition_dim].copy_from_slice(request.start);
+        m.normalizer.normalize(&mut given);
+        let given: Vec<f32> = given[..m.condition_dim].iter().map(|v| *v as f32).collect();
+        let context = request.context;
+        let row = |with: bool| -> Vec<f32> {
+            let mut row: Vec<f32> = match (context, with) {
+                (Some(c), true) => c.iter().map(|v| *v as f32).collect(),
+                _ => vec![0.0; m.context_dim],
+            };
+            row.push(if with && context.is_some() { 1.0 } else { 0.0 });
+            row
+        };
+        Self {
+            given,
+            context: row(true).repeat(request.count),
+            null: row(false).repeat(request.count),
+            guided: context.is_some() && request.guidance != 1.0,
+        }
+    }
+
+    /// Writes the start state into every trajectory of `x` (rows of `w` values).
+    fn inpaint(&self, x: &mut [f32], w: usize) {
+        for row in x.chunks_exact_mut(w) {
+            row[..self.given.len()].copy_from_slice(&self.given);
+        }
+    }
+}
+
 impl DiffusionModel {
-    /// `count` trajectories (data units, horizon * dim each) starting at `start` (the
-    /// condition, exactly reproduced), with `context` if the model has one, guidance weight
-    /// `guidance` (1: plain conditional), reproducible for `seed`.
+    /// The trajectories of `request` (data units, horizon * dim values each).
     ///
     /// Runs on the calling thread. The MLP runs from a packed copy of its EMA weights outside
     /// candle (`packed_mlp.rs`). The U-Net runs in candle on a one-thread pool: candle's
@@ -21,18 +142,10 @@ impl DiffusionModel {
     /// scoped thread: a rayon worker of another pool entering it directly would run its own
     /// pool's jobs while it waits (rayon's cross-pool `install`), so a campaign's plan timings
     /// included whole other episodes.
-    pub fn sample(
-        &self,
-        start: &[f64],
-        context: Option<&[f64]>,
-        count: usize,
-        sampler: Sampler,
-        guidance: f64,
-        seed: u64,
-    ) -> Result<Vec<Vec<f64>>> {
+    pub fn sample(&self, request: &SampleRequest<'_>) -> Result<Vec<Vec<f64>>> {
         if matches!(self.ema_net, Network::Mlp(_)) {
             // The packed MLP runs on this thread without candle.
-            return self.sample_on_this_thread(start, context, count, sampler, guidance, seed);
+            return self.sample_on_this_thread(request);
         }
         std::thread::scope(|scope| {
             scope
@@ -43,9 +156,7 @@ impl DiffusionModel {
                         .map_err(|e| {
                             DiffusionError::Candle(format!("sampling thread pool: {e}"))
                         })?;
-                    pool.install(|| {
-                        self.sample_on_this_thread(start, context, count, sampler, guidance, seed)
-                    })
+                    pool.install(|| self.sample_on_this_thread(request))
                 })
                 .join()
                 .map_err(|_| DiffusionError::Candle("the sampling thread panicked".into()))?
@@ -70,90 +181,34 @@ impl DiffusionModel {
             .to_vec1::<f32>()?)
     }
 
-    fn sample_on_this_thread(
+    /// The noise estimate at step `t`: guided (u + g (e - u)) if asked, plus the Gaussian
+    /// skip if the model has one.
+    fn guided_noise(
         &self,
-        start: &[f64],
-        context: Option<&[f64]>,
-        count: usize,
-        sampler: Sampler,
-        guidance: f64,
-        seed: u64,
-    ) -> Result<Vec<Vec<f64>>> {
-        let m = &self.meta;
-        if start.len() != m.condition_dim {
-            return Err(DiffusionError::WrongLength {
-                what: "start state",
-                expected: m.condition_dim,
-                got: start.len(),
-            });
+        x: &[f32],
+        t: usize,
+        cond: &Conditioning,
+        request: &SampleRequest<'_>,
+    ) -> Result<Vec<f32>> {
+        let mut e = self.predict_noise(x, t, &cond.context, request.count)?;
+        if cond.guided {
+            // Classifier-free guidance: u + g (e - u).
+            let u = self.predict_noise(x, t, &cond.null, request.count)?;
+            let g = request.guidance as f32;
+            e.iter_mut()
+                .zip(&u)
+                .for_each(|(e, u)| *e = u + (*e - u) * g);
         }
-        check_finite("start state", start)?;
-        if let Some(c) = context {
-            if c.len() != m.context_dim {
-                return Err(DiffusionError::WrongLength {
-                    what: "context",
-                    expected: m.context_dim,
-                    got: c.len(),
-                });
-            }
-            check_finite("context", c)?;
+        if self.meta.config.gaussian_skip {
+            let s = (1.0 - self.schedule.alpha_bars[t]).sqrt() as f32;
+            e.iter_mut().zip(x).for_each(|(e, x)| *e += x * s);
         }
-        if count == 0 {
-            return Err(DiffusionError::InvalidParameter {
-                name: "candidates",
-                value: 0.0,
-                reason: "must be >= 1",
-            });
-        }
-        if !guidance.is_finite() {
-            return Err(DiffusionError::InvalidParameter {
-                name: "guidance",
-                value: guidance,
-                reason: "must be finite",
-            });
-        }
-        let w = m.horizon * m.dim;
-        let mut given = vec![0.0; w];
-        given[..m.condition_dim].copy_from_slice(start);
-        m.normalizer.normalize(&mut given);
-        let given: Vec<f32> = given[..m.condition_dim].iter().map(|v| *v as f32).collect();
-        let ctx_row = |with: bool| -> Vec<f32> {
-            let mut row: Vec<f32> = match (context, with) {
-                (Some(c), true) => c.iter().map(|v| *v as f32).collect(),
-                _ => vec![0.0; m.context_dim],
-            };
-            row.push(if with && context.is_some() { 1.0 } else { 0.0 });
-            row
-        };
-        let ctx = ctx_row(true).repeat(count);
-        let null = ctx_row(false).repeat(count);
-        let guided = context.is_some() && guidance != 1.0;
-        let clip = DataRange::of(self)?;
-        let mut rng = StdRng::seed_from_u64(seed);
-        let mut x = normal_vec(&mut rng, count * w);
-        // Inpainting: the start state written into every trajectory.
-        let inpaint = |x: &mut [f32]| {
-            for row in x.chunks_exact_mut(w) {
-                row[..given.len()].copy_from_slice(&given);
-            }
-        };
-        let eps = |x: &[f32], t: usize| -> Result<Vec<f32>> {
-            let mut e = self.predict_noise(x, t, &ctx, count)?;
-            if guided {
-                // Classifier-free guidance: u + g (e - u).
-                let u = self.predict_noise(x, t, &null, count)?;
-                let g = guidance as f32;
-                e.iter_mut()
-                    .zip(&u)
-                    .for_each(|(e, u)| *e = u + (*e - u) * g);
-            }
-            if self.meta.config.gaussian_skip {
-                let s = (1.0 - self.schedule.alpha_bars[t]).sqrt() as f32;
-                e.iter_mut().zip(x).for_each(|(e, x)| *e += x * s);
-            }
-            Ok(e)
-        };
-        let steps: Vec<usize> = match sampler {
+        Ok(e)
+    }
+
+    /// The diffusion steps `sampler` visits, from the noisiest.
+    fn sampler_steps(&self, sampler: Sampler) -> Vec<usize> {
+        match sampler {
             Sampler::Ddpm => (0..self.schedule.steps()).rev().collect(),
             Sampler::Ddim { steps, .. } => {
                 let n = steps.clamp(1, self.schedule.steps());
@@ -161,89 +216,123 @@ impl DiffusionModel {
                 v.reverse();
                 v
             }
-        };
+        }
+    }
+
+    fn sample_on_this_thread(&self, request: &SampleRequest<'_>) -> Result<Vec<Vec<f64>>> {
+        let m = &self.meta;
+        request.check(m)?;
+        let w = m.horizon * m.dim;
+        let cond = Conditioning::new(m, request);
+        let clip = DataRange::of(self)?;
+        let mut rng = StdRng::seed_from_u64(request.seed);
+        let mut x = normal_vec(&mut rng, request.count * w);
+        let steps = self.sampler_steps(request.sampler);
         for (k, &t) in steps.iter().enumerate() {
-            inpaint(&mut x);
-            let e = eps(&x, t)?;
-            let ab = self.schedule.alpha_bars[t];
-            match sampler {
-                Sampler::Ddpm => {
-                    // x_{t-1} = (x_t - beta / sqrt(1 - abar) e) / sqrt(alpha) + sigma z.
-                    let (beta, alpha) = (self.schedule.betas[t], self.schedule.alphas[t]);
-                    if let Some(range) = &clip {
-                        // The same mean from the clipped x0: the posterior
-                        // c0 x0 + ct x_t, c0 = sqrt(abar_prev) beta / (1 - abar),
-                        // ct = sqrt(alpha) (1 - abar_prev) / (1 - abar).
-                        let ab_prev = if t > 0 {
-                            self.schedule.alpha_bars[t - 1]
-                        } else {
-                            1.0
-                        };
-                        let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
-                        let c0 = (ab_prev.sqrt() * beta / (1.0 - ab)) as f32;
-                        let ct = (alpha.sqrt() * (1.0 - ab_prev) / (1.0 - ab)) as f32;
-                        for (i, (x, e)) in x.iter_mut().zip(&e).enumerate() {
-                            let x0 = range.clip(i, (*x - e * se) * inv);
-                            *x = c0 * x0 + ct * *x;
-                        }
-                    } else {
-                        let c = (beta / (1.0 - ab).sqrt()) as f32;
-                        let inv = (1.0 / alpha.sqrt()) as f32;
-                        x.iter_mut()
-                            .zip(&e)
-                            .for_each(|(x, e)| *x = (*x - e * c) * inv);
-                    }
-                    if t > 0 {
-                        let var = beta * (1.0 - self.schedule.alpha_bars[t - 1]) / (1.0 - ab);
-                        let sd = var.sqrt() as f32;
-                        let z = normal_vec(&mut rng, count * w);
-                        x.iter_mut().zip(z).for_each(|(x, z)| *x += z * sd);
-                    }
-                }
+            cond.inpaint(&mut x, w);
+            let e = self.guided_noise(&x, t, &cond, request)?;
+            let noise = match request.sampler {
+                Sampler::Ddpm => self.ddpm_step(&mut x, &e, t, clip.as_ref()),
                 Sampler::Ddim { eta, .. } => {
-                    // x0 = (x_t - sqrt(1 - abar) e) / sqrt(abar);
-                    // x_prev = sqrt(abar_prev) x0 + sqrt(1 - abar_prev - sigma^2) e + sigma z.
-                    let prev = steps
-                        .get(k + 1)
-                        .map_or(1.0, |&p| self.schedule.alpha_bars[p]);
-                    let sigma = eta
-                        * ((1.0 - prev) / (1.0 - ab) * (1.0 - ab / prev))
-                            .max(0.0)
-                            .sqrt();
-                    let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
-                    let sp = prev.sqrt() as f32;
-                    let dir = (1.0 - prev - sigma * sigma).max(0.0).sqrt() as f32;
-                    if let Some(range) = &clip {
-                        // The noise re-derived from the clipped x0 keeps the DDIM step
-                        // consistent: e' = (x_t - sqrt(abar) x0) / sqrt(1 - abar).
-                        let (sa, inv_se) = (ab.sqrt() as f32, (1.0 / (1.0 - ab).sqrt()) as f32);
-                        for (i, (x, e)) in x.iter_mut().zip(&e).enumerate() {
-                            let x0 = range.clip(i, (*x - e * se) * inv);
-                            let e = (*x - sa * x0) * inv_se;
-                            *x = x0 * sp + e * dir;
-                        }
-                    } else {
-                        x.iter_mut()
-                            .zip(&e)
-                            .for_each(|(x, e)| *x = (*x - e * se) * inv * sp + e * dir);
-                    }
-                    if sigma > 0.0 {
-                        let z = normal_vec(&mut rng, count * w);
-                        let s = sigma as f32;
-                        x.iter_mut().zip(z).for_each(|(x, z)| *x += z * s);
-                    }
+                    let prev = steps.get(k + 1).map(|&p| self.schedule.alpha_bars[p]);
+                    self.ddim_step(&mut x, &e, t, prev, eta, clip.as_ref())
                 }
+            };
+            if let Some(sd) = noise {
+                let z = normal_vec(&mut rng, request.count * w);
+                x.iter_mut().zip(z).for_each(|(x, z)| *x += z * sd);
             }
         }
-        inpaint(&mut x);
+        cond.inpaint(&mut x, w);
         Ok(x.chunks_exact(w)
             .map(|r| {
                 let mut r: Vec<f64> = r.iter().map(|v| f64::from(*v)).collect();
                 m.normalizer.denormalize(&mut r);
-                r[..m.condition_dim].copy_from_slice(start);
+                r[..m.condition_dim].copy_from_slice(request.start);
                 r
             })
             .collect())
+    }
+
+    /// One DDPM step from diffusion step `t` on `x` with noise estimate `e`, x0 clipped to
+    /// `clip` if given; the standard deviation of the noise to add after it (None at t = 0).
+    fn ddpm_step(
+        &self,
+        x: &mut [f32],
+        e: &[f32],
+        t: usize,
+        clip: Option<&DataRange>,
+    ) -> Option<f32> {
+        // x_{t-1} = (x_t - beta / sqrt(1 - abar) e) / sqrt(alpha) + sigma z.
+        let ab = self.schedule.alpha_bars[t];
+        let (beta, alpha) = (self.schedule.betas[t], self.schedule.alphas[t]);
+        if let Some(range) = clip {
+            // The same mean from the clipped x0: the posterior
+            // c0 x0 + ct x_t, c0 = sqrt(abar_prev) beta / (1 - abar),
+            // ct = sqrt(alpha) (1 - abar_prev) / (1 - abar).
+            let ab_prev = if t > 0 {
+                self.schedule.alpha_bars[t - 1]
+            } else {
+                1.0
+            };
+            let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
+            let c0 = (ab_prev.sqrt() * beta / (1.0 - ab)) as f32;
+            let ct = (alpha.sqrt() * (1.0 - ab_prev) / (1.0 - ab)) as f32;
+            for (i, (x, e)) in x.iter_mut().zip(e).enumerate() {
+                let x0 = range.clip(i, (*x - e * se) * inv);
+                *x = c0 * x0 + ct * *x;
+            }
+        } else {
+            let c = (beta / (1.0 - ab).sqrt()) as f32;
+            let inv = (1.0 / alpha.sqrt()) as f32;
+            x.iter_mut()
+                .zip(e)
+                .for_each(|(x, e)| *x = (*x - e * c) * inv);
+        }
+        (t > 0).then(|| {
+            let var = beta * (1.0 - self.schedule.alpha_bars[t - 1]) / (1.0 - ab);
+            var.sqrt() as f32
+        })
+    }
+
+    /// One DDIM step from diffusion step `t` to the next visited one, whose alpha_bar is
+    /// `prev` (None: the end, alpha_bar 1), with stochasticity `eta` and x0 clipped to `clip`
+    /// if given; the standard deviation of the noise to add after it (None when sigma is 0).
+    fn ddim_step(
+        &self,
+        x: &mut [f32],
+        e: &[f32],
+        t: usize,
+        prev: Option<f64>,
+        eta: f64,
+        clip: Option<&DataRange>,
+    ) -> Option<f32> {
+        // x0 = (x_t - sqrt(1 - abar) e) / sqrt(abar);
+        // x_prev = sqrt(abar_prev) x0 + sqrt(1 - abar_prev - sigma^2) e + sigma z.
+        let ab = self.schedule.alpha_bars[t];
+        let prev = prev.unwrap_or(1.0);
+        let sigma = eta
+            * ((1.0 - prev) / (1.0 - ab) * (1.0 - ab / prev))
+                .max(0.0)
+                .sqrt();
+        let (se, inv) = ((1.0 - ab).sqrt() as f32, (1.0 / ab.sqrt()) as f32);
+        let sp = prev.sqrt() as f32;
+        let dir = (1.0 - prev - sigma * sigma).max(0.0).sqrt() as f32;
+        if let Some(range) = clip {
+            // The noise re-derived from the clipped x0 keeps the DDIM step
+            // consistent: e' = (x_t - sqrt(abar) x0) / sqrt(1 - abar).
+            let (sa, inv_se) = (ab.sqrt() as f32, (1.0 / (1.0 - ab).sqrt()) as f32);
+            for (i, (x, e)) in x.iter_mut().zip(e).enumerate() {
+                let x0 = range.clip(i, (*x - e * se) * inv);
+                let e = (*x - sa * x0) * inv_se;
+                *x = x0 * sp + e * dir;
+            }
+        } else {
+            x.iter_mut()
+                .zip(e)
+                .for_each(|(x, e)| *x = (*x - e * se) * inv * sp + e * dir);
+        }
+        (sigma > 0.0).then_some(sigma as f32)
     }
 }
 

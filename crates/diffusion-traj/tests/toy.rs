@@ -78,7 +78,7 @@ fn learns_both_modes_follows_the_context_and_inpaints_the_start() {
     let start = [0.1, -0.2];
     let tol = 0.15;
     let ddpm = model
-        .sample(&start, None, 400, Sampler::Ddpm, 1.0, 5)
+        .sample(&SampleRequest::new(&start, 400, Sampler::Ddpm, 5))
         .unwrap();
     let (on, a) = stats(&ddpm, tol);
     println!("no context, DDPM 256: on a line {on:.3}, goal A {a:.3}");
@@ -90,24 +90,22 @@ fn learns_both_modes_follows_the_context_and_inpaints_the_start() {
     assert!((a - 0.5).abs() <= 0.1, "DDPM: goal A {a}");
     for (ctx, want) in [([1.0, 0.0], 0usize), ([0.0, 1.0], 1)] {
         let s = model
-            .sample(&start, Some(&ctx), 200, Sampler::Ddpm, 1.0, 4)
+            .sample(&SampleRequest::new(&start, 200, Sampler::Ddpm, 4).with_context(&ctx, 1.0))
             .unwrap();
         let hit = s.iter().filter(|t| judge(t, tol).1 == want).count() as f64 / 200.0;
         println!("context {ctx:?}, DDPM 256: on the asked mode {hit:.3}");
         assert!(hit >= 0.95, "context {ctx:?}: {hit}");
     }
     let ddim = model
-        .sample(
+        .sample(&SampleRequest::new(
             &start,
-            None,
             400,
             Sampler::Ddim {
                 steps: 16,
                 eta: 0.0,
             },
-            1.0,
             3,
-        )
+        ))
         .unwrap();
     let (on_i, a_i) = stats(&ddim, tol);
     println!("no context, DDIM 16: on a line {on_i:.3}, goal A {a_i:.3}");
@@ -152,22 +150,14 @@ fn save_load_sample_is_identical_and_bad_files_are_errors() {
     let back = DiffusionModel::load(&dir).unwrap();
     let a = model
         .sample(
-            &[0.0, 0.0],
-            Some(&[1.0, 0.0]),
-            8,
-            Sampler::Ddim { steps: 8, eta: 0.5 },
-            1.5,
-            9,
+            &SampleRequest::new(&[0.0, 0.0], 8, Sampler::Ddim { steps: 8, eta: 0.5 }, 9)
+                .with_context(&[1.0, 0.0], 1.5),
         )
         .unwrap();
     let b = back
         .sample(
-            &[0.0, 0.0],
-            Some(&[1.0, 0.0]),
-            8,
-            Sampler::Ddim { steps: 8, eta: 0.5 },
-            1.5,
-            9,
+            &SampleRequest::new(&[0.0, 0.0], 8, Sampler::Ddim { steps: 8, eta: 0.5 }, 9)
+                .with_context(&[1.0, 0.0], 1.5),
         )
         .unwrap();
     assert_eq!(a, b);
@@ -267,24 +257,26 @@ fn bad_input_is_an_error() {
     )
     .unwrap();
     assert!(matches!(
-        model.sample(&[0.0], None, 4, Sampler::Ddpm, 1.0, 0),
+        model.sample(&SampleRequest::new(&[0.0], 4, Sampler::Ddpm, 0)),
         Err(DiffusionError::WrongLength {
             what: "start state",
             ..
         })
     ));
     assert!(matches!(
-        model.sample(&[0.0, 0.0], Some(&[1.0]), 4, Sampler::Ddpm, 1.0, 0),
+        model.sample(
+            &SampleRequest::new(&[0.0, 0.0], 4, Sampler::Ddpm, 0).with_context(&[1.0], 1.0)
+        ),
         Err(DiffusionError::WrongLength {
             what: "context",
             ..
         })
     ));
     assert!(model
-        .sample(&[0.0, 0.0], None, 0, Sampler::Ddpm, 1.0, 0)
+        .sample(&SampleRequest::new(&[0.0, 0.0], 0, Sampler::Ddpm, 0))
         .is_err());
     assert!(model
-        .sample(&[f64::NAN, 0.0], None, 1, Sampler::Ddpm, 1.0, 0)
+        .sample(&SampleRequest::new(&[f64::NAN, 0.0], 1, Sampler::Ddpm, 0))
         .is_err());
 }
 
@@ -337,7 +329,7 @@ fn clipping_needs_the_stored_data_range() {
         );
     }
     let sampled = model
-        .sample(&[0.0, 0.0], None, 3, Sampler::Ddpm, 1.0, 0)
+        .sample(&SampleRequest::new(&[0.0, 0.0], 3, Sampler::Ddpm, 0))
         .unwrap();
     assert_eq!(sampled.len(), 3);
     // Metadata written before the range was stored: clipping is an error naming it.
@@ -353,7 +345,7 @@ fn clipping_needs_the_stored_data_range() {
     let old = DiffusionModel::load(&dir).unwrap();
     assert!(old.metadata().normalizer.low.is_empty());
     let err = old
-        .sample(&[0.0, 0.0], None, 3, Sampler::Ddpm, 1.0, 0)
+        .sample(&SampleRequest::new(&[0.0, 0.0], 3, Sampler::Ddpm, 0))
         .unwrap_err();
     assert!(err.to_string().contains("clip_denoised"), "{err}");
     // Switched at sampling time: on is refused without the range, off samples.
@@ -363,7 +355,7 @@ fn clipping_needs_the_stored_data_range() {
     old.set_clip_denoised(false).unwrap();
     assert!(!old.metadata().config.clip_denoised);
     assert_eq!(
-        old.sample(&[0.0, 0.0], None, 3, Sampler::Ddpm, 1.0, 0)
+        old.sample(&SampleRequest::new(&[0.0, 0.0], 3, Sampler::Ddpm, 0))
             .unwrap()
             .len(),
         3
@@ -380,7 +372,7 @@ fn clipping_switched_on_at_sampling_keeps_samples_in_the_data_range() {
     assert!(model.metadata().config.clip_denoised);
     let n = model.metadata().normalizer.clone();
     let sampled = model
-        .sample(&[0.0, 0.0], None, 16, Sampler::Ddpm, 1.0, 0)
+        .sample(&SampleRequest::new(&[0.0, 0.0], 16, Sampler::Ddpm, 0))
         .unwrap();
     for s in &sampled {
         // The conditioned first values are replaced; the rest come from the last clipped x0.

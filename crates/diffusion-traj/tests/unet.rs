@@ -59,7 +59,7 @@ fn unet_learns_the_noise_samples_with_inpainting_and_round_trips() {
         eta: 0.0,
     };
     let samples = model
-        .sample(&start, Some(&[1.0, 0.0]), 16, ddim, 1.0, 3)
+        .sample(&SampleRequest::new(&start, 16, ddim, 3).with_context(&[1.0, 0.0], 1.0))
         .unwrap();
     assert_eq!(samples.len(), 16);
     for s in &samples {
@@ -78,7 +78,7 @@ fn unet_learns_the_noise_samples_with_inpainting_and_round_trips() {
     let back = DiffusionModel::load(&dir).unwrap();
     assert_eq!(back.metadata(), model.metadata());
     let again = back
-        .sample(&start, Some(&[1.0, 0.0]), 16, ddim, 1.0, 3)
+        .sample(&SampleRequest::new(&start, 16, ddim, 3).with_context(&[1.0, 0.0], 1.0))
         .unwrap();
     assert_eq!(again, samples);
     // An MLP's weights do not load as this U-Net.
@@ -116,14 +116,12 @@ fn unet_of_the_reference_shape_and_bad_configs() {
     .unwrap();
     let start: Vec<f64> = (0..16).map(|k| k as f64 * 0.01).collect();
     let out = model
-        .sample(
+        .sample(&SampleRequest::new(
             &start,
-            None,
             2,
             Sampler::Ddim { steps: 2, eta: 0.0 },
-            1.0,
             0,
-        )
+        ))
         .unwrap();
     assert_eq!(out.len(), 2);
     assert!(out

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use diffusion_traj::{DiffusionModel, Sampler};
+use diffusion_traj::{DiffusionModel, SampleRequest, Sampler};
 use hand_sim::TaskLayout;
 
 use crate::error::{file_error, Result, TaskError};
@@ -162,9 +162,10 @@ impl DiffusionPlanner {
     /// trajectories from `q0`, reproducible for `seed`.
     pub fn candidates(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Vec<Vec<TrajectoryRow>>> {
         let c = &self.config;
-        let samples = self
-            .model
-            .sample(q0, None, c.candidates, c.sampler, c.guidance, seed)?;
+        let samples = self.model.sample(&SampleRequest {
+            guidance: c.guidance,
+            ..SampleRequest::new(q0, c.candidates, c.sampler, seed)
+        })?;
         Ok(samples
             .iter()
             .map(|flat| TrajectoryRow::read_all(flat))

@@ -252,12 +252,18 @@ fn ms(since: Instant) -> f64 {
     since.elapsed().as_secs_f64() * 1e3
 }
 
-impl PoseEstimator for RegistrationPipeline {
-    fn estimate(&self, scan: &PointCloud, prior: Option<Isometry3<f64>>) -> Result<Estimate> {
-        let start = Instant::now();
-        let mut times = StageTimes::default();
+/// Where local refinement starts: the global estimate (or the prior) and RANSAC's runners-up.
+struct GlobalStart {
+    init: Isometry3<f64>,
+    alternatives: Vec<Isometry3<f64>>,
+    ransac_inliers: usize,
+    failed: bool,
+}
+
+impl RegistrationPipeline {
+    /// The scan downsampled, with normals towards the sensor; `Err` if too few points remain.
+    fn prepare_scan(&self, scan: &PointCloud, times: &mut StageTimes) -> Result<PointCloud> {
         let cfg = &self.config;
-        // Downsample, normals towards the sensor.
         let t = Instant::now();
         let mut down = voxel_downsample(scan, cfg.voxel)?;
         times.downsample_ms = ms(t);
@@ -271,66 +277,93 @@ impl PoseEstimator for RegistrationPipeline {
         let t = Instant::now();
         estimate_normals(&mut down, &cfg.normals, NormalOrientation::TowardsSensor)?;
         times.normals_ms = ms(t);
-        let target = self.target();
-        let prior_model_from_scan = prior.map(|p| p.inverse());
-        // Global registration (Eq. 7), blended with a prior (Eq. 8-9).
-        let mut ransac_inliers = 0;
-        let mut alternatives = Vec::new();
-        let mut global_failed = false;
-        let init = if prior_model_from_scan.is_some() && cfg.alpha == 0.0 {
-            prior_model_from_scan.unwrap_or_else(Isometry3::identity)
-        } else {
-            let t = Instant::now();
-            let features = compute_fpfh(&down, &cfg.fpfh)?;
-            times.fpfh_ms = ms(t);
-            let t = Instant::now();
-            let matches = match_features(&features, &self.model.features, cfg.ransac.mutual);
-            let global = ransac(&down.points, &target, &matches, &cfg.ransac)?;
-            times.ransac_ms = ms(t);
-            ransac_inliers = global.inliers;
-            alternatives = global.alternatives.clone();
-            match prior_model_from_scan {
-                Some(p) => blend_poses(&p, &global.transform, cfg.alpha),
-                None => {
-                    global_failed = global.status == RansacStatus::TooFewInliers;
-                    global.transform
-                }
-            }
-        };
-        // Local refinement: point-to-point, then point-to-plane (Eq. 10). Without a prior, a
-        // short point-to-point run from RANSAC's best and from each runner-up, scored by the
-        // truncated fit; the winner goes on.
+        Ok(down)
+    }
+
+    /// Global registration (Eq. 7), blended with a prior (Eq. 8-9); with a prior and alpha 0,
+    /// the prior alone.
+    fn global_start(
+        &self,
+        down: &PointCloud,
+        prior: Option<Isometry3<f64>>,
+        times: &mut StageTimes,
+    ) -> Result<GlobalStart> {
+        let cfg = &self.config;
+        if let (Some(p), true) = (prior, cfg.alpha == 0.0) {
+            return Ok(GlobalStart {
+                init: p,
+                alternatives: Vec::new(),
+                ransac_inliers: 0,
+                failed: false,
+            });
+        }
         let t = Instant::now();
-        let mut start_pose = init;
-        if prior_model_from_scan.is_none() && !alternatives.is_empty() {
-            let short = IcpConfig {
-                max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
-                ..cfg.coarse
-            };
-            // The hypotheses are independent: one per core, then the first lowest score.
-            let hypotheses: Vec<&Isometry3<f64>> =
-                std::iter::once(&init).chain(&alternatives).collect();
-            let runs: Vec<(f64, Isometry3<f64>)> = hypotheses
-                .par_iter()
-                .map(|hypothesis| {
-                    let run = icp(
-                        &down.points,
-                        &target,
-                        hypothesis,
-                        IcpMetric::PointToPoint,
-                        &short,
-                    )?;
-                    let s = truncated_score(&self.model.tree, &down.points, &run.transform, 0.004);
-                    Ok((s, run.transform))
-                })
-                .collect::<Result<_>>()?;
-            let mut best = f64::INFINITY;
-            for (s, t) in runs {
-                if s < best {
-                    (best, start_pose) = (s, t);
-                }
+        let features = compute_fpfh(down, &cfg.fpfh)?;
+        times.fpfh_ms = ms(t);
+        let t = Instant::now();
+        let matches = match_features(&features, &self.model.features, cfg.ransac.mutual);
+        let global = ransac(&down.points, &self.target(), &matches, &cfg.ransac)?;
+        times.ransac_ms = ms(t);
+        let (init, failed) = match prior {
+            Some(p) => (blend_poses(&p, &global.transform, cfg.alpha), false),
+            None => (
+                global.transform,
+                global.status == RansacStatus::TooFewInliers,
+            ),
+        };
+        Ok(GlobalStart {
+            init,
+            alternatives: global.alternatives.clone(),
+            ransac_inliers: global.inliers,
+            failed,
+        })
+    }
+
+    /// Without a prior: a short point-to-point run from RANSAC's best and from each
+    /// runner-up, one per core, scored by the truncated fit; the first lowest wins.
+    fn best_hypothesis(&self, down: &PointCloud, start: &GlobalStart) -> Result<Isometry3<f64>> {
+        let cfg = &self.config;
+        let short = IcpConfig {
+            max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
+            ..cfg.coarse
+        };
+        let target = self.target();
+        let hypotheses: Vec<&Isometry3<f64>> = std::iter::once(&start.init)
+            .chain(&start.alternatives)
+            .collect();
+        let runs: Vec<(f64, Isometry3<f64>)> = hypotheses
+            .par_iter()
+            .map(|hypothesis| {
+                let run = icp(
+                    &down.points,
+                    &target,
+                    hypothesis,
+                    IcpMetric::PointToPoint,
+                    &short,
+                )?;
+                let s = truncated_score(&self.model.tree, &down.points, &run.transform, 0.004);
+                Ok((s, run.transform))
+            })
+            .collect::<Result<_>>()?;
+        let (mut best, mut pose) = (f64::INFINITY, start.init);
+        for (s, t) in runs {
+            if s < best {
+                (best, pose) = (s, t);
             }
         }
+        Ok(pose)
+    }
+
+    /// Point-to-point then point-to-plane ICP from `start_pose` (Eq. 10), then the axis sweep
+    /// if configured.
+    fn refine(
+        &self,
+        down: &PointCloud,
+        start_pose: &Isometry3<f64>,
+        times: &mut StageTimes,
+    ) -> Result<IcpResult> {
+        let cfg = &self.config;
+        let target = self.target();
         // With a sweep to follow (it reruns the full coarse stage) a short run is enough here.
         let first = match cfg.axis_sweep {
             Some(_) => IcpConfig {
@@ -339,16 +372,17 @@ impl PoseEstimator for RegistrationPipeline {
             },
             None => cfg.coarse,
         };
+        let t = Instant::now();
         let coarse = icp(
             &down.points,
             &target,
-            &start_pose,
+            start_pose,
             IcpMetric::PointToPoint,
             &first,
         )?;
-        times.icp_coarse_ms = ms(t);
+        times.icp_coarse_ms += ms(t);
         let t = Instant::now();
-        let mut fine: IcpResult = icp(
+        let mut fine = icp(
             &down.points,
             &target,
             &coarse.transform,
@@ -377,12 +411,31 @@ impl PoseEstimator for RegistrationPipeline {
             )?;
             times.axis_sweep_ms = ms(t);
         }
+        Ok(fine)
+    }
+}
+
+impl PoseEstimator for RegistrationPipeline {
+    fn estimate(&self, scan: &PointCloud, prior: Option<Isometry3<f64>>) -> Result<Estimate> {
+        let start = Instant::now();
+        let mut times = StageTimes::default();
+        let down = self.prepare_scan(scan, &mut times)?;
+        let prior_model_from_scan = prior.map(|p| p.inverse());
+        let global = self.global_start(&down, prior_model_from_scan, &mut times)?;
+        let t = Instant::now();
+        let start_pose = if prior_model_from_scan.is_none() && !global.alternatives.is_empty() {
+            self.best_hypothesis(&down, &global)?
+        } else {
+            global.init
+        };
+        times.icp_coarse_ms = ms(t);
+        let fine = self.refine(&down, &start_pose, &mut times)?;
         times.total_ms = ms(start);
-        let status = if global_failed {
+        let status = if global.failed {
             EstimateStatus::GlobalRegistrationFailed
         } else if !fine.converged {
             EstimateStatus::NotConverged
-        } else if fine.fitness.is_nan() || fine.fitness < cfg.min_fitness {
+        } else if fine.fitness.is_nan() || fine.fitness < self.config.min_fitness {
             EstimateStatus::PoorFit
         } else {
             EstimateStatus::Ok
@@ -392,7 +445,7 @@ impl PoseEstimator for RegistrationPipeline {
             model_from_scan: fine.transform,
             fitness: fine.fitness,
             inlier_rmse: fine.inlier_rmse,
-            ransac_inliers,
+            ransac_inliers: global.ransac_inliers,
             status,
             stage_ms: times,
         })

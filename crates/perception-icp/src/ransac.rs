@@ -93,6 +93,46 @@ pub fn ransac(
     matches: &[(usize, usize)],
     config: &RansacConfig,
 ) -> Result<RansacResult> {
+    check_config(config, matches.len())?;
+    let d2 = config.max_correspondence_distance.powi(2);
+    let count = |t: &Isometry3<f64>| {
+        matches
+            .iter()
+            .filter(|(i, j)| (t * source[*i] - target.points[*j]).norm_squared() <= d2)
+            .count()
+    };
+    let (top, done) = search(source, target.points, matches, config, &count);
+    let best = top.first().copied();
+    let alternatives: Vec<Isometry3<f64>> = top.iter().skip(1).map(|(_, t)| *t).collect();
+    let (inliers, t) = best.unwrap_or((0, Isometry3::identity()));
+    // Refine on all inlier correspondences.
+    let inlier_pairs: Vec<(&Point3<f64>, &Point3<f64>)> = matches
+        .iter()
+        .filter(|(i, j)| (t * source[*i] - target.points[*j]).norm_squared() <= d2)
+        .map(|(i, j)| (&source[*i], &target.points[*j]))
+        .collect();
+    let refined = kabsch(inlier_pairs.iter().copied())
+        .filter(|r| count(r) >= inliers)
+        .unwrap_or(t);
+    let (fitness, inlier_rmse) = fit(source, target, &refined, config);
+    let status = if inliers.max(count(&refined)) >= config.min_inliers.max(3) {
+        RansacStatus::Success
+    } else {
+        RansacStatus::TooFewInliers
+    };
+    Ok(RansacResult {
+        transform: refined,
+        inliers: count(&refined),
+        fitness,
+        inlier_rmse,
+        iterations: done,
+        status,
+        alternatives,
+    })
+}
+
+/// `Err` naming the first setting out of range, or too few correspondences (`matches`).
+fn check_config(config: &RansacConfig, matches: usize) -> Result<()> {
     check_positive(
         "max_correspondence_distance",
         config.max_correspondence_distance,
@@ -111,20 +151,26 @@ pub fn ransac(
             reason: "must be in (0, 1)",
         });
     }
-    if matches.len() < config.ransac_n {
+    if matches < config.ransac_n {
         return Err(PerceptionError::TooFewPoints {
             what: "RANSAC correspondences",
-            got: matches.len(),
+            got: matches,
             needed: config.ransac_n,
         });
     }
-    let d2 = config.max_correspondence_distance.powi(2);
-    let count = |t: &Isometry3<f64>| {
-        matches
-            .iter()
-            .filter(|(i, j)| (t * source[*i] - target.points[*j]).norm_squared() <= d2)
-            .count()
-    };
+    Ok(())
+}
+
+/// The hypothesis loop: batches of `BATCH` hypotheses on each of `GENERATORS` seeded
+/// generators in parallel, until the iteration count that [`RansacConfig::confidence`] asks or
+/// the cap; the best distinct hypotheses by `count` (most inliers first) and the iterations.
+fn search(
+    source: &[Point3<f64>],
+    target: &[Point3<f64>],
+    matches: &[(usize, usize)],
+    config: &RansacConfig,
+    count: &(dyn Fn(&Isometry3<f64>) -> usize + Sync),
+) -> (Vec<(usize, Isometry3<f64>)>, usize) {
     let keep = config.alternatives + 1;
     let mut top: Vec<(usize, Isometry3<f64>)> = Vec::new();
     let mut needed = config.max_iterations;
@@ -139,7 +185,7 @@ pub fn ransac(
                 );
                 let mut local: Vec<(usize, Isometry3<f64>)> = Vec::new();
                 for _ in 0..BATCH {
-                    if let Some(t) = hypothesis(source, target.points, matches, config, &mut rng) {
+                    if let Some(t) = hypothesis(source, target, matches, config, &mut rng) {
                         insert_distinct(&mut local, (count(&t), t), keep);
                     }
                 }
@@ -158,23 +204,22 @@ pub fn ransac(
             needed = iterations_needed(*n as f64 / matches.len() as f64, config);
         }
     }
-    let best = top.first().copied();
-    let alternatives: Vec<Isometry3<f64>> = top.iter().skip(1).map(|(_, t)| *t).collect();
-    let (inliers, t) = best.unwrap_or((0, Isometry3::identity()));
-    // Refine on all inlier correspondences.
-    let inlier_pairs: Vec<(&Point3<f64>, &Point3<f64>)> = matches
-        .iter()
-        .filter(|(i, j)| (t * source[*i] - target.points[*j]).norm_squared() <= d2)
-        .map(|(i, j)| (&source[*i], &target.points[*j]))
-        .collect();
-    let refined = kabsch(inlier_pairs.iter().copied())
-        .filter(|r| count(r) >= inliers)
-        .unwrap_or(t);
+    (top, done)
+}
+
+/// Fitness (share of source points with a target point within the gate) and inlier RMSE of
+/// `transform`.
+fn fit(
+    source: &[Point3<f64>],
+    target: &IcpTarget<'_>,
+    transform: &Isometry3<f64>,
+    config: &RansacConfig,
+) -> (f64, f64) {
     let mut pairs = Vec::new();
     correspondences(
         source,
         target,
-        &refined,
+        transform,
         config.max_correspondence_distance,
         &mut pairs,
     );
@@ -184,20 +229,7 @@ pub fn ransac(
     } else {
         (pairs.iter().map(|p| p.2).sum::<f64>() / pairs.len() as f64).sqrt()
     };
-    let status = if inliers.max(count(&refined)) >= config.min_inliers.max(3) {
-        RansacStatus::Success
-    } else {
-        RansacStatus::TooFewInliers
-    };
-    Ok(RansacResult {
-        transform: refined,
-        inliers: count(&refined),
-        fitness,
-        inlier_rmse,
-        iterations: done,
-        status,
-        alternatives,
-    })
+    (fitness, inlier_rmse)
 }
 
 /// Inserts a hypothesis into a list sorted by inliers (most first), replacing a similar one

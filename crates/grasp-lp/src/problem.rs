@@ -81,9 +81,7 @@ fn facet_rows(
 
 pub(crate) fn build(grasp: &Grasp, config: &MarginConfig) -> ProblemData {
     let n = grasp.contacts.len();
-    let m = grasp.environment.len();
-    let eta = 3 * (n + m);
-    let w = wrench_rows(config.wrench_space);
+    let eta = 3 * (n + grasp.environment.len());
     let lp = config.formulation == Formulation::Lp;
     let mut bld = Builder {
         row: 0,
@@ -100,8 +98,46 @@ pub(crate) fn build(grasp: &Grasp, config: &MarginConfig) -> ProblemData {
         .iter()
         .map(|c| contact_frame(&c.normal))
         .collect();
+    balance_rows(&mut bld, grasp, config);
+    let eq_rows = bld.row;
+    hand_contact_rows(&mut bld, &frames, config, eta, lp);
+    environment_rows(&mut bld, &env_frames, grasp, config, lp);
+    // eta >= 0 (with an external wrench a negative eta would admit pulling forces); then
+    // n . lambda >= 0 follows from n . lambda >= eta.
+    bld.triplets.push((bld.row, eta, -1.0));
+    bld.b.push(0.0);
+    bld.row += 1;
+    let nonneg_rows = bld.row - eq_rows;
+    let mut cones = vec![
+        SupportedConeT::ZeroConeT(eq_rows),
+        SupportedConeT::NonnegativeConeT(nonneg_rows),
+    ];
+    if !lp {
+        // (a n . lambda - eta, b t1 . lambda, b t2 . lambda) in the second-order cone.
+        let (a, bt) = config.cone_coefficients(config.mu);
+        for (i, frame) in frames.iter().enumerate() {
+            second_order_rows(&mut bld, 3 * i, frame, a, bt, Some(eta));
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+        }
+        for (e, (frame, contact)) in env_frames.iter().zip(&grasp.environment).enumerate() {
+            let (ae, be) = config.cone_coefficients(contact.mu);
+            second_order_rows(&mut bld, 3 * (n + e), frame, ae, be, None);
+            cones.push(SupportedConeT::SecondOrderConeT(3));
+        }
+    }
+    ProblemData {
+        rows: bld.row,
+        vars: eta + 1,
+        triplets: bld.triplets,
+        b: bld.b,
+        cones,
+    }
+}
 
-    // Balance: G lambda + G_env lambda_env = -w_ext.
+/// The balance rows: G lambda + G_env lambda_env = -w_ext (the full LP's G lambda = 0, with
+/// environment contacts and an external wrench).
+fn balance_rows(bld: &mut Builder, grasp: &Grasp, config: &MarginConfig) {
+    let w = wrench_rows(config.wrench_space);
     let blocks: Vec<_> = grasp
         .contacts
         .iter()
@@ -123,9 +159,16 @@ pub(crate) fn build(grasp: &Grasp, config: &MarginConfig) -> ProblemData {
         bld.b.push(-ext);
         bld.row += 1;
     }
-    let eq_rows = bld.row;
+}
 
-    // Hand contacts: F_i lambda_i >= eta (Eq. 18), n . lambda >= eta, n . lambda <= n_f (Eq. 20).
+/// Hand contacts: F_i lambda_i >= eta (Eq. 18), n . lambda >= eta, n . lambda <= n_f (Eq. 20).
+fn hand_contact_rows(
+    bld: &mut Builder,
+    frames: &[Matrix3<f64>],
+    config: &MarginConfig,
+    eta: usize,
+    lp: bool,
+) {
     let (a, bt) = config.cone_coefficients(config.mu);
     for (i, frame) in frames.iter().enumerate() {
         let normal = frame.column(2).into_owned();
@@ -143,7 +186,17 @@ pub(crate) fn build(grasp: &Grasp, config: &MarginConfig) -> ProblemData {
         }
         bld.row(3 * i, &normal, None, config.max_normal_force);
     }
-    // Environment contacts: their own cones, no margin.
+}
+
+/// Environment contacts: their own cones, no margin, an optional normal-force bound.
+fn environment_rows(
+    bld: &mut Builder,
+    env_frames: &[Matrix3<f64>],
+    grasp: &Grasp,
+    config: &MarginConfig,
+    lp: bool,
+) {
+    let n = grasp.contacts.len();
     for (e, (frame, contact)) in env_frames.iter().zip(&grasp.environment).enumerate() {
         let var = 3 * (n + e);
         let normal = frame.column(2).into_owned();
@@ -157,36 +210,6 @@ pub(crate) fn build(grasp: &Grasp, config: &MarginConfig) -> ProblemData {
         if let Some(bound) = contact.max_normal_force {
             bld.row(var, &normal, None, bound);
         }
-    }
-    // eta >= 0 (with an external wrench a negative eta would admit pulling forces); then
-    // n . lambda >= 0 follows from n . lambda >= eta.
-    bld.triplets.push((bld.row, eta, -1.0));
-    bld.b.push(0.0);
-    bld.row += 1;
-    let nonneg_rows = bld.row - eq_rows;
-
-    let mut cones = vec![
-        SupportedConeT::ZeroConeT(eq_rows),
-        SupportedConeT::NonnegativeConeT(nonneg_rows),
-    ];
-    if !lp {
-        // (a n . lambda - eta, b t1 . lambda, b t2 . lambda) in the second-order cone.
-        for (i, frame) in frames.iter().enumerate() {
-            second_order_rows(&mut bld, 3 * i, frame, a, bt, Some(eta));
-            cones.push(SupportedConeT::SecondOrderConeT(3));
-        }
-        for (e, (frame, contact)) in env_frames.iter().zip(&grasp.environment).enumerate() {
-            let (ae, be) = config.cone_coefficients(contact.mu);
-            second_order_rows(&mut bld, 3 * (n + e), frame, ae, be, None);
-            cones.push(SupportedConeT::SecondOrderConeT(3));
-        }
-    }
-    ProblemData {
-        rows: bld.row,
-        vars: eta + 1,
-        triplets: bld.triplets,
-        b: bld.b,
-        cones,
     }
 }
 

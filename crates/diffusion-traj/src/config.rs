@@ -21,7 +21,6 @@ pub struct ModelConfig {
     /// MLP sizes (the denoiser unless `unet` is set).
     pub mlp: MlpConfig,
     /// Use the temporal U-Net denoiser with these sizes instead of the MLP (default none).
-    #[serde(default)]
     pub unet: Option<UNetConfig>,
     /// Probability of dropping the context in training, for classifier-free guidance (0.1).
     pub context_dropout: f64,
@@ -29,15 +28,12 @@ pub struct ModelConfig {
     /// the network learns only the residual noise (default false). For unit-variance data it
     /// is the optimal epsilon at every t; it matters when the trajectory has more values than
     /// the MLP's hidden width, which cannot pass x_t through at high noise levels.
-    #[serde(default)]
     pub gaussian_skip: bool,
     /// Seed of the initial weights (default 0).
-    #[serde(default)]
     pub init_seed: u64,
     /// At every sampling step, clip the predicted clean trajectory x0 to the training data's
     /// range, dimension by dimension (the normalised minimum and maximum stored in the
     /// [`Normalizer`]; diffusers' `clip_sample`, per dimension instead of [-1, 1]).
-    #[serde(default)]
     pub clip_denoised: bool,
 }
 

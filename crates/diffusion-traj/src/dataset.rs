@@ -105,12 +105,9 @@ pub struct Normalizer {
     pub mean: Vec<f64>,
     /// Standard deviation per value of a step (dim), at least [`MIN_STD`].
     pub std: Vec<f64>,
-    /// Smallest normalised value per value of a step (dim) in the fitted data; empty in
-    /// metadata written before it was stored.
-    #[serde(default)]
+    /// Smallest normalised value per value of a step (dim) in the fitted data.
     pub low: Vec<f64>,
-    /// Largest normalised value per value of a step (dim); empty likewise.
-    #[serde(default)]
+    /// Largest normalised value per value of a step (dim).
     pub high: Vec<f64>,
 }
 
@@ -148,8 +145,8 @@ impl Normalizer {
         }
     }
 
-    /// `Err` naming the first field that does not fit `dim` values per step: `mean` and `std`
-    /// of length `dim`, `low` and `high` of length `dim` (or both empty), every value finite,
+    /// `Err` naming the first field that does not fit `dim` values per step: `mean`, `std`,
+    /// `low` and `high` of length `dim`, every value finite,
     /// every std at least [`MIN_STD`] and every `low` at most its `high`.
     pub fn validate(&self, dim: usize) -> Result<()> {
         let fields: [(&'static str, &Vec<f64>); 4] = [
@@ -158,9 +155,8 @@ impl Normalizer {
             ("normalizer low", &self.low),
             ("normalizer high", &self.high),
         ];
-        for (i, (what, v)) in fields.into_iter().enumerate() {
-            let optional = i >= 2 && self.low.is_empty() && self.high.is_empty();
-            if v.len() != dim && !optional {
+        for (what, v) in fields {
+            if v.len() != dim {
                 return Err(DiffusionError::WrongLength {
                     what,
                     expected: dim,

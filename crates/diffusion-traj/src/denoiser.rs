@@ -29,7 +29,6 @@ pub struct MlpConfig {
     /// data's span, which a network narrower than the trajectory cannot pass through its
     /// hidden layers; this map can (a projection off that span). Costs one width x width
     /// product per call.
-    #[serde(default)]
     pub linear_skip: bool,
 }
 

@@ -332,7 +332,7 @@ fn clipping_needs_the_stored_data_range() {
         .sample(&SampleRequest::new(&[0.0, 0.0], 3, Sampler::Ddpm, 0))
         .unwrap();
     assert_eq!(sampled.len(), 3);
-    // Metadata written before the range was stored: clipping is an error naming it.
+    // Metadata without the range (written before it was stored) is refused at load.
     let dir = std::env::temp_dir().join(format!("diffusion-clip-{}", std::process::id()));
     model.save(&dir).unwrap();
     let path = dir.join("model.json");
@@ -342,24 +342,8 @@ fn clipping_needs_the_stored_data_range() {
     normalizer.remove("low");
     normalizer.remove("high");
     std::fs::write(&path, meta.to_string()).unwrap();
-    let old = DiffusionModel::load(&dir).unwrap();
-    assert!(old.metadata().normalizer.low.is_empty());
-    let err = old
-        .sample(&SampleRequest::new(&[0.0, 0.0], 3, Sampler::Ddpm, 0))
-        .unwrap_err();
-    assert!(err.to_string().contains("clip_denoised"), "{err}");
-    // Switched at sampling time: on is refused without the range, off samples.
-    let mut old = old;
-    let err = old.set_clip_denoised(true).unwrap_err();
-    assert!(err.to_string().contains("clip_denoised"), "{err}");
-    old.set_clip_denoised(false).unwrap();
-    assert!(!old.metadata().config.clip_denoised);
-    assert_eq!(
-        old.sample(&SampleRequest::new(&[0.0, 0.0], 3, Sampler::Ddpm, 0))
-            .unwrap()
-            .len(),
-        3
-    );
+    let err = DiffusionModel::load(&dir).unwrap_err().to_string();
+    assert!(err.contains("model.json") && err.contains("low"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -238,7 +238,7 @@ fn step_record(
         yaw_error: yaw_error.clamp(-half, half),
         yaw_change: after.q[TaskLayout::YAW] - before.q[TaskLayout::YAW],
         contacts_held: world.contacts().map(|c| c.in_contact),
-        normal_forces: Some(world.contacts().map(|c| c.normal_force)),
+        normal_forces: world.contacts().map(|c| c.normal_force),
         dropped: status != WorldStatus::Ok,
         handle_top_offset: world.handle_top_offset(),
         hand_q: after.q[..HAND_TASK_DOF].to_vec(),

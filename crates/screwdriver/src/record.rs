@@ -40,9 +40,8 @@ pub struct StepRecord {
     /// Which fingertips (index, middle, thumb) touch the screwdriver after the step.
     pub contacts_held: [bool; 3],
     /// Each fingertip's normal force on the screwdriver after the step (N; index, middle,
-    /// thumb). None in records written before it was recorded.
-    #[serde(default)]
-    pub normal_forces: Option<[f64; 3]>,
+    /// thumb).
+    pub normal_forces: [f64; 3],
     /// Whether the screwdriver dropped or tipped (handle top > 0.02 m from nominal).
     pub dropped: bool,
     /// Handle-top distance from nominal after the step (m).

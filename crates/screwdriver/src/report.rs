@@ -34,7 +34,7 @@ pub struct MethodSummary {
     /// Share of (step, fingertip) pairs in contact after the step.
     pub contacts_held: f64,
     /// Mean fingertip normal force after each step, over every (step, fingertip) pair (N;
-    /// NaN for records without forces).
+    /// NaN without steps).
     pub grip_n: f64,
     /// 95th percentile of the same forces (N).
     pub grip_p95_n: f64,
@@ -201,11 +201,7 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
     let base_mean = mean(&paired.iter().map(|p| p.1).collect::<Vec<_>>());
     let wins = paired.iter().filter(|(m, b)| m > b).count();
     let steps: Vec<&crate::record::StepRecord> = eps.iter().flat_map(|e| &e.steps).collect();
-    let forces: Vec<f64> = steps
-        .iter()
-        .filter_map(|s| s.normal_forces)
-        .flatten()
-        .collect();
+    let forces: Vec<f64> = steps.iter().flat_map(|s| s.normal_forces).collect();
     let stage = |f: &dyn Fn(&crate::record::StageMs) -> f64| {
         median(steps.iter().map(|s| f(&s.ms)).collect())
     };

@@ -280,24 +280,6 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
             m.grip_p95_n
         );
     }
-    // Records from before the forces were recorded read, and their grip is shown as "-".
-    let mut old = all.clone();
-    for t in &mut old {
-        for e in &mut t.episodes {
-            for st in &mut e.steps {
-                st.normal_forces = None;
-            }
-        }
-    }
-    let line = serde_json::to_string(&old[0])
-        .unwrap()
-        .replace(",\"normal_forces\":null", "");
-    assert!(!line.contains("normal_forces"));
-    let reread: screwdriver::TrialRecord = serde_json::from_str(&line).unwrap();
-    assert_eq!(reread, old[0]);
-    let old_summary = summarise(&old, &methods).unwrap();
-    assert!(old_summary.methods[0].grip_n.is_nan());
-    assert!(old_summary.markdown().contains("| -, - |"));
     let figures = write_figures(&all, &methods, &dir).unwrap();
     assert!(figures
         .iter()

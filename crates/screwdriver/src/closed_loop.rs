@@ -73,13 +73,10 @@ impl LoopConfig {
     }
 }
 
-/// The default of [`LoopConfig::press_depth_m`] (m): the demonstrations' 8 N grip
+/// The default of [`LoopConfig::press_depth_m`] (m; 4 mm): the demonstrations' 8 N grip
 /// ([`ExpertConfig::grip_force_n`]) over the fingertip normal stiffness the hand's joint PD
-/// gives at settled grasps (1,500-2,400 N/m, [`ds_attractor::pd_compliance`]). On 120
-/// validation trials (seed 5000; docs/RESULTS.md) with the shipped model, depths of 0, 2, 4
-/// and 6 mm turned 1.104, 1.110, 1.151 and 1.198 rad (baseline 1.098), with drops of 17.5%,
-/// 20.0%, 23.3% and 41.7%. With the previous model (no linear skip), 1-8 mm turned 0.780 to
-/// 0.949 rad, with drops rising from 49% to 77%.
+/// gives at settled grasps (1,500-2,400 N/m, [`ds_attractor::pd_compliance`]). The depths
+/// tried on the validation trials are in docs/RESULTS.md ("Validation").
 pub const PRESS_DEPTH: f64 = 0.004;
 
 /// Runs episodes of any method against one planner.

@@ -22,14 +22,12 @@ pub struct LpDsConfig {
     /// How the LP's forces become offsets, K_x^-1 of Eq. 22 (default [`Compliance::Hand`]
     /// with hand-sim's joint stiffness, 30 N m/rad).
     pub compliance: Compliance,
-    /// K_x of Eq. 21 for [`Compliance::Constant`] (default 3000, 6000 N/m: the paper's 300,
-    /// 600 times 10, the ratio of our joint PD stiffness, 30, to the reference's 3.0). K_x is
-    /// the fingertip stiffness the attractor offset is divided by, so it has to be the
-    /// stiffness the hand's PD gives the fingertip for the offset to press with the LP's
-    /// force; with the paper's values our 10x stiffer hand pressed about 10x harder. Over 120
-    /// trials (seed 0; with x^(1) the planned fingertip, before the tracker's keep margin, the
-    /// baseline at 0.502 rad) the paper's values gave lp-ds 0.372 rad turned with 91.7% drops,
-    /// x3 gave 0.478 (69.2%), x10 0.481 (65.8%).
+    /// K_x of Eq. 21 for [`Compliance::Constant`] (N/m, tangential and normal; default 3000,
+    /// 6000: the paper's 300, 600 times 10, the ratio of our joint PD stiffness, 30 N m/rad,
+    /// to the reference's 3.0). K_x is the fingertip stiffness the attractor offset is divided
+    /// by, so it has to be the stiffness the hand's PD gives the fingertip for the offset to
+    /// press with the LP's force (docs/RESULTS.md, "LP + DS"; the trials behind the factor in
+    /// docs/notes/2026-12-17-earlier-models.md).
     pub stiffness: ContactStiffness,
     /// The DS (default: the reference's k 1, d_max 0.05 m, k_rbf 15).
     pub ds: PassiveDsConfig,

@@ -69,11 +69,10 @@ pub struct PoseTracker {
     previous: Option<(Isometry3<f64>, f64)>,
 }
 
-/// [`AxisSweep::keep_margin`] of the tracking estimates: a sweep candidate must score 10%
-/// below ICP from the previous estimate to replace it, so a hand hiding the nub does not flip
-/// the yaw to a near-tie. Over the three paper methods' 120 trials (seed 0) the mean yaw
-/// error was 3.39 deg without it (95th percentile 19.7 deg); margins 0.05, 0.10, 0.15 and 0.25
-/// gave 2.80, 2.75, 3.34 and 8.32 deg (95th 12.6, 12.1, 14.1, 63.1).
+/// [`AxisSweep::keep_margin`] of the tracking estimates (a share of the score; default 0.1): a
+/// sweep candidate must score 10% below ICP from the previous estimate to replace it, so a
+/// hand hiding the nub does not flip the yaw to a near-tie (the margins tried:
+/// docs/notes/2026-12-17-earlier-models.md).
 pub const TRACKING_KEEP_MARGIN: f64 = 0.1;
 
 /// The tracker's two registration pipelines, prepared once from the screwdriver's model
@@ -114,9 +113,8 @@ pub const MAX_TILT: f64 = 0.5;
 
 /// Smallest fitness (the share of the observed points with a model point within the fine
 /// ICP distance) a first global estimate may have before the upright prior is tried too; the
-/// better-fitting of the two is kept. First frames of 120 validation trials (seeds 5000-5119)
-/// had fitness 0.15 and 0.16 where registration failed (49 and 10 deg off) and 0.48 or more
-/// otherwise.
+/// better-fitting of the two is kept (default 0.3, between the failed and the good first
+/// frames of the validation trials; docs/notes/2026-12-17-earlier-models.md).
 pub const MIN_FITNESS: f64 = 0.3;
 
 /// The angle between the object's axis and the world's vertical (rad).

@@ -2,7 +2,7 @@
 //! demonstrations' start states, the 16 candidates' predicted turn per step against the
 //! demonstration's, and the chosen plan's actions against the demonstration's.
 //!
-//! `cargo run --release -p screwdriver --example plan_quality -- [DEMOS] [MODEL_DIR] [N]`
+//! `cargo run --release --example plan_quality_against_demos -- [DEMOS] [MODEL_DIR] [N]`
 
 use screwdriver::layout::{TrajectoryRow, HORIZON};
 use screwdriver::{default_model_dir, DemoFile, DiffusionPlanner, PlannerConfig};

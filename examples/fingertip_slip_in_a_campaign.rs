@@ -1,6 +1,6 @@
 //! How far each fingertip slides on the handle in a step, from a campaign's records.
 //!
-//! `cargo run --release -p screwdriver --example contact_slip -- DIR [METHOD]` (default
+//! `cargo run --release --example fingertip_slip_in_a_campaign -- DIR [METHOD]` (default
 //! baseline) reads `DIR/trials.jsonl` and, for every step k >= 1 that is followed by another
 //! and whose fingertip touches before and after it, takes the contact point c at the start
 //! (the measured joints after step k - 1, the true pose before step k) and carries it two ways

@@ -1,6 +1,6 @@
 //! Prints the expert's steps for one seed: yaw, contacts, LP margin, IK convergence.
 //!
-//! `cargo run --release -p screwdriver --example expert_trace -- SEED`
+//! `cargo run --release --example expert_steps_of_a_seed -- SEED`
 
 use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout};

@@ -1,7 +1,7 @@
 //! Samples plans for the first demonstration's start state and prints their actions and yaw
 //! beside the demonstration's (a check of the trained model).
 //!
-//! `cargo run --release -p screwdriver --example plan_inspect -- [DEMOS] [MODEL_DIR]`
+//! `cargo run --release --example plans_beside_demos -- [DEMOS] [MODEL_DIR]`
 
 use screwdriver::layout::TrajectoryRow;
 use screwdriver::{default_model_dir, DemoFile, DiffusionPlanner, Planner, PlannerConfig};

@@ -104,10 +104,10 @@ fn unique(path: &Path, mut lines: Vec<(usize, TrialRecord)>) -> Result<Vec<Trial
     Ok(out.into_iter().map(|(_, t)| t).collect())
 }
 
-/// Reads the trials recorded in `path`, sorted by trial index, each once (see [`unique`]); a
-/// last line cut by a kill is skipped (that trial runs again on resume). `Err` naming the file
-/// if it cannot be read, if an earlier line is not a trial, or if a trial is recorded twice
-/// with different outcomes.
+/// Reads the trials recorded in `path`, sorted by trial index, each once (a trial recorded
+/// twice with the same outcome counts once); a last line cut by a kill is skipped (that trial
+/// runs again on resume). `Err` naming the file if it cannot be read, if an earlier line is
+/// not a trial, or if a trial is recorded twice with different outcomes.
 pub fn read_trials(path: &Path) -> Result<Vec<TrialRecord>> {
     let text = std::fs::read_to_string(path).map_err(|e| file_error(path, e))?;
     let (lines, _) = parse(path, &text)?;

@@ -75,9 +75,6 @@ pub struct TrainConfig {
     pub seed: u64,
     /// Save the EMA model here (atomically) at every best validation (default none).
     pub checkpoint: Option<std::path::PathBuf>,
-    /// Show a progress bar (indicatif, on stderr) with the loss and the best validation loss
-    /// (default false; hidden anyway when stderr is not a terminal).
-    pub progress: bool,
 }
 
 impl Default for TrainConfig {
@@ -93,7 +90,6 @@ impl Default for TrainConfig {
             validation_fraction: 0.1,
             seed: 0,
             checkpoint: None,
-            progress: false,
         }
     }
 }

@@ -27,4 +27,5 @@ pub use error::{DiffusionError, Result};
 pub use model::DiffusionModel;
 pub use sampling::SampleRequest;
 pub use schedule::{NoiseSchedule, ScheduleKind, MAX_DIFFUSION_STEPS};
+pub use training::TrainProgress;
 pub use unet::{UNetConfig, UNetDenoiser};

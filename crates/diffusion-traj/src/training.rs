@@ -14,6 +14,29 @@ use crate::error::{DiffusionError, Result};
 use crate::model::Network;
 use crate::model::{copy_vars, normal_vec, DiffusionModel};
 
+/// Where training stands after an optimiser step, for a progress display.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrainProgress {
+    /// Steps done.
+    pub step: usize,
+    /// Steps asked for ([`TrainConfig::steps`]).
+    pub steps: usize,
+    /// This step's training loss.
+    pub loss: f64,
+    /// The best validation loss so far (None before the first validation).
+    pub best_validation: Option<f64>,
+}
+
+/// What a validation did to the run.
+enum Validated {
+    /// The EMA model is the best so far (and was checkpointed if asked).
+    Improved,
+    /// No better; keep going.
+    Stalled,
+    /// No better for `patience` validations: stop early.
+    Stop,
+}
+
 impl DiffusionModel {
     /// Trains on `data` (split into training and validation by the config). `Err` if the data
     /// does not match the model's shapes or a parameter is invalid.
@@ -21,6 +44,17 @@ impl DiffusionModel {
         &mut self,
         data: &TrajectoryDataset,
         config: &TrainConfig,
+    ) -> Result<TrainSummary> {
+        self.train_with_progress(data, config, &mut |_| {})
+    }
+
+    /// [`DiffusionModel::train`], calling `on_step` after every optimiser step (a binary draws
+    /// its progress bar from it; the library prints nothing).
+    pub fn train_with_progress(
+        &mut self,
+        data: &TrajectoryDataset,
+        config: &TrainConfig,
+        on_step: &mut dyn FnMut(&TrainProgress),
     ) -> Result<TrainSummary> {
         self.check_shapes(data)?;
         if config.batch == 0 || config.steps == 0 {
@@ -51,17 +85,6 @@ impl DiffusionModel {
         let (mut best, mut since_best, mut last_loss, mut stopped) =
             (None::<f64>, 0usize, f64::NAN, false);
         let mut steps_run = 0;
-        let bar = if config.progress {
-            let bar = indicatif::ProgressBar::new(config.steps as u64);
-            if let Ok(style) = indicatif::ProgressStyle::with_template(
-                "{bar:30} {pos}/{len} steps [{elapsed_precise}, ETA {eta}] {msg}",
-            ) {
-                bar.set_style(style);
-            }
-            bar
-        } else {
-            indicatif::ProgressBar::hidden()
-        };
         for step in 0..config.steps {
             opt.set_learning_rate(learning_rate(config, step));
             let idx: Vec<usize> = (0..config.batch)
@@ -72,34 +95,22 @@ impl DiffusionModel {
             copy_vars(&self.weights, &self.ema, config.ema_decay)?;
             last_loss = f64::from(loss.to_scalar::<f32>()?);
             steps_run = step + 1;
-            bar.set_position(steps_run as u64);
-            if step % 10 == 0 {
-                let best = best.map_or("-".to_string(), |b| format!("{b:.4}"));
-                bar.set_message(format!("loss {last_loss:.4}, best validation {best}"));
-            }
             if !validation.samples.is_empty() && (step + 1) % config.validate_every.max(1) == 0 {
-                let mut vrng = StdRng::seed_from_u64(config.seed ^ 0x5EED);
-                let all: Vec<usize> = (0..validation.samples.len()).collect();
-                let v = f64::from(
-                    self.loss(&self.ema_net, &validation, &all, &mut vrng, false)?
-                        .to_scalar::<f32>()?,
-                );
-                if best.is_none_or(|b| v < b) {
-                    best = Some(v);
-                    since_best = 0;
-                    if let Some(path) = &config.checkpoint {
-                        self.save(path)?;
-                    }
-                } else {
-                    since_best += 1;
-                    if config.patience.is_some_and(|p| since_best >= p) {
-                        stopped = true;
-                        break;
-                    }
+                match self.validate(&validation, config, &mut best, &mut since_best)? {
+                    Validated::Stop => stopped = true,
+                    Validated::Improved | Validated::Stalled => {}
                 }
             }
+            on_step(&TrainProgress {
+                step: steps_run,
+                steps: config.steps,
+                loss: last_loss,
+                best_validation: best,
+            });
+            if stopped {
+                break;
+            }
         }
-        bar.finish();
         let summary = TrainSummary {
             steps: steps_run,
             final_loss: last_loss,
@@ -109,6 +120,37 @@ impl DiffusionModel {
         };
         self.meta.training = Some(summary.clone());
         Ok(summary)
+    }
+
+    /// The EMA model's loss on every validation sample (a fixed noise seed); updates `best`
+    /// and `since_best`, checkpoints a new best if asked, and says whether to stop.
+    fn validate(
+        &self,
+        validation: &TrajectoryDataset,
+        config: &TrainConfig,
+        best: &mut Option<f64>,
+        since_best: &mut usize,
+    ) -> Result<Validated> {
+        let mut vrng = StdRng::seed_from_u64(config.seed ^ 0x5EED);
+        let all: Vec<usize> = (0..validation.samples.len()).collect();
+        let v = f64::from(
+            self.loss(&self.ema_net, validation, &all, &mut vrng, false)?
+                .to_scalar::<f32>()?,
+        );
+        if best.is_none_or(|b| v < b) {
+            *best = Some(v);
+            *since_best = 0;
+            if let Some(path) = &config.checkpoint {
+                self.save(path)?;
+            }
+            return Ok(Validated::Improved);
+        }
+        *since_best += 1;
+        Ok(if config.patience.is_some_and(|p| *since_best >= p) {
+            Validated::Stop
+        } else {
+            Validated::Stalled
+        })
     }
 
     /// The epsilon-prediction loss on the samples `idx`, conditioned entries excluded.

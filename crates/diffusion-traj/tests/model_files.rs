@@ -123,3 +123,26 @@ fn metadata_round_trips_bit_for_bit() {
     }
     assert_eq!(back.metadata(), model.metadata());
 }
+
+#[test]
+fn training_reports_each_step_through_the_callback() {
+    let (_, mut model) = saved_model("progress");
+    let data = dataset(64, 3);
+    let mut seen = Vec::new();
+    let config = diffusion_traj::TrainConfig {
+        steps: 5,
+        batch: 8,
+        validate_every: 2,
+        ..Default::default()
+    };
+    let summary = model
+        .train_with_progress(&data, &config, &mut |p| seen.push(*p))
+        .unwrap();
+    assert_eq!(
+        seen.iter().map(|p| p.step).collect::<Vec<_>>(),
+        [1, 2, 3, 4, 5]
+    );
+    assert!(seen.iter().all(|p| p.steps == 5 && p.loss.is_finite()));
+    assert!(seen[0].best_validation.is_none() && seen[1].best_validation.is_some());
+    assert_eq!(seen[4].loss, summary.final_loss);
+}

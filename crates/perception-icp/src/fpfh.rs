@@ -101,6 +101,10 @@ const PIECES: usize = 2;
 /// points when each is in the other's neighbourhood (the features are symmetric, see
 /// [`for_each_pair_bins`]); a neighbourhood cut at `max_neighbours` can hold a point that
 /// does not hold it back, and such pairs are computed for the one side only.
+///
+/// One function on purpose: it is FPFH's hot loop, one rayon fold whose per-piece state (the
+/// piece's histograms and the compaction buffers reused from point to point) is threaded
+/// through every point; the setup above the fold and the fold's body share that state.
 fn simplified_histograms(
     points: &[Point3<f64>],
     normals: &[Vector3<f64>],

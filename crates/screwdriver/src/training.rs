@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use diffusion_traj::{
-    DiffusionModel, MlpConfig, ModelConfig, TrainConfig, TrainSummary, TrajectoryDataset,
-    TrajectorySample,
+    DiffusionModel, MlpConfig, ModelConfig, TrainConfig, TrainProgress, TrainSummary,
+    TrajectoryDataset, TrajectorySample,
 };
 
 use crate::demos::DemoFile;
@@ -56,10 +56,11 @@ pub fn train_model(
     model_config: ModelConfig,
     train_config: &TrainConfig,
     out_dir: &Path,
+    on_step: &mut dyn FnMut(&TrainProgress),
 ) -> Result<(DiffusionModel, TrainSummary)> {
     let data = dataset(demos)?;
     let mut model = DiffusionModel::new(&data, model_config)?;
-    let summary = model.train(&data, train_config)?;
+    let summary = model.train_with_progress(&data, train_config, on_step)?;
     model.save(out_dir)?;
     Ok((model, summary))
 }

@@ -15,6 +15,10 @@ pub(crate) const LANES: usize = 4;
 impl CoaxialGroups {
     /// Distance and gradient (parent frame) at each of four points; NaN where a point is NaN
     /// or there are no cylinders.
+    ///
+    /// One function on purpose: a single four-lane SIMD pass over every coaxial group, in
+    /// which each group's distance, its gradient and the running minimum share the same lane
+    /// registers; split, those intermediates would go through memory per group.
     pub fn distance_and_gradient_lanes(
         &self,
         p: &[Point3<f64>; LANES],

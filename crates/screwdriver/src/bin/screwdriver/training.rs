@@ -61,10 +61,25 @@ pub fn train(args: &TrainArgs) -> anyhow::Result<()> {
         steps,
         seed,
         validate_every: 500,
-        progress: true,
         ..TrainConfig::default()
     };
-    let (_, summary) = train_model(&file, task_model_config(), &config, &out)?;
+    let bar = indicatif::ProgressBar::new(config.steps as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:30} {pos}/{len} steps [{elapsed_precise}, ETA {eta}] {msg}",
+    ) {
+        bar.set_style(style);
+    }
+    let mut on_step = |p: &diffusion_traj::TrainProgress| {
+        bar.set_position(p.step as u64);
+        if p.step % 10 == 0 {
+            let best = p
+                .best_validation
+                .map_or("-".to_string(), |b| format!("{b:.4}"));
+            bar.set_message(format!("loss {:.4}, best validation {best}", p.loss));
+        }
+    };
+    let (_, summary) = train_model(&file, task_model_config(), &config, &out, &mut on_step)?;
+    bar.finish();
     println!(
         "trained on {} episodes: {} steps in {:.0} s, final loss {:.4}, best validation loss {:?}",
         file.kept().count(),

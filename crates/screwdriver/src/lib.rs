@@ -1,11 +1,12 @@
 //! # screwdriver
 //!
 //! The task crate: the paper's in-hand screwdriver turning, composed from the workspace's
-//! libraries. Data flows one way, one line per stage in [`ClosedLoop::run`]: render depth and
-//! segmentation (hand-sim), estimate the screwdriver's pose (perception-icp, prior = the
-//! previous estimate), build q from the joint encoders and the estimate, plan (diffusion-traj,
-//! once at the start), correct (sdf-contact projection, or grasp-lp + ds-attractor), command
-//! and step the simulation.
+//! libraries. Data flows one way, one line per stage in [`ClosedLoop::run_in`] (over any
+//! `hand_sim::Simulator`): render depth and segmentation and estimate the screwdriver's pose
+//! (perception-icp, prior = the previous estimate), build q from the joint encoders and the
+//! estimate, plan (diffusion-traj, once at the start), correct (each method a
+//! [`methods::Correction`]: sdf-contact projection, or grasp-lp + ds-attractor), command and
+//! step the simulation, record.
 //!
 //! - [`layout`]: the task state and the 13 x 37 trajectory layout.
 //! - Adapters: [`HandContactModel`] (the `ContactModel` of the hand and the screwdriver's SDF),

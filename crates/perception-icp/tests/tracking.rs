@@ -102,3 +102,42 @@ fn sweep_keep_margin_decides_between_the_prior_and_the_nub() {
     assert!(found >= 8, "{found}/10");
     assert!(stayed >= 8, "{stayed}/10");
 }
+
+#[test]
+fn a_fit_below_min_fitness_is_poor_fit_and_the_threshold_is_checked() {
+    let mut rng = StdRng::seed_from_u64(21);
+    let truth = common::random_pose(&mut rng);
+    let camera = common::camera_for(&truth, &mut rng);
+    let scan = common::scan(&truth, camera, 0.0015, 77);
+    let with = |min_fitness: f64| {
+        RegistrationPipeline::new(
+            &common::model(),
+            RegistrationConfig {
+                alpha: 0.0,
+                min_fitness,
+                ..Default::default()
+            },
+        )
+    };
+    // From the true pose the fit is good: Ok at the default threshold, PoorFit when the
+    // threshold asks for more than it reached.
+    let ok = with(RegistrationConfig::default().min_fitness)
+        .unwrap()
+        .estimate(&scan, Some(truth))
+        .unwrap();
+    assert_eq!(
+        ok.status,
+        perception_icp::EstimateStatus::Ok,
+        "{}",
+        ok.fitness
+    );
+    let strict = with((ok.fitness + 0.01).min(1.0))
+        .unwrap()
+        .estimate(&scan, Some(truth))
+        .unwrap();
+    assert_eq!(strict.status, perception_icp::EstimateStatus::PoorFit);
+    assert!(!strict.status.is_ok());
+    for bad in [-0.1, 1.5, f64::NAN] {
+        assert!(with(bad).is_err(), "{bad}");
+    }
+}

@@ -66,7 +66,7 @@ fn missing_or_corrupt_model_files_are_named() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("candidates"), "{err}");
-    // x0 clipping asked of metadata that stores no data range.
+    // Metadata that stores no data range (older model files) is refused at load, naming it.
     let mut meta: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(shipped.join("model.json")).unwrap())
             .unwrap();
@@ -74,14 +74,11 @@ fn missing_or_corrupt_model_files_are_named() {
     normalizer.remove("low");
     normalizer.remove("high");
     std::fs::write(dir.join("model.json"), meta.to_string()).unwrap();
-    let config = PlannerConfig {
-        clip_denoised: Some(true),
-        ..PlannerConfig::default()
-    };
-    let err = DiffusionPlanner::load(&dir, config)
+    let err = DiffusionPlanner::load(&dir, PlannerConfig::default())
         .unwrap_err()
         .to_string();
-    assert!(err.contains("clip_denoised"), "{err}");
+    assert!(err.contains("model.json") && err.contains("low"), "{err}");
+    std::fs::copy(shipped.join("model.json"), dir.join("model.json")).unwrap();
     assert!(DiffusionPlanner::load(&dir, PlannerConfig::default()).is_ok());
 }
 

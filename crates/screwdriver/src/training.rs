@@ -13,10 +13,8 @@ use crate::layout::{HORIZON, STATE_DIM, STEP_DIM};
 
 /// The task's model: cosine schedule, 256 steps, MLP 256 x 3 (the fast denoiser), no context.
 /// A trajectory has 481 values, more than the hidden width, so both skips are on: the Gaussian
-/// skip for high noise, the linear skip for low noise. Without the linear skip (the model
-/// shipped before), samples from the demonstrations' start states had first actions off by
-/// 0.038 rad against the demonstrations' mean |a_0| of 0.076, and a per-step yaw error of 3.2
-/// rad; with it, 0.017 and 0.17 (`examples/plan_quality.rs`, 100 demonstrations).
+/// skip for high noise, the linear skip for low noise (what each changes: docs/RESULTS.md,
+/// "The model", measured by `examples/plan_quality_against_demos.rs`).
 pub fn task_model_config() -> ModelConfig {
     ModelConfig {
         mlp: MlpConfig {

@@ -84,7 +84,11 @@ pub struct ClosedLoop<'a> {
     assets: &'a TaskAssets,
     planner: &'a dyn Planner,
     config: LoopConfig,
+    engine: Option<&'a WorldFactory<'a>>,
 }
+
+/// Makes a fresh world of some engine for an episode (see [`ClosedLoop::with_engine`]).
+pub type WorldFactory<'a> = dyn Fn(&TaskAssets) -> Result<Box<dyn Simulator>> + Sync + 'a;
 
 impl std::fmt::Debug for ClosedLoop<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -101,6 +105,16 @@ impl<'a> ClosedLoop<'a> {
             assets,
             planner,
             config,
+            engine: None,
+        }
+    }
+
+    /// The same loop, its episodes (in [`ClosedLoop::run`], and so in campaigns) in worlds
+    /// made by `engine` instead of the assets' rapier world ([`TaskAssets::world`]).
+    pub fn with_engine(self, engine: &'a WorldFactory<'a>) -> Self {
+        Self {
+            engine: Some(engine),
+            ..self
         }
     }
 
@@ -114,10 +128,13 @@ impl<'a> ClosedLoop<'a> {
         self.planner
     }
 
-    /// One episode of `method` in a fresh world of the assets' engine ([`TaskAssets::world`]);
-    /// see [`ClosedLoop::run_in`].
+    /// One episode of `method` in a fresh world (of [`ClosedLoop::with_engine`]'s engine, by
+    /// default [`TaskAssets::world`]); see [`ClosedLoop::run_in`].
     pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {
-        self.run_in(&mut self.assets.world()?, method, seed, noise_seed)
+        match self.engine {
+            Some(make) => self.run_in(make(self.assets)?.as_mut(), method, seed, noise_seed),
+            None => self.run_in(&mut self.assets.world()?, method, seed, noise_seed),
+        }
     }
 
     /// One episode of `method` in `world` (any engine), from the random initial state of

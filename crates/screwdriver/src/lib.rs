@@ -56,7 +56,7 @@ pub use campaign::{
 };
 pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
-pub use closed_loop::{ClosedLoop, LoopConfig, PRESS_DEPTH};
+pub use closed_loop::{ClosedLoop, LoopConfig, WorldFactory, PRESS_DEPTH};
 pub use demos::{
     collect_demos, expert_episode, expert_episode_in, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION,
 };

@@ -90,3 +90,28 @@ fn the_baseline_executes_the_plans_own_targets_or_the_encoders_plus_its_steps() 
         );
     }
 }
+
+#[test]
+fn episodes_run_in_the_worlds_of_another_engine() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let config = LoopConfig {
+        steps: 1,
+        ..LoopConfig::default()
+    };
+    // A stand-in engine: the rapier world behind the trait object, counting the worlds made.
+    let made = AtomicUsize::new(0);
+    let engine = |a: &TaskAssets| -> screwdriver::Result<Box<dyn hand_sim::Simulator>> {
+        made.fetch_add(1, Ordering::Relaxed);
+        Ok(Box::new(a.world()?))
+    };
+    let default = ClosedLoop::new(&assets, &planner, config.clone());
+    let other = ClosedLoop::new(&assets, &planner, config).with_engine(&engine);
+    for method in [Method::Baseline, Method::LpDs] {
+        let a = without_times(default.run(method, 4, 4).unwrap());
+        let b = without_times(other.run(method, 4, 4).unwrap());
+        assert_eq!(a, b, "{method}");
+    }
+    assert_eq!(made.load(Ordering::Relaxed), 2);
+}

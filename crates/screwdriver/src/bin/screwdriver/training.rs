@@ -71,7 +71,7 @@ pub fn train(args: &TrainArgs) -> anyhow::Result<()> {
     }
     let mut on_step = |p: &diffusion_traj::TrainProgress| {
         bar.set_position(p.step as u64);
-        if p.step % 10 == 0 {
+        if p.step.is_multiple_of(10) {
             let best = p
                 .best_validation
                 .map_or("-".to_string(), |b| format!("{b:.4}"));

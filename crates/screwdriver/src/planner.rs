@@ -5,6 +5,7 @@ use std::path::Path;
 
 use diffusion_traj::{DiffusionModel, SampleRequest, Sampler};
 use hand_sim::TaskLayout;
+use sha2::{Digest, Sha256};
 
 use crate::error::{file_error, Result, TaskError};
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
@@ -99,7 +100,7 @@ impl DiffusionPlanner {
     /// Loads the model in `dir` (`model.json`, `model.safetensors`); `Err` naming the file if
     /// either is missing or corrupt, or if the model is not of this task's layout.
     pub fn load(dir: &Path, config: PlannerConfig) -> Result<Self> {
-        let mut digest = Fnv1a64::default();
+        let mut digest = Sha256::new();
         for file in ["model.json", "model.safetensors"] {
             let path = dir.join(file);
             if !path.is_file() {
@@ -108,7 +109,7 @@ impl DiffusionPlanner {
                     "missing model file (run `screwdriver train`)",
                 ));
             }
-            digest.write(&std::fs::read(&path).map_err(|e| file_error(&path, e))?);
+            digest.update(std::fs::read(&path).map_err(|e| file_error(&path, e))?);
         }
         let model = DiffusionModel::load(dir)?;
         let m = model.metadata();
@@ -122,7 +123,12 @@ impl DiffusionPlanner {
             });
         }
         let mut planner = Self::new(model, config)?;
-        planner.source = format!("model files fnv1a64 {:016x}", digest.0);
+        let hex: String = digest
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        planner.source = format!("model files sha256 {hex}");
         Ok(planner)
     }
 
@@ -204,22 +210,5 @@ impl Planner for DiffusionPlanner {
 
     fn describe(&self) -> String {
         format!("{:?}; {}", self.config, self.source)
-    }
-}
-
-/// FNV-1a, 64 bits: a digest that tells one model's files from another's (not cryptographic).
-struct Fnv1a64(u64);
-
-impl Default for Fnv1a64 {
-    fn default() -> Self {
-        Self(0xcbf2_9ce4_8422_2325)
-    }
-}
-
-impl Fnv1a64 {
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
-        }
     }
 }

@@ -173,7 +173,7 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     // The planner and every loop setting are recorded too: another candidate count, or an
     // LP + DS setting the command line does not reach, is refused as well.
     assert!(
-        recorded.planner.contains("candidates: 16") && recorded.planner.contains("fnv1a64"),
+        recorded.planner.contains("candidates: 16") && recorded.planner.contains("sha256"),
         "{:?}",
         recorded.planner
     );

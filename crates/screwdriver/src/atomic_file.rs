@@ -19,6 +19,16 @@ pub(crate) fn temporary_path(path: &Path) -> PathBuf {
 /// content or all of `bytes` (a stale temporary file may be left; the next write replaces it).
 /// Creates the parent directory. `Err` naming the file that could not be written.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomically_then(path, bytes, || Ok(()))
+}
+
+/// [`write_atomically`], calling `before_rename` once the temporary file is synced and before
+/// it replaces `path` (an `Err` from it leaves `path` untouched).
+pub(crate) fn write_atomically_then(
+    path: &Path,
+    bytes: &[u8],
+    before_rename: impl FnOnce() -> Result<()>,
+) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| file_error(dir, e))?;
     }
@@ -27,6 +37,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
     file.write_all(bytes).map_err(|e| file_error(&tmp, e))?;
     file.sync_all().map_err(|e| file_error(&tmp, e))?;
     drop(file);
+    before_rename()?;
     std::fs::rename(&tmp, path).map_err(|e| file_error(path, e))
 }
 

@@ -12,7 +12,7 @@ use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use crate::atomic_file::temporary_path;
+use crate::atomic_file::write_atomically_then;
 use crate::campaign::TrialRecord;
 use crate::error::{file_error, Result};
 
@@ -133,15 +133,10 @@ pub(crate) fn recover(path: &Path, hook: WriteHook<'_>) -> Result<Vec<TrialRecor
             file.sync_data().map_err(io)?;
         }
         Tail::Cut(keep) => {
-            let tmp = temporary_path(path);
             hook(WritePoint::RewriteTemporary).map_err(io)?;
-            let mut file = File::create(&tmp).map_err(|e| file_error(&tmp, e))?;
-            file.write_all(&text.as_bytes()[..keep])
-                .map_err(|e| file_error(&tmp, e))?;
-            file.sync_all().map_err(|e| file_error(&tmp, e))?;
-            drop(file);
-            hook(WritePoint::RewriteRename).map_err(io)?;
-            std::fs::rename(&tmp, path).map_err(io)?;
+            write_atomically_then(path, &text.as_bytes()[..keep], || {
+                hook(WritePoint::RewriteRename).map_err(io)
+            })?;
         }
     }
     Ok(trials)
@@ -185,6 +180,7 @@ mod tests {
     use std::sync::atomic::{AtomicUsize, Ordering};
 
     use super::*;
+    use crate::atomic_file::temporary_path;
 
     fn trial(i: usize) -> TrialRecord {
         TrialRecord {

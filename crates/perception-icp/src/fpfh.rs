@@ -91,9 +91,9 @@ pub fn compute_fpfh(cloud: &PointCloud, config: &FpfhConfig) -> Result<Vec<Fpfh>
         .collect())
 }
 
-/// Pieces the SPFH pass is cut into: each holds a zeroed histogram of the whole cloud,
-/// summed at the end (2: 3.10 ms on the reference scan, 4: 3.20, 8: 3.30; the parity split
-/// of the pairs already balances the work).
+/// Pieces the SPFH pass is cut into (default 2): each holds a zeroed histogram of the whole
+/// cloud, summed at the end; the parity split of the pairs already balances the work (the
+/// piece counts measured: this crate's README).
 const PIECES: usize = 2;
 
 /// Simplified point feature histograms: each point with its neighbours, every bin worth

@@ -32,6 +32,13 @@ pub struct DemoEpisode {
     pub min_margin: Option<f64>,
     /// Kept for training: no drop and at least half the goal turned.
     pub kept: bool,
+    /// The diffusion context the trajectory is conditioned on (empty for the paper's turn;
+    /// the stage's [`crate::stage_context`] for the quarter turns).
+    #[serde(default)]
+    pub context: Vec<f64>,
+    /// The stage of its episode this trajectory is (0 for the turn).
+    #[serde(default)]
+    pub stage: usize,
 }
 
 /// A dataset of expert episodes.
@@ -129,6 +136,8 @@ pub fn expert_episode_in(
         dropped,
         min_margin,
         kept,
+        context: Vec::new(),
+        stage: 0,
     })
 }
 
@@ -153,6 +162,8 @@ pub fn collect_demos(
                 dropped: true,
                 min_margin: None,
                 kept: false,
+                context: Vec::new(),
+                stage: 0,
             });
             on_done(&episode);
             episode

@@ -64,8 +64,24 @@ pub struct ExpertStep {
     pub ik_converged: bool,
 }
 
+/// Where one fingertip goes in an expert step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FingerGoal {
+    /// Sticking contact: carried with the object by its share of the turn, pressing with the
+    /// grip force (a turn, and the holding fingers of a regrasp).
+    Stick,
+    /// A lifted fingertip's centre to this world point, pressing with the grip force if
+    /// `press` (the landing step of a regrasp) and with none otherwise.
+    Move {
+        /// The fingertip centre's goal (world frame, m).
+        to: Point3<f64>,
+        /// Whether it presses along the inward normal there.
+        press: bool,
+    },
+}
+
 /// The expert's action from the measured `q` towards yaw `yaw_target` (Eq. 15-20 for the
-/// check). `lp` is reused across steps.
+/// check), every fingertip in sticking contact. `lp` is reused across steps.
 pub fn expert_step(
     model: &HandScrewdriverModel,
     contact_model: &HandContactModel<'_>,
@@ -75,6 +91,35 @@ pub fn expert_step(
     joint_stiffness: f64,
     lp: &mut MarginSolver,
 ) -> Result<ExpertStep> {
+    let goals = [FingerGoal::Stick; 3];
+    let step = ExpertGoal {
+        yaw_target,
+        fingers: &goals,
+    };
+    expert_step_to(model, contact_model, q, &step, config, joint_stiffness, lp)
+}
+
+/// What an expert step aims for: the object's yaw and each fingertip's goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExpertGoal<'a> {
+    /// The yaw to turn towards (rad; the current yaw in a regrasp).
+    pub yaw_target: f64,
+    /// Each fingertip's goal (index, middle, thumb).
+    pub fingers: &'a [FingerGoal; 3],
+}
+
+/// [`expert_step`] with a goal per fingertip: the lifted fingers of a regrasp move to their
+/// waypoints while the others stick. The LP check covers the contacts as they are now.
+pub fn expert_step_to(
+    model: &HandScrewdriverModel,
+    contact_model: &HandContactModel<'_>,
+    q: &[f64; TASK_DOF],
+    goal: &ExpertGoal<'_>,
+    config: &ExpertConfig,
+    joint_stiffness: f64,
+    lp: &mut MarginSolver,
+) -> Result<ExpertStep> {
+    let (yaw_target, fingers) = (goal.yaw_target, goal.fingers);
     let kin = model.kinematics(q)?;
     let world_from_object = model.world_from_object(&kin);
     let now = contact_model.gaps(q)?;
@@ -113,10 +158,16 @@ pub fn expert_step(
         // Sticking contact: each fingertip is carried with the object to the goal pose, by its
         // share of the turn.
         let mut goals = [None; 3];
-        for (goal, &(centre, share)) in goals.iter_mut().zip(&on_surface) {
-            let world_from_goal =
-                model.world_from_object(&model.kinematics(&goal_pose(turn * share))?);
-            *goal = Some(world_from_goal * (object_from_world * centre));
+        for ((goal, &(centre, share)), finger) in goals.iter_mut().zip(&on_surface).zip(fingers)
+        {
+            *goal = Some(match *finger {
+                FingerGoal::Stick => {
+                    let world_from_goal =
+                        model.world_from_object(&model.kinematics(&goal_pose(turn * share))?);
+                    world_from_goal * (object_from_world * centre)
+                }
+                FingerGoal::Move { to, .. } => to,
+            });
         }
         let moved = model.fingertip_ik(q, &goals, &IkConfig::default())?;
         if moved.converged || k >= config.max_halvings {
@@ -126,7 +177,12 @@ pub fn expert_step(
     };
     q_goal[..HAND_TASK_DOF].copy_from_slice(&moved.q[..HAND_TASK_DOF]);
     let gaps = contact_model.gaps(&q_goal)?;
-    let forces = gaps.map(|g| -g.outward_normal * config.grip_force_n);
+    let mut forces = gaps.map(|g| -g.outward_normal * config.grip_force_n);
+    for (force, finger) in forces.iter_mut().zip(fingers) {
+        if let FingerGoal::Move { press: false, .. } = finger {
+            *force = Vector3::zeros();
+        }
+    }
     let pressed = model.targets_for_fingertip_forces(&q_goal, &forces, joint_stiffness)?;
     let mut targets = [0.0; HAND_TASK_DOF];
     targets.copy_from_slice(&pressed[..HAND_TASK_DOF]);

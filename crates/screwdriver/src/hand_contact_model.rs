@@ -37,6 +37,7 @@ pub struct HandContactModel<'a> {
     limits: Vec<(f64, f64)>,
     one_sided: bool,
     depth: f64,
+    held: [bool; 3],
 }
 
 /// A fingertip's nearest surface point, outward normal and gap at one q (world frame).
@@ -61,7 +62,16 @@ impl<'a> HandContactModel<'a> {
             limits: model.task_limits().to_vec(),
             one_sided: false,
             depth: 0.0,
+            held: [true; 3],
         }
+    }
+
+    /// The same model over the fingertips `held` marks alone (index, middle, thumb; default
+    /// all): the others count as in contact (distance 0, zero Jacobian row), so a projection
+    /// leaves the fingers a contact mode lifts where the plan put them.
+    pub fn only(mut self, held: [bool; 3]) -> Self {
+        self.held = held;
+        self
     }
 
     /// The same model with penetrating fingertips counted as in contact (see the type's docs).
@@ -143,7 +153,7 @@ impl ContactModel for HandContactModel<'_> {
             // Eq. 12: dSDF/dp . (dp_tip/dq - dp_object/dq).
             let row = n.transpose() * (tip_jacobians[f] - object_jacobian);
             let gap = d - self.model.fingertip_radius + self.depth;
-            if self.one_sided && gap <= 0.0 {
+            if (self.one_sided && gap <= 0.0) || !self.held[f] {
                 continue;
             }
             distances[f] = gap;

@@ -24,6 +24,7 @@ mod campaign;
 mod campaign_merge;
 mod campaign_settings;
 mod closed_loop;
+mod contact_mode;
 mod demos;
 mod episode;
 mod error;
@@ -43,8 +44,12 @@ mod plot_font;
 mod pose_tracker;
 mod projection_correction;
 mod record;
+mod regrasp;
 mod report;
 mod slip;
+mod staged_demos;
+mod staged_expert;
+mod task;
 mod task_world;
 mod training;
 mod trial_log;
@@ -56,13 +61,14 @@ pub use campaign::{
 };
 pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
+pub use contact_mode::ContactMode;
 pub use closed_loop::{ClosedLoop, LoopConfig, WorldFactory, PRESS_DEPTH};
 pub use demos::{
     collect_demos, expert_episode, expert_episode_in, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION,
 };
 pub use error::{Result, TaskError};
 pub use execution::Execution;
-pub use expert::{expert_step, ExpertConfig, ExpertStep};
+pub use expert::{expert_step, expert_step_to, ExpertConfig, ExpertGoal, ExpertStep, FingerGoal};
 pub use figures::{colour, contacts_figure, paired_figure, pose_figure, write_figures};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
@@ -79,8 +85,12 @@ pub use pose_tracker::{
     TrackerRegistration, MAX_TILT, MIN_FITNESS,
 };
 pub use projection_correction::ProjectionCorrector;
+pub use regrasp::{FingertipHomes, RegraspPhase, LIFT_M};
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
+pub use staged_demos::{collect_staged_demos, staged_expert_episode_in, StagedDemo};
+pub use staged_expert::{StageStep, StagedExpert};
+pub use task::{stage_context, Stage, Task, QUARTER_TURN, REGRASP_STEPS, STAGE_CONTEXT_DIM};
 pub use slip::{fingertip_slip, FingertipSlip};
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};

@@ -10,6 +10,7 @@ use crate::campaign::{CampaignConfig, Shard};
 use crate::closed_loop::ClosedLoop;
 use crate::error::{file_error, Result};
 use crate::execution::Execution;
+use crate::task::Task;
 
 /// The version of `campaign.json` this crate writes and reads.
 pub const CAMPAIGN_FORMAT_VERSION: u32 = 2;
@@ -35,7 +36,10 @@ pub struct CampaignSettings {
     pub seed: u64,
     /// The share of the trials this directory runs (None: all of them).
     pub shard: Option<Shard>,
-    /// The loop's steps per episode.
+    /// The task (files written before it was recorded ran the turn).
+    #[serde(default)]
+    pub task: Task,
+    /// The loop's steps per turn stage (the whole episode of the paper's turn).
     pub steps: usize,
     /// The loop's step length (s).
     pub step_secs: f64,
@@ -65,6 +69,7 @@ impl CampaignSettings {
             trials: config.trials,
             seed: config.seed,
             shard: config.shard,
+            task: l.task,
             steps: l.steps,
             step_secs: l.step_secs,
             press_depth_m: l.press_depth_m,
@@ -112,7 +117,8 @@ impl CampaignSettings {
     /// press depths.
     pub fn describe(&self) -> String {
         format!(
-            "seed {}, {} steps of {} s, execution {}, press depth {} mm, upright press depth {} mm",
+            "task {}, seed {}, {} steps of {} s per turn, execution {}, press depth {} mm, upright press depth {} mm",
+            self.task,
             self.seed,
             self.steps,
             self.step_secs,
@@ -128,6 +134,12 @@ impl CampaignSettings {
         let mm = |m: f64| format!("{} mm", 1e3 * m);
         let shard = |s: Option<Shard>| s.map_or_else(|| "none".to_string(), |s| s.to_string());
         let fields = [
+            (
+                "--task",
+                self.task != other.task,
+                other.task.to_string(),
+                self.task.to_string(),
+            ),
             (
                 "methods",
                 self.methods != other.methods,

@@ -3,12 +3,16 @@
 use std::time::Instant;
 
 use hand_sim::{
-    CameraConfig, InitialState, SimState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF,
-    TASK_DOF,
+    CameraConfig, HandScrewdriverModel, InitialState, SimState, Simulator, TaskLayout,
+    WorldStatus, HAND_TASK_DOF, TASK_DOF,
 };
 use sdf_contact::ProjectorConfig;
 
+use crate::contact_mode::ContactMode;
 use crate::episode::Episode;
+use crate::hand_contact_model::HandContactModel;
+use crate::regrasp::FingertipHomes;
+use crate::task::{Stage, Task};
 use crate::error::Result;
 use crate::execution::Execution;
 use crate::expert::ExpertConfig;
@@ -24,7 +28,9 @@ use crate::task_world::TaskAssets;
 /// Settings of an episode.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoopConfig {
-    /// Steps (default 12).
+    /// The task: the paper's turn (default) or a quarter turn in stages.
+    pub task: Task,
+    /// Steps of each turn stage (default 12).
     pub steps: usize,
     /// Simulated time each action is held (default 1 s).
     pub step_secs: f64,
@@ -53,6 +59,7 @@ pub struct LoopConfig {
 impl Default for LoopConfig {
     fn default() -> Self {
         Self {
+            task: Task::Turn,
             steps: EPISODE_STEPS,
             step_secs: 1.0,
             camera: CameraConfig::default(),
@@ -70,6 +77,19 @@ impl LoopConfig {
     /// The press depth of [`Method::Upright`] (m).
     pub fn upright_depth(&self) -> f64 {
         self.upright_press_depth_m.unwrap_or(self.press_depth_m)
+    }
+
+    /// The stages of the episode of `seed`: the task's schedule ([`Task::schedule`]) with
+    /// each turn stage `steps` long; the paper's turn aims for the expert's goal.
+    pub fn stages(&self, seed: u64) -> Vec<Stage> {
+        let mut stages = self.task.schedule(seed);
+        for stage in stages.iter_mut().filter(|s| !s.mode.lifts_any()) {
+            stage.steps = self.steps;
+            if self.task == Task::Turn {
+                stage.turn = self.expert.goal_yaw;
+            }
+        }
+        stages
     }
 }
 
@@ -150,29 +170,50 @@ impl<'a> ClosedLoop<'a> {
         let mut tracker = self.tracker(seed)?;
         let mut correction = method.correction(self.assets, &self.config)?;
         let start = world.reset(&InitialState::random(seed, &self.assets.grasp))?;
-        let mut episode = Episode::start(method, (seed, noise_seed), &start, self.config.steps);
-        for t in 0..self.config.steps {
-            let truth = world.state();
-            let observation = tracker.observe(&*world)?; // render depth + segmentation, estimate
-            let q = measured_state(&truth, &observation); // joint encoders + estimated pose
-            let plan_ms = episode.plan(t, &q, self.planner, correction.follows_plan())?;
-            let ctx = episode.context(t, &q, (&truth, &observation), &*world, &self.config);
-            let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
-            let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
-            let ms = StageMs {
-                render: observation.render_ms,
-                perception: observation.perception_ms,
-                plan: plan_ms,
-                correction: correction_ms,
-                simulation: simulation_ms,
-            };
-            let diagnostics = (corrected.lp_eta, corrected.projection);
-            let record = step_record(t, (&truth, &observation), &*world, status, diagnostics);
-            if episode.record(StepRecord { ms, ..record }) {
-                break; // dropped
+        let stages = self.config.stages(seed);
+        let steps = stages.iter().map(|s| s.steps).sum();
+        let mut episode = Episode::start(method, (seed, noise_seed), &start, steps);
+        let landing = self.landing(&start.q)?;
+        let mut step = 0;
+        for (s, stage) in stages.iter().enumerate() {
+            for t in 0..stage.steps {
+                let truth = world.state();
+                let observation = tracker.observe(&*world)?; // depth + segmentation, estimate
+                let q = measured_state(&truth, &observation); // joint encoders + estimate
+                let plan_ms = match t {
+                    0 => episode.plan((s, stage), (&q, &truth), self.planner, correction.follows_plan())?,
+                    _ => 0.0,
+                };
+                let ctx = episode.context((stage, t), &q, (&truth, &observation), &*world, &self.config);
+                let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
+                let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
+                let ms = StageMs {
+                    render: observation.render_ms,
+                    perception: observation.perception_ms,
+                    plan: plan_ms,
+                    correction: correction_ms,
+                    simulation: simulation_ms,
+                };
+                let diagnostics = (corrected.lp_eta, corrected.projection);
+                let record = step_record(step, (&truth, &observation), &*world, status, diagnostics);
+                let landed = landing.error(stage, t, &world.state())?;
+                step += 1;
+                let record = StepRecord { ms, stage: s, mode: stage.mode, landing_error_m: landed, ..record };
+                if episode.record(record) {
+                    return Ok(episode.finish(&world.state())); // dropped
+                }
             }
         }
         Ok(episode.finish(&world.state()))
+    }
+
+    /// The true fingertip contacts at the start, for the regrasps' landing errors.
+    fn landing(&self, q: &[f64; TASK_DOF]) -> Result<Landing<'_>> {
+        let contacts = HandContactModel::new(&self.assets.model, &self.assets.composite);
+        Ok(Landing {
+            model: &self.assets.model,
+            homes: FingertipHomes::record(&self.assets.model, &contacts, q)?,
+        })
     }
 
     /// The pose tracker of an episode, its camera noise drawn from `seed`.
@@ -208,6 +249,29 @@ impl<'a> ClosedLoop<'a> {
             }
         }
         Ok(status)
+    }
+}
+
+/// The true start-of-episode contacts the regrasps aim the lifted fingertips at.
+struct Landing<'a> {
+    model: &'a HandScrewdriverModel,
+    homes: FingertipHomes,
+}
+
+impl Landing<'_> {
+    /// After the last step of a regrasp, the largest distance of a lifted fingertip's centre
+    /// from its home at the state `after` (m, ground truth); None after any other step.
+    fn error(&self, stage: &Stage, t: usize, after: &SimState) -> Result<Option<f64>> {
+        if !stage.mode.lifts_any() || t + 1 != stage.steps {
+            return Ok(None);
+        }
+        let tips = self.model.fingertip_positions(&self.model.kinematics(&after.q)?);
+        let mut worst: f64 = 0.0;
+        for f in (0..3).filter(|&f| !stage.mode.in_contact[f]) {
+            let home = self.homes.home_in_world(self.model, &after.q, f)?;
+            worst = worst.max((tips[f] - home).norm());
+        }
+        Ok(Some(worst))
     }
 }
 
@@ -260,5 +324,8 @@ fn step_record(
         projection,
         fitness: obs.estimate.fitness,
         ms: StageMs::default(),
+        stage: 0,
+        mode: ContactMode::TURN,
+        landing_error_m: None,
     }
 }

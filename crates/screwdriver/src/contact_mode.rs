@@ -59,6 +59,13 @@ impl ContactMode {
     }
 }
 
+impl Default for ContactMode {
+    /// [`ContactMode::TURN`]: every fingertip holds, as in the paper's turn.
+    fn default() -> Self {
+        ContactMode::TURN
+    }
+}
+
 impl std::fmt::Display for ContactMode {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

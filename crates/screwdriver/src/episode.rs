@@ -11,6 +11,11 @@ use crate::methods::StepContext;
 use crate::planner::{Plan, Planner};
 use crate::pose_tracker::Observation;
 use crate::record::{EpisodeRecord, StepRecord};
+use crate::task::Stage;
+
+/// The noise seed of stage s is the episode's plus s times this (a prime, so stages of
+/// nearby trials do not share noise).
+pub const STAGE_NOISE_STRIDE: u64 = 1_000_003;
 
 /// One episode as it runs.
 #[derive(Debug)]
@@ -20,9 +25,14 @@ pub(crate) struct Episode {
     noise_seed: u64,
     /// The true yaw at the start (rad).
     true_yaw0: f64,
-    /// The estimated yaw at step 0 (rad).
-    estimated_yaw0: f64,
+    /// The estimated yaw at the current stage's step 0 (rad).
+    stage_yaw0: f64,
+    /// The true yaw at the current stage's step 0 (rad).
+    true_stage_yaw0: f64,
+    /// The current stage's plan.
     plan: Option<Plan>,
+    /// The first stage's plan (the one the record names).
+    first_plan: Option<(usize, f64)>,
     steps: Vec<StepRecord>,
     dropped: bool,
 }
@@ -40,36 +50,45 @@ impl Episode {
             seed,
             noise_seed,
             true_yaw0: start.q[TaskLayout::YAW],
-            estimated_yaw0: 0.0,
+            stage_yaw0: 0.0,
+            true_stage_yaw0: start.q[TaskLayout::YAW],
             plan: None,
+            first_plan: None,
             steps: Vec::with_capacity(steps),
             dropped: false,
         }
     }
 
-    /// At step 0: notes the estimated yaw and, for a method that `follows` a plan, samples
-    /// it from `q` (the paper plans once, at the start). The time it took (ms).
+    /// At a stage's step 0: notes the estimated and true yaws and, for a method that
+    /// `follows` a plan, samples the stage's plan from `q` (the paper plans once per stage,
+    /// at its start), its noise from the episode's noise seed plus
+    /// [`STAGE_NOISE_STRIDE`] times the stage index. The time it took (ms).
     pub(crate) fn plan(
         &mut self,
-        t: usize,
-        q: &[f64; TASK_DOF],
+        (s, stage): (usize, &Stage),
+        (q, truth): (&[f64; TASK_DOF], &SimState),
         planner: &dyn Planner,
         follows: bool,
     ) -> Result<f64> {
         let start = Instant::now();
-        if t == 0 {
-            self.estimated_yaw0 = q[TaskLayout::YAW];
-        }
-        if self.plan.is_none() && follows {
-            self.plan = Some(planner.plan(q, self.noise_seed)?);
+        self.stage_yaw0 = q[TaskLayout::YAW];
+        self.true_stage_yaw0 = truth.q[TaskLayout::YAW];
+        self.plan = None;
+        if follows {
+            let seed = self
+                .noise_seed
+                .wrapping_add(STAGE_NOISE_STRIDE.wrapping_mul(s as u64));
+            let plan = planner.plan_stage(q, stage, seed)?;
+            self.first_plan.get_or_insert((plan.candidate, plan.cost));
+            self.plan = Some(plan);
         }
         Ok(start.elapsed().as_secs_f64() * 1e3)
     }
 
-    /// What the method sees at step `t`.
+    /// What the method sees at step `t` of `stage`.
     pub(crate) fn context<'a>(
         &'a self,
-        t: usize,
+        (stage, t): (&'a Stage, usize),
         q: &'a [f64; TASK_DOF],
         (truth, observation): (&'a SimState, &'a Observation),
         world: &'a dyn Simulator,
@@ -78,16 +97,17 @@ impl Episode {
         let row = self.plan.as_ref().and_then(|p| p.rows.get(t));
         StepContext {
             t,
-            steps: config.steps,
+            steps: stage.steps,
+            stage,
             step_secs: config.step_secs,
             q,
             origin: config.execution.origin(q, row),
             action: row.map_or([0.0; HAND_TASK_DOF], |r| r.action),
             plan: self.plan.as_ref(),
             observation,
-            estimated_yaw0: self.estimated_yaw0,
+            stage_yaw0: self.stage_yaw0,
             truth,
-            true_yaw0: self.true_yaw0,
+            true_stage_yaw0: self.true_stage_yaw0,
             world,
         }
     }
@@ -108,7 +128,8 @@ impl Episode {
             steps: self.steps,
             final_yaw_change: end.q[TaskLayout::YAW] - self.true_yaw0,
             dropped: self.dropped,
-            plan: self.plan.map(|p| (p.candidate, p.cost)),
+            plan: self.first_plan,
+            final_tilt: end.q[TaskLayout::ROLL].hypot(end.q[TaskLayout::PITCH]),
         }
     }
 }

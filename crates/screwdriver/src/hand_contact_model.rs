@@ -66,12 +66,11 @@ impl<'a> HandContactModel<'a> {
         }
     }
 
-    /// The same model over the fingertips `held` marks alone (index, middle, thumb; default
+    /// Restricts the model to the fingertips `held` marks (index, middle, thumb; default
     /// all): the others count as in contact (distance 0, zero Jacobian row), so a projection
     /// leaves the fingers a contact mode lifts where the plan put them.
-    pub fn only(mut self, held: [bool; 3]) -> Self {
+    pub fn set_held(&mut self, held: [bool; 3]) {
         self.held = held;
-        self
     }
 
     /// The same model with penetrating fingertips counted as in contact (see the type's docs).

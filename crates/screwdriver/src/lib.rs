@@ -47,6 +47,7 @@ mod record;
 mod regrasp;
 mod report;
 mod slip;
+mod stage_report;
 mod staged_demos;
 mod staged_expert;
 mod task;
@@ -88,6 +89,7 @@ pub use projection_correction::ProjectionCorrector;
 pub use regrasp::{FingertipHomes, RegraspPhase, LIFT_M};
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
+pub use stage_report::{stage_metrics, StageMetrics, StageSummary, SUCCESS_TOLERANCE};
 pub use staged_demos::{collect_staged_demos, staged_expert_episode_in, StagedDemo};
 pub use staged_expert::{StageStep, StagedExpert};
 pub use task::{stage_context, Stage, Task, QUARTER_TURN, REGRASP_STEPS, STAGE_CONTEXT_DIM};
@@ -99,4 +101,15 @@ pub use trial_log::read_trials;
 /// The shipped model's directory: `assets/model` of the workspace.
 pub fn default_model_dir() -> std::path::PathBuf {
     TaskAssets::default_dir().join("model")
+}
+
+/// The shipped model of `task`: `assets/model` (the paper's turn, no context) or
+/// `assets/model-quarter-turn` (conditioned on the stage, for both quarter-turn schedules).
+pub fn task_model_dir(task: Task) -> std::path::PathBuf {
+    match task {
+        Task::Turn => default_model_dir(),
+        Task::QuarterTurn | Task::QuarterTurnTwo => {
+            TaskAssets::default_dir().join("model-quarter-turn")
+        }
+    }
 }

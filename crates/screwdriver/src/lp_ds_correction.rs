@@ -156,6 +156,12 @@ pub struct LpDsInput<'a> {
     pub reference_point: Point3<f64>,
     /// The step's length (s).
     pub duration_secs: f64,
+    /// The fingertips the stage's contact mode holds (index, middle, thumb; all in a turn).
+    /// The LP covers these alone; with any lifted, the tip's table contact and the weight are
+    /// added ([`GravityModel`], the default's if [`LpDsConfig::gravity`] is None), because one
+    /// or two fingertips cannot balance the screwdriver alone. A lifted fingertip's attractor
+    /// is its planned position.
+    pub held: [bool; 3],
 }
 
 /// LP + DS correction of a planned action.
@@ -209,17 +215,29 @@ impl LpDsCorrector {
             report,
             reference_point,
             duration_secs,
+            held,
         } = *input;
         // Eq. 15-20: forces of the largest margin on the contacts as they are now.
-        let gaps = contact_model.gaps(q)?;
+        let mut gaps = contact_model.gaps(q)?;
+        for (g, &h) in gaps.iter_mut().zip(&held) {
+            if !h {
+                g.gap = f64::INFINITY; // lifted: not one of the LP's contacts
+            }
+        }
+        let gravity = match (self.config.gravity, held.contains(&false)) {
+            (None, true) => Some(GravityModel::default()),
+            (g, _) => g,
+        };
         let (lo, hi) = self.config.normal_force_range;
         let measured = report.iter().map(|c| c.normal_force).fold(0.0, f64::max);
         let mut lp_config = self.config.lp.clone();
         lp_config.max_normal_force = measured.clamp(lo, hi);
-        if self.config.gravity.is_some() {
+        if gravity.is_some() {
             lp_config.wrench_space = grasp_lp::WrenchSpace::Spatial;
         }
-        if lp_config.max_normal_force != self.lp.config().max_normal_force {
+        if lp_config.max_normal_force != self.lp.config().max_normal_force
+            || lp_config.wrench_space != self.lp.config().wrench_space
+        {
             self.lp = MarginSolver::new(lp_config)?;
         }
         let touching: Vec<usize> = (0..3)
@@ -228,7 +246,7 @@ impl LpDsCorrector {
         let mut forces = [Vector3::zeros(); 3];
         let mut eta = None;
         let grasp = grasp_from_gaps(&gaps, self.config.contact_gap_m, reference_point);
-        let grasp = match (grasp, self.config.gravity) {
+        let grasp = match (grasp, gravity) {
             (Some(g), Some(gravity)) => Some(with_gravity(g, model, q, &gravity)?),
             (g, _) => g,
         };

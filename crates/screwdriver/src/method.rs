@@ -1,7 +1,6 @@
 //! The methods compared: the paper's baseline and two corrections, both together, our
 //! upright projection and pose tracking, the expert.
 
-use grasp_lp::{MarginConfig, MarginSolver};
 use serde::{Deserialize, Serialize};
 
 use crate::closed_loop::LoopConfig;
@@ -15,6 +14,7 @@ use crate::methods::projection::Projection;
 use crate::methods::tracking::Tracking;
 use crate::methods::Correction;
 use crate::projection_correction::ProjectionCorrector;
+use crate::staged_expert::StagedExpert;
 use crate::task_world::TaskAssets;
 
 /// A closed-loop method.
@@ -107,14 +107,13 @@ impl Method {
                 project_first,
             })
         };
-        let tracking = || -> Result<Tracking<'a>> {
-            Ok(Tracking {
-                model: &assets.model,
-                contacts: HandContactModel::new(&assets.model, &assets.composite),
-                expert: config.expert,
-                joint_stiffness: assets.sim.joint_stiffness,
-                lp: MarginSolver::new(MarginConfig::default())?,
-            })
+        let staged = || {
+            StagedExpert::new(
+                &assets.model,
+                HandContactModel::new(&assets.model, &assets.composite),
+                config.expert,
+                assets.sim.joint_stiffness,
+            )
         };
         Ok(match self {
             Method::Baseline => Box::new(Baseline),
@@ -122,8 +121,8 @@ impl Method {
             Method::Upright => Box::new(projection(config.upright_depth(), true)?),
             Method::LpDs => Box::new(lp_ds(None)?),
             Method::Both => Box::new(lp_ds(Some(projection(config.press_depth_m, false)?))?),
-            Method::Tracking => Box::new(tracking()?),
-            Method::Expert => Box::new(Expert(tracking()?)),
+            Method::Tracking => Box::new(Tracking(staged()?)),
+            Method::Expert => Box::new(Expert(staged()?)),
         })
     }
 }

@@ -9,6 +9,7 @@ use sha2::{Digest, Sha256};
 
 use crate::error::{file_error, Result, TaskError};
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
+use crate::task::{stage_context, Stage, Task};
 
 /// A planned trajectory.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +46,19 @@ pub trait Planner: Sync {
     /// `seed`.
     fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan>;
 
+    /// A trajectory for `stage` from `q0`: conditioned on the stage's context where the
+    /// planner's model takes one, its candidates chosen by the stage's turn. The default
+    /// ignores the stage ([`Planner::plan`]).
+    fn plan_stage(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
+        let _ = stage;
+        self.plan(q0, seed)
+    }
+
+    /// The context width of the planner's model (0: none).
+    fn context_dim(&self) -> usize {
+        0
+    }
+
     /// What decides the plans besides `q0` and `seed` (settings, and which model), in one
     /// line: a campaign records it, and a resumed campaign must have the same.
     fn describe(&self) -> String;
@@ -59,7 +73,8 @@ pub struct PlannerConfig {
     pub sampler: Sampler,
     /// Classifier-free guidance weight (default 1: plain conditional; the model has no context).
     pub guidance: f64,
-    /// The yaw to turn over the trajectory (default -pi/2).
+    /// The yaw to turn over the trajectory in [`Planner::plan`] (default -pi/2);
+    /// [`Planner::plan_stage`] aims for the stage's turn instead.
     pub goal_yaw: f64,
     /// Weight of |roll| + |pitch| at the end in the cost (default 1).
     pub tilt_weight: f64,
@@ -132,6 +147,23 @@ impl DiffusionPlanner {
         Ok(planner)
     }
 
+    /// [`DiffusionPlanner::load`], refusing a model whose context width is not `task`'s
+    /// ([`Task::context_dim`]), with both widths in the error.
+    pub fn load_for(dir: &Path, config: PlannerConfig, task: Task) -> Result<Self> {
+        let planner = Self::load(dir, config)?;
+        let width = planner.model.metadata().context_dim;
+        if width != task.context_dim() {
+            return Err(TaskError::File {
+                path: dir.join("model.json").display().to_string(),
+                message: format!(
+                    "model of context width {width}; the {task} task needs a model of context width {}",
+                    task.context_dim()
+                ),
+            });
+        }
+        Ok(planner)
+    }
+
     /// Wraps a model; `Err` if there are no candidates, or if `clip_denoised` asks for
     /// clipping and the model stores no data range.
     pub fn new(mut model: DiffusionModel, config: PlannerConfig) -> Result<Self> {
@@ -156,10 +188,10 @@ impl DiffusionPlanner {
         &self.model
     }
 
-    fn cost(&self, rows: &[TrajectoryRow]) -> f64 {
+    fn cost(&self, rows: &[TrajectoryRow], goal_yaw: f64) -> f64 {
         let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
         let turned = last[TaskLayout::YAW] - first[TaskLayout::YAW];
-        (turned - self.config.goal_yaw).abs()
+        (turned - goal_yaw).abs()
             + self.config.tilt_weight
                 * (last[TaskLayout::ROLL].abs() + last[TaskLayout::PITCH].abs())
     }
@@ -167,9 +199,21 @@ impl DiffusionPlanner {
     /// The candidates [`Planner::plan`] chooses from, in sampling order: `candidates`
     /// trajectories from `q0`, reproducible for `seed`.
     pub fn candidates(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Vec<Vec<TrajectoryRow>>> {
+        self.candidates_in(q0, &[], seed)
+    }
+
+    /// [`DiffusionPlanner::candidates`] conditioned on `context` (empty for a model without
+    /// one).
+    pub fn candidates_in(
+        &self,
+        q0: &[f64; STATE_DIM],
+        context: &[f64],
+        seed: u64,
+    ) -> Result<Vec<Vec<TrajectoryRow>>> {
         let c = &self.config;
         let samples = self.model.sample(&SampleRequest {
             guidance: c.guidance,
+            context: (!context.is_empty()).then_some(context),
             ..SampleRequest::new(q0, c.candidates, c.sampler, seed)
         })?;
         Ok(samples
@@ -181,12 +225,17 @@ impl DiffusionPlanner {
     /// The candidate of least cost (|predicted turn - goal| + tilt weight x final tilt);
     /// candidates not of `HORIZON` rows are skipped. `Err` if none is left.
     pub fn choose(&self, candidates: &[Vec<TrajectoryRow>]) -> Result<Plan> {
+        self.choose_for(candidates, self.config.goal_yaw)
+    }
+
+    /// [`DiffusionPlanner::choose`] for a turn of `goal_yaw` (rad).
+    pub fn choose_for(&self, candidates: &[Vec<TrajectoryRow>], goal_yaw: f64) -> Result<Plan> {
         let mut best: Option<(usize, f64)> = None;
         for (i, rows) in candidates.iter().enumerate() {
             if rows.len() != HORIZON {
                 continue;
             }
-            let cost = self.cost(rows);
+            let cost = self.cost(rows, goal_yaw);
             if best.is_none_or(|(_, b)| cost < b) {
                 best = Some((i, cost));
             }
@@ -206,6 +255,18 @@ impl DiffusionPlanner {
 impl Planner for DiffusionPlanner {
     fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan> {
         self.choose(&self.candidates(q0, seed)?)
+    }
+
+    fn plan_stage(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
+        let context = match self.model.metadata().context_dim {
+            0 => Vec::new(),
+            _ => stage_context(stage),
+        };
+        self.choose_for(&self.candidates_in(q0, &context, seed)?, stage.turn)
+    }
+
+    fn context_dim(&self) -> usize {
+        self.model.metadata().context_dim
     }
 
     fn describe(&self) -> String {

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact_mode::ContactMode;
+
 /// Compute time of one step's stages (ms, wall clock).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StageMs {
@@ -56,6 +58,16 @@ pub struct StepRecord {
     pub fitness: f64,
     /// Stage times.
     pub ms: StageMs,
+    /// Which stage of the episode's schedule the step belongs to (0 for the paper's turn).
+    #[serde(default)]
+    pub stage: usize,
+    /// The stage's contact mode.
+    #[serde(default)]
+    pub mode: ContactMode,
+    /// After the last step of a regrasp: the largest distance of a lifted fingertip's centre
+    /// from its start-of-episode contact (m, ground truth).
+    #[serde(default)]
+    pub landing_error_m: Option<f64>,
 }
 
 /// One episode of one method.
@@ -73,8 +85,12 @@ pub struct EpisodeRecord {
     pub final_yaw_change: f64,
     /// Whether the episode ended with a drop.
     pub dropped: bool,
-    /// The diffusion candidate chosen and its cost (None for the expert).
+    /// The diffusion candidate chosen and its cost (None for the expert; the first stage's
+    /// in a staged task).
     pub plan: Option<(usize, f64)>,
+    /// The true tilt, hypot(roll, pitch), at the end (rad).
+    #[serde(default)]
+    pub final_tilt: f64,
 }
 
 impl EpisodeRecord {

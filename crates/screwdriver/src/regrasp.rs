@@ -93,10 +93,10 @@ impl FingertipHomes {
             }
             let home = world_from_frame * self.centres[f];
             let normal = world_from_frame * self.normals[f];
+            let on_surface = now[f].centre - now[f].outward_normal * now[f].gap;
             goals[f] = match phase {
                 RegraspPhase::Lift => FingerGoal::Move {
-                    to: now[f].centre - now[f].outward_normal * now[f].gap
-                        + now[f].outward_normal * LIFT_M,
+                    to: on_surface + now[f].outward_normal * LIFT_M,
                     press: false,
                 },
                 RegraspPhase::MoveOver => FingerGoal::Move {

@@ -7,6 +7,8 @@ use serde::Serialize;
 use crate::campaign::TrialRecord;
 use crate::error::{Result, TaskError};
 use crate::record::{median, EpisodeRecord};
+use crate::stage_report::{stage_metrics, StageMetrics};
+use crate::task::QUARTER_TURN;
 
 /// One method's row of the summary table. "Turned" is minus the final yaw change, so that
 /// turning in the goal's direction (negative yaw) is positive.
@@ -46,6 +48,11 @@ pub struct MethodSummary {
     pub median_episode_ms: f64,
     /// Episodes that failed with an error.
     pub failures: usize,
+    /// Share of episodes that ended within 0.1 rad of the quarter turn without a drop
+    /// ([`EpisodeRecord::success`]).
+    pub success: f64,
+    /// The stage metrics, for a task in stages (None for the paper's turn).
+    pub stages: Option<StageMetrics>,
 }
 
 /// Pose-estimation errors over every step of every episode (degrees).
@@ -234,6 +241,8 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
             .iter()
             .map(|t| t.failures.iter().filter(|(m, _)| m == method).count())
             .sum(),
+        success: eps.iter().filter(|e| e.success(QUARTER_TURN)).count() as f64 / eps.len() as f64,
+        stages: stage_metrics(&eps, QUARTER_TURN),
     }
 }
 
@@ -302,6 +311,9 @@ impl Summary {
         for (i, m) in self.methods.iter().enumerate() {
             s.push_str(&method_row(m, i == 0));
         }
+        if self.methods.iter().any(|m| m.stages.is_some()) {
+            s.push_str(&stage_table(&self.methods));
+        }
         let p = &self.pose;
         s.push_str(&format!(
             "\nPose estimation over {} steps (perception methods): mean |roll error| {} deg, |pitch error| {} deg, |yaw error| (modulo the half turn) {} deg, 95th percentile {} deg.\n",
@@ -321,6 +333,35 @@ impl Summary {
         }
         s
     }
+}
+
+/// The quarter-turn table: success, drops by stage, the regrasps' disturbance and landing,
+/// contacts held by the fingertips each stage holds.
+fn stage_table(methods: &[MethodSummary]) -> String {
+    let pct = |v: f64| {
+        if v.is_finite() {
+            format!("{:.1}%", 100.0 * v)
+        } else {
+            "-".to_string()
+        }
+    };
+    let mut s = String::from("\nBy stage (success: final yaw within 0.1 rad of the goal, no drop; drops by the stage they happened in; a regrasp's |yaw| and |tilt| change; the lifted fingertips' landing error; contacts held by the fingertips the stage holds):\n\n| method | success | drops: turn, index regrasp, thumb-middle regrasp | regrasp abs yaw change (rad) | regrasp abs tilt change (deg) | landing error (mm) | contacts held: turns, regrasps |\n| --- | --- | --- | --- | --- | --- | --- |\n");
+    for m in methods {
+        let Some(st) = &m.stages else { continue };
+        let drops: Vec<String> = st.drops_by_mode.iter().map(|(_, d)| pct(*d)).collect();
+        s.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {}, {} |\n",
+            m.method,
+            pct(st.success),
+            drops.join(", "),
+            num(st.regrasp_yaw_change, 3),
+            num(st.regrasp_tilt_change.to_degrees(), 2),
+            num(1e3 * st.landing_error_m, 1),
+            pct(st.held_contacts.0),
+            pct(st.held_contacts.1),
+        ));
+    }
+    s
 }
 
 /// One method's row of the Markdown table; the reference row is not compared with itself.

@@ -96,7 +96,8 @@ fn stage_demo(
         }
         row.write(&mut flat);
         world.set_joint_targets(&step.targets)?;
-        if world.step(1.0)?.status != WorldStatus::Ok {
+        let ok = world.step(1.0)?.status == WorldStatus::Ok;
+        if !ok {
             dropped = true;
             break;
         }

@@ -81,26 +81,50 @@ impl<'a> StagedExpert<'a> {
             (Some(homes), true) => {
                 let phase = RegraspPhase::of_step(at.k);
                 let goals = homes.goals(self.model, &self.contacts, q, stage.mode, phase)?;
-                (q[TaskLayout::YAW], goals)
+                return self.step_to(q, q[TaskLayout::YAW], &goals, &config);
             }
             _ => {
-                let share = (at.k + 1) as f64 / stage.steps.max(1) as f64;
-                (at.yaw0 + stage.turn * share, [FingerGoal::Stick; 3])
+                let share = stage.turn * (at.k + 1) as f64 / stage.steps.max(1) as f64;
+                (at.yaw0 + share, [FingerGoal::Stick; 3])
             }
         };
+        self.step_to(q, yaw_target, &fingers, &config)
+    }
+
+    /// Every fingertip sticking, the object towards `yaw_target` (rad), with the grip `grip_n`
+    /// (N; None: the config's): [`crate::expert_step`].
+    pub fn step_towards(
+        &mut self,
+        q: &[f64; TASK_DOF],
+        yaw_target: f64,
+        grip_n: Option<f64>,
+    ) -> Result<ExpertStep> {
+        let config = ExpertConfig {
+            grip_force_n: grip_n.unwrap_or(self.config.grip_force_n),
+            ..self.config
+        };
+        self.step_to(q, yaw_target, &[FingerGoal::Stick; 3], &config)
+    }
+
+    fn step_to(
+        &mut self,
+        q: &[f64; TASK_DOF],
+        yaw_target: f64,
+        fingers: &[FingerGoal; 3],
+        config: &ExpertConfig,
+    ) -> Result<ExpertStep> {
         let goal = ExpertGoal {
             yaw_target,
-            fingers: &fingers,
+            fingers,
         };
-        let lp = &mut self.lp;
         expert_step_to(
             self.model,
             &self.contacts,
             q,
             &goal,
-            &config,
+            config,
             self.joint_stiffness,
-            lp,
+            &mut self.lp,
         )
     }
 }

@@ -28,15 +28,27 @@ pub fn task_model_config() -> ModelConfig {
     }
 }
 
-/// The dataset of the kept episodes; `Err` if none is kept.
+/// The dataset of the kept episodes, conditioned on their contexts (none for the paper's
+/// turn; the stage context for the quarter turns); `Err` if none is kept or if two kept
+/// episodes have contexts of different widths.
 pub fn dataset(demos: &DemoFile) -> Result<TrajectoryDataset> {
     let samples: Vec<TrajectorySample> = demos
         .kept()
         .map(|e| TrajectorySample {
             trajectory: e.trajectory.clone(),
-            context: Vec::new(),
+            context: e.context.clone(),
         })
         .collect();
+    let width = samples.first().map_or(0, |s| s.context.len());
+    if let Some(other) = samples.iter().find(|s| s.context.len() != width) {
+        return Err(TaskError::Invalid {
+            name: "demonstrations",
+            reason: format!(
+                "contexts of widths {width} and {} in one dataset",
+                other.context.len()
+            ),
+        });
+    }
     if samples.is_empty() {
         return Err(TaskError::Invalid {
             name: "demonstrations",
@@ -44,7 +56,7 @@ pub fn dataset(demos: &DemoFile) -> Result<TrajectoryDataset> {
         });
     }
     Ok(TrajectoryDataset::new(
-        HORIZON, STEP_DIM, STATE_DIM, 0, samples,
+        HORIZON, STEP_DIM, STATE_DIM, width, samples,
     )?)
 }
 

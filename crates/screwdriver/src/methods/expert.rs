@@ -1,14 +1,15 @@
-//! The demonstrator: ground truth and the sticking-contact IK toward an even share of the goal
-//! turn per step (the upper reference, not a perception method).
+//! The demonstrator: ground truth and the sticking-contact IK toward an even share of the
+//! stage's turn per step, and the regrasps' waypoints (the upper reference, not a perception
+//! method).
 
-use super::tracking::Tracking;
 use super::{Command, Corrected, Correction, StepContext};
 use crate::error::Result;
-use crate::expert::expert_step;
+use crate::staged_expert::{StageStep, StagedExpert};
 
-/// The expert: [`Tracking`]'s IK on the true state, aiming at `goal_yaw` (t + 1) / steps past
-/// the true start.
-pub(crate) struct Expert<'a>(pub(crate) Tracking<'a>);
+/// The expert: [`StagedExpert`] on the true state, aiming at the stage's turn times
+/// (t + 1) / steps past the true yaw at the stage's start; the regrasps' homes are the true
+/// contacts at the episode's first step.
+pub(crate) struct Expert<'a>(pub(crate) StagedExpert<'a>);
 
 impl Correction for Expert<'_> {
     fn follows_plan(&self) -> bool {
@@ -16,17 +17,15 @@ impl Correction for Expert<'_> {
     }
 
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
-        let e = &mut self.0;
-        let yaw_target = ctx.true_yaw0 + e.expert.goal_yaw * (ctx.t + 1) as f64 / ctx.steps as f64;
-        let step = expert_step(
-            e.model,
-            &e.contacts,
-            &ctx.truth.q,
-            yaw_target,
-            &e.expert,
-            e.joint_stiffness,
-            &mut e.lp,
-        )?;
+        if self.0.homes().is_none() {
+            self.0.record_homes(&ctx.truth.q)?;
+        }
+        let at = StageStep {
+            stage: ctx.stage,
+            k: ctx.t,
+            yaw0: ctx.true_stage_yaw0,
+        };
+        let step = self.0.step(&ctx.truth.q, &at, None)?;
         Ok(Corrected {
             lp_eta: step.margin,
             ..Corrected::plain(Command::Hold(step.targets))

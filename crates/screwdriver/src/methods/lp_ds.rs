@@ -25,7 +25,8 @@ impl Correction for LpDs<'_> {
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
         let mut planned = add(&ctx.origin, &ctx.action);
         let mut projection = None;
-        if let Some(p) = &self.project_first {
+        if let Some(p) = &mut self.project_first {
+            p.model.set_held(ctx.stage.mode.in_contact);
             let (targets, result) = p
                 .projector
                 .correct_plan(&p.model, &ctx.origin, &ctx.action)?;
@@ -39,6 +40,7 @@ impl Correction for LpDs<'_> {
             report: &ctx.world.contacts(),
             reference_point: ctx.observation.cloud_centroid,
             duration_secs: ctx.step_secs,
+            held: ctx.stage.mode.in_contact,
         };
         let cmd = self.corrector.correct(self.model, &self.contacts, &input)?;
         Ok(Corrected {

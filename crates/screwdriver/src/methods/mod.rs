@@ -13,13 +13,16 @@ use hand_sim::{SimState, Simulator, HAND_TASK_DOF, TASK_DOF};
 use crate::error::Result;
 use crate::planner::Plan;
 use crate::pose_tracker::Observation;
+use crate::task::Stage;
 
-/// What a method sees at step `t`.
+/// What a method sees at step `t` of a stage.
 pub struct StepContext<'a> {
-    /// Step index (0-based).
+    /// Step index within the stage (0-based; the plan's row). The paper's turn is one stage.
     pub t: usize,
-    /// Steps in the episode.
+    /// Steps in the stage.
     pub steps: usize,
+    /// The stage: its contact mode, steps and turn.
+    pub stage: &'a Stage,
     /// How long the command is held (s).
     pub step_secs: f64,
     /// The joint encoders and the estimated pose (cap 0): what a real robot would know.
@@ -28,16 +31,16 @@ pub struct StepContext<'a> {
     pub origin: [f64; TASK_DOF],
     /// The plan's action at step t (zero without a plan or past its end; rad).
     pub action: [f64; HAND_TASK_DOF],
-    /// The plan, made at step 0 (None for a method that follows none).
+    /// The stage's plan, made at its step 0 (None for a method that follows none).
     pub plan: Option<&'a Plan>,
     /// This step's observation (the estimate and the scan's centroid).
     pub observation: &'a Observation,
-    /// The estimated yaw at step 0 (rad).
-    pub estimated_yaw0: f64,
+    /// The estimated yaw at the stage's step 0 (rad).
+    pub stage_yaw0: f64,
     /// Ground truth before the step: for the expert alone, the upper reference.
     pub truth: &'a SimState,
-    /// The true yaw at the start of the episode (rad): for the expert alone.
-    pub true_yaw0: f64,
+    /// The true yaw at the start of the stage (rad): for the expert alone.
+    pub true_stage_yaw0: f64,
     /// The world, for what the hand itself senses (commanded targets, fingertip contacts).
     pub world: &'a dyn Simulator,
 }
@@ -46,6 +49,7 @@ impl std::fmt::Debug for StepContext<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("StepContext")
             .field("t", &self.t)
+            .field("stage", self.stage)
             .field("q", self.q)
             .field("origin", &self.origin)
             .field("action", &self.action)

@@ -9,7 +9,7 @@ use crate::hand_contact_model::HandContactModel;
 use crate::projection_correction::ProjectionCorrector;
 
 /// Projects q_t + a_t onto contact with the screwdriver's SDF, pressing in by the model's
-/// press depth.
+/// press depth; only the fingertips the stage's contact mode holds are projected.
 pub(crate) struct Projection<'a> {
     /// The projection.
     pub(crate) projector: ProjectionCorrector,
@@ -21,6 +21,7 @@ pub(crate) struct Projection<'a> {
 
 impl Correction for Projection<'_> {
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
+        self.model.set_held(ctx.stage.mode.in_contact);
         let mut held = ctx.origin;
         if self.upright {
             held[TaskLayout::ROLL] = 0.0;

@@ -1,47 +1,32 @@
 //! Beyond the paper: the plan's yaw reference and grip, executed from the estimated pose by
-//! the expert's sticking-contact IK to an upright target.
-
-use grasp_lp::MarginSolver;
-use hand_sim::HandScrewdriverModel;
+//! the expert's sticking-contact IK to an upright target; in a regrasp, the expert's
+//! waypoints on the estimated pose.
 
 use super::{Command, Corrected, Correction, StepContext};
 use crate::error::Result;
-use crate::expert::{expert_step, ExpertConfig};
-use crate::hand_contact_model::HandContactModel;
+use crate::staged_expert::{StageStep, StagedExpert};
 
 /// Follows the plan's turn (relative to its start) and fingertip force, on perception.
-pub(crate) struct Tracking<'a> {
-    /// Kinematics.
-    pub(crate) model: &'a HandScrewdriverModel,
-    /// The two-sided contact model.
-    pub(crate) contacts: HandContactModel<'a>,
-    /// The expert's settings; the grip is replaced by the plan's.
-    pub(crate) expert: ExpertConfig,
-    /// The simulator's joint PD stiffness (N m / rad).
-    pub(crate) joint_stiffness: f64,
-    /// The margin LP the IK's check solves.
-    pub(crate) lp: MarginSolver,
-}
+pub(crate) struct Tracking<'a>(pub(crate) StagedExpert<'a>);
 
 impl Correction for Tracking<'_> {
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
-        let (turn, grip) = ctx
-            .plan
-            .and_then(|p| p.reference(ctx.t))
-            .unwrap_or((0.0, self.expert.grip_force_n));
-        let config = ExpertConfig {
-            grip_force_n: grip,
-            ..self.expert
+        if self.0.homes().is_none() {
+            self.0.record_homes(ctx.q)?;
+        }
+        let reference = ctx.plan.and_then(|p| p.reference(ctx.t));
+        let grip = reference.map(|(_, grip)| grip);
+        let step = if ctx.stage.mode.lifts_any() {
+            let at = StageStep {
+                stage: ctx.stage,
+                k: ctx.t,
+                yaw0: ctx.stage_yaw0,
+            };
+            self.0.step(ctx.q, &at, grip)?
+        } else {
+            let turn = reference.map_or(0.0, |(turn, _)| turn);
+            self.0.step_towards(ctx.q, ctx.stage_yaw0 + turn, grip)?
         };
-        let step = expert_step(
-            self.model,
-            &self.contacts,
-            ctx.q,
-            ctx.estimated_yaw0 + turn,
-            &config,
-            self.joint_stiffness,
-            &mut self.lp,
-        )?;
         Ok(Corrected {
             lp_eta: step.margin,
             ..Corrected::plain(Command::Hold(step.targets))

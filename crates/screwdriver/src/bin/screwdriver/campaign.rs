@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use screwdriver::{
-    default_model_dir, read_campaign, run_campaign, run_trials, summarise, trial_seeds,
+    read_campaign, run_campaign, run_trials, summarise, trial_seeds,
     trials_path, write_atomically, write_figures, CampaignConfig, GravityModel, LoopConfig,
     PlannerConfig, TrialRecord, NOISE_SEED_OFFSET,
 };
@@ -38,12 +38,13 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<()> {
     };
     let mut loop_config = LoopConfig {
         execution: args.execution.execution,
+        task: args.task.task,
         ..LoopConfig::default()
     };
     if args.lp_gravity {
         loop_config.lp_ds.gravity = Some(GravityModel::default());
     }
-    let setup = Setup::load(&default_model_dir(), planner, loop_config)?;
+    let setup = Setup::load(None, planner, loop_config)?;
     let start = Instant::now();
     let indices: Vec<usize> = (0..args.trials).collect();
     let jobs = rayon::current_num_threads();
@@ -82,6 +83,7 @@ fn experiment_loop(args: &ExperimentArgs) -> anyhow::Result<LoopConfig> {
         press_depth_m: 1e-3 * args.press_depth_mm,
         upright_press_depth_m: args.upright_press_depth_mm.map(|d| 1e-3 * d),
         execution: args.execution.execution,
+        task: args.task.task,
         ..LoopConfig::default()
     })
 }
@@ -98,11 +100,7 @@ pub fn experiment(args: &ExperimentArgs) -> anyhow::Result<()> {
         resume: args.resume,
         shard: args.shard,
     };
-    let setup = Setup::load(
-        &default_model_dir(),
-        PlannerConfig::default(),
-        experiment_loop(args)?,
-    )?;
+    let setup = Setup::load(None, PlannerConfig::default(), experiment_loop(args)?)?;
     let closed_loop = setup.closed_loop();
     let (trials, out) = (config.trials, config.out.clone());
     let start = Instant::now();

@@ -1,6 +1,6 @@
 //! `screwdriver run`: one episode per method, a per-step table and a summary.
 
-use screwdriver::{default_model_dir, write_atomically, EpisodeRecord, LoopConfig, PlannerConfig};
+use screwdriver::{Task, QUARTER_TURN, write_atomically, EpisodeRecord, LoopConfig, PlannerConfig};
 
 use crate::setup::Setup;
 use crate::{mean, parse_methods, RunArgs};
@@ -10,20 +10,22 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     use anyhow::Context;
     let methods = parse_methods(&args.method)?;
     let (seed, noise_seed) = (args.seed, args.noise_seed.unwrap_or(args.seed));
-    let model_dir = args.model.clone().unwrap_or_else(default_model_dir);
     let loop_config = LoopConfig {
         execution: args.execution.execution,
+        task: args.task.task,
         ..LoopConfig::default()
     };
-    let setup = Setup::load(&model_dir, PlannerConfig::default(), loop_config)?;
+    let setup = Setup::load(args.model.as_deref(), PlannerConfig::default(), loop_config)?;
     let closed_loop = setup.closed_loop();
     let mut records = Vec::new();
     for m in methods {
         let record = closed_loop
             .run(m, seed, noise_seed)
             .with_context(|| format!("method {m}, seed {seed}"))?;
-        if !args.quiet {
+        if !args.quiet && args.task.task == Task::Turn {
             print_steps(&record);
+        } else if !args.quiet {
+            print_stages(&record);
         }
         records.push(record);
     }
@@ -39,8 +41,8 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
 fn print_summary(records: &[EpisodeRecord], seed: u64, noise_seed: u64) {
     println!("\nseed {seed}, noise seed {noise_seed}: summary (goal -1.571 rad)");
     println!(
-        "{:<11} {:>10} {:>8} {:>9} {:>12} {:>12} {:>10}",
-        "method", "yaw (rad)", "dropped", "contacts", "compute ms", "roll/pitch°", "yaw err°"
+        "{:<11} {:>10} {:>8} {:>8} {:>9} {:>12} {:>12} {:>10}",
+        "method", "yaw (rad)", "dropped", "success", "contacts", "compute ms", "roll/pitch°", "yaw err°"
     );
     for r in records {
         let tilt = mean(r.steps.iter().map(|s| {
@@ -49,14 +51,40 @@ fn print_summary(records: &[EpisodeRecord], seed: u64, noise_seed: u64) {
         }));
         let yaw_err = mean(r.steps.iter().map(|s| s.yaw_error.abs()));
         println!(
-            "{:<11} {:>10.3} {:>8} {:>8.0}% {:>12.2} {:>12.2} {:>10.2}",
+            "{:<11} {:>10.3} {:>8} {:>8} {:>8.0}% {:>12.2} {:>12.2} {:>10.2}",
             r.method,
             r.final_yaw_change,
             r.dropped,
+            r.success(QUARTER_TURN),
             100.0 * r.contact_share(),
             r.median_compute_ms(),
             tilt.to_degrees(),
             yaw_err.to_degrees()
+        );
+    }
+}
+
+/// One line per stage: its mode, steps, turn, tilt change, held contacts and landing error.
+fn print_stages(r: &EpisodeRecord) {
+    println!("\n{} (seed {})", r.method, r.seed);
+    println!(
+        "{:>5} {:<21} {:>5} {:>10} {:>10} {:>8} {:>11} {:>8}",
+        "stage", "mode", "steps", "dyaw rad", "dtilt deg", "held", "landing mm", "dropped"
+    );
+    for st in r.stage_summaries() {
+        let landing = st
+            .landing_error_m
+            .map_or("-".to_string(), |e| format!("{:.1}", 1e3 * e));
+        println!(
+            "{:>5} {:<21} {:>5} {:>10.3} {:>10.2} {:>7.0}% {:>11} {:>8}",
+            st.stage,
+            st.mode.name(),
+            st.steps,
+            st.yaw_change,
+            st.tilt_change.to_degrees(),
+            100.0 * st.held_contacts,
+            landing,
+            st.dropped
         );
     }
 }

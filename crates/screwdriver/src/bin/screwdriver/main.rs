@@ -18,7 +18,7 @@ mod training;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use screwdriver::{Execution, Method, Shard};
+use screwdriver::{Execution, Method, Shard, Task};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -37,6 +37,15 @@ pub struct ExecutionFlag {
     /// open-loop execution) or encoders (the measured joints).
     #[arg(long, default_value = "planned")]
     pub execution: Execution,
+}
+
+/// `--task`, shared by the commands that run or learn episodes.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct TaskFlag {
+    /// turn (the paper's 12-step turn, one grasp), quarter-turn (three turns of pi/6 with
+    /// regrasps between, the reference's schedule) or quarter-turn-2 (two turns of pi/4).
+    #[arg(long, default_value = "turn")]
+    pub task: Task,
 }
 
 /// `screwdriver run`.
@@ -61,6 +70,8 @@ pub struct RunArgs {
     #[arg(long)]
     pub quiet: bool,
     #[command(flatten)]
+    pub task: TaskFlag,
+    #[command(flatten)]
     pub execution: ExecutionFlag,
 }
 
@@ -82,6 +93,8 @@ pub struct CompareArgs {
     /// LP + DS balances gravity with the tip as a support (beyond the paper).
     #[arg(long)]
     pub lp_gravity: bool,
+    #[command(flatten)]
+    pub task: TaskFlag,
     #[command(flatten)]
     pub execution: ExecutionFlag,
 }
@@ -120,6 +133,8 @@ pub struct ExperimentArgs {
     #[arg(long)]
     pub upright_press_depth_mm: Option<f64>,
     #[command(flatten)]
+    pub task: TaskFlag,
+    #[command(flatten)]
     pub execution: ExecutionFlag,
 }
 
@@ -148,15 +163,20 @@ pub struct DemosArgs {
     /// Output file (default out/demos.json).
     #[arg(long, default_value = "out/demos.json")]
     pub out: PathBuf,
+    #[command(flatten)]
+    pub task: TaskFlag,
 }
 
 /// `screwdriver train`.
 #[derive(clap::Args, Debug)]
 pub struct TrainArgs {
-    /// Demonstrations (default out/demos.json).
-    #[arg(long, default_value = "out/demos.json")]
-    pub demos: PathBuf,
-    /// Output directory (default assets/model).
+    /// Demonstration files, comma-separated (default out/demos.json); their episodes are
+    /// trained on together.
+    #[arg(long, default_value = "out/demos.json", value_delimiter = ',')]
+    pub demos: Vec<PathBuf>,
+    #[command(flatten)]
+    pub task: TaskFlag,
+    /// Output directory (default: the task's, assets/model or assets/model-quarter-turn).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Optimiser steps (default 8000).

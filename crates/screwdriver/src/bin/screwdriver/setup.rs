@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use anyhow::Context;
-use screwdriver::{ClosedLoop, DiffusionPlanner, LoopConfig, PlannerConfig, TaskAssets};
+use screwdriver::{
+    task_model_dir, ClosedLoop, DiffusionPlanner, LoopConfig, PlannerConfig, TaskAssets,
+};
 
 /// The assets, the planner and the loop's settings.
 pub struct Setup {
@@ -17,14 +19,18 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// Loads the assets and the model in `model_dir`; errors name the file.
+    /// Loads the assets and the model in `model_dir` (None: the loop's task's shipped
+    /// model, [`task_model_dir`]); errors name the file, and a model whose context width is
+    /// not the task's is refused.
     pub fn load(
-        model_dir: &Path,
+        model_dir: Option<&Path>,
         planner: PlannerConfig,
         loop_config: LoopConfig,
     ) -> anyhow::Result<Self> {
         let assets = TaskAssets::load(&TaskAssets::default_dir())?;
-        let planner = DiffusionPlanner::load(model_dir, planner)
+        let task = loop_config.task;
+        let model_dir = model_dir.map_or_else(|| task_model_dir(task), Path::to_path_buf);
+        let planner = DiffusionPlanner::load_for(&model_dir, planner, task)
             .with_context(|| format!("loading the diffusion model from {}", model_dir.display()))?;
         Ok(Self {
             assets,

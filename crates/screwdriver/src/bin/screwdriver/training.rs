@@ -4,11 +4,11 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use anyhow::bail;
+use anyhow::{bail, Context};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, default_model_dir, median, task_model_config, train_model, DemoFile,
-    ExpertConfig, TaskAssets,
+    collect_demos, collect_staged_demos, median, task_model_config, task_model_dir, train_model,
+    DemoFile, ExpertConfig, Task, TaskAssets,
 };
 
 use crate::{mean, DemosArgs, TrainArgs};
@@ -23,18 +23,23 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     let config = ExpertConfig::default();
     let done = AtomicUsize::new(0);
     let start = Instant::now();
-    let file = collect_demos(&assets, episodes, seed, &config, &|e| {
+    let progress = |seed: u64, yaw: f64, kept: bool| {
         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
         if n.is_multiple_of(50) || n == episodes {
             eprintln!(
-                "demos: {n}/{episodes} in {:.0} s (last: seed {}, yaw {:.3}, kept {})",
+                "demos: {n}/{episodes} in {:.0} s (last: seed {seed}, yaw {yaw:.3}, kept {kept})",
                 start.elapsed().as_secs_f64(),
-                e.seed,
-                e.yaw_change,
-                e.kept
             );
         }
-    });
+    };
+    let file = match args.task.task {
+        Task::Turn => collect_demos(&assets, episodes, seed, &config, &|e| {
+            progress(e.seed, e.yaw_change, e.kept)
+        }),
+        task => collect_staged_demos(&assets, task, episodes, seed, &config, &|e| {
+            progress(e.seed, e.yaw_change, !e.dropped)
+        }),
+    };
     file.save(out)?;
     let yaws: Vec<f64> = file.episodes.iter().map(|e| e.yaw_change).collect();
     let kept = file.kept().count();
@@ -54,9 +59,21 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
 
 /// Trains the model on the demonstrations and saves it.
 pub fn train(args: &TrainArgs) -> anyhow::Result<()> {
-    let out = args.out.clone().unwrap_or_else(default_model_dir);
-    let (demos, steps, seed) = (&args.demos, args.steps, args.seed);
-    let file = DemoFile::load(demos)?;
+    let task = args.task.task;
+    let out = args.out.clone().unwrap_or_else(|| task_model_dir(task));
+    let (steps, seed) = (args.steps, args.seed);
+    let mut file = DemoFile::load(args.demos.first().context("--demos names no file")?)?;
+    for path in &args.demos[1..] {
+        file.episodes.extend(DemoFile::load(path)?.episodes);
+    }
+    if let Some(e) = file.kept().find(|e| e.context.len() != task.context_dim()) {
+        bail!(
+            "demonstrations of context width {} (seed {}); the {task} task's model needs {}",
+            e.context.len(),
+            e.seed,
+            task.context_dim()
+        );
+    }
     let config = TrainConfig {
         steps,
         seed,

@@ -58,6 +58,7 @@ fn bench(c: &mut Criterion) {
         report: &contacts,
         reference_point: centroid,
         duration_secs: 1.0,
+        held: [true; 3],
     };
     let mut g = c.benchmark_group("closed_loop_step");
     g.sample_size(20);

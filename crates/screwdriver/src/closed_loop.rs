@@ -3,19 +3,17 @@
 use std::time::Instant;
 
 use hand_sim::{
-    CameraConfig, HandScrewdriverModel, InitialState, SimState, Simulator, TaskLayout,
-    WorldStatus, HAND_TASK_DOF, TASK_DOF,
+    CameraConfig, HandScrewdriverModel, InitialState, SimState, Simulator, TaskLayout, WorldStatus,
+    HAND_TASK_DOF, TASK_DOF,
 };
 use sdf_contact::ProjectorConfig;
 
 use crate::contact_mode::ContactMode;
 use crate::episode::Episode;
-use crate::hand_contact_model::HandContactModel;
-use crate::regrasp::FingertipHomes;
-use crate::task::{Stage, Task};
 use crate::error::Result;
 use crate::execution::Execution;
 use crate::expert::ExpertConfig;
+use crate::hand_contact_model::HandContactModel;
 use crate::layout::EPISODE_STEPS;
 use crate::lp_ds_correction::LpDsConfig;
 use crate::method::Method;
@@ -23,6 +21,8 @@ use crate::methods::Command;
 use crate::planner::Planner;
 use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
 use crate::record::{EpisodeRecord, StageMs, StepRecord};
+use crate::regrasp::FingertipHomes;
+use crate::task::{Stage, Task};
 use crate::task_world::TaskAssets;
 
 /// Settings of an episode.
@@ -181,10 +181,21 @@ impl<'a> ClosedLoop<'a> {
                 let observation = tracker.observe(&*world)?; // depth + segmentation, estimate
                 let q = measured_state(&truth, &observation); // joint encoders + estimate
                 let plan_ms = match t {
-                    0 => episode.plan((s, stage), (&q, &truth), self.planner, correction.follows_plan())?,
+                    0 => episode.plan(
+                        (s, stage),
+                        (&q, &truth),
+                        self.planner,
+                        correction.follows_plan(),
+                    )?,
                     _ => 0.0,
                 };
-                let ctx = episode.context((stage, t), &q, (&truth, &observation), &*world, &self.config);
+                let ctx = episode.context(
+                    (stage, t),
+                    &q,
+                    (&truth, &observation),
+                    &*world,
+                    &self.config,
+                );
                 let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
                 let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
                 let ms = StageMs {
@@ -195,10 +206,17 @@ impl<'a> ClosedLoop<'a> {
                     simulation: simulation_ms,
                 };
                 let diagnostics = (corrected.lp_eta, corrected.projection);
-                let record = step_record(step, (&truth, &observation), &*world, status, diagnostics);
+                let record =
+                    step_record(step, (&truth, &observation), &*world, status, diagnostics);
                 let landed = landing.error(stage, t, &world.state())?;
                 step += 1;
-                let record = StepRecord { ms, stage: s, mode: stage.mode, landing_error_m: landed, ..record };
+                let record = StepRecord {
+                    ms,
+                    stage: s,
+                    mode: stage.mode,
+                    landing_error_m: landed,
+                    ..record
+                };
                 if episode.record(record) {
                     return Ok(episode.finish(&world.state())); // dropped
                 }
@@ -265,7 +283,9 @@ impl Landing<'_> {
         if !stage.mode.lifts_any() || t + 1 != stage.steps {
             return Ok(None);
         }
-        let tips = self.model.fingertip_positions(&self.model.kinematics(&after.q)?);
+        let tips = self
+            .model
+            .fingertip_positions(&self.model.kinematics(&after.q)?);
         let mut worst: f64 = 0.0;
         for f in (0..3).filter(|&f| !stage.mode.in_contact[f]) {
             let home = self.homes.home_in_world(self.model, &after.q, f)?;

@@ -158,8 +158,7 @@ pub fn expert_step_to(
         // Sticking contact: each fingertip is carried with the object to the goal pose, by its
         // share of the turn.
         let mut goals = [None; 3];
-        for ((goal, &(centre, share)), finger) in goals.iter_mut().zip(&on_surface).zip(fingers)
-        {
+        for ((goal, &(centre, share)), finger) in goals.iter_mut().zip(&on_surface).zip(fingers) {
             *goal = Some(match *finger {
                 FingerGoal::Stick => {
                     let world_from_goal =

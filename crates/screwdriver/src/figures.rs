@@ -234,6 +234,62 @@ pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) 
     Ok(true)
 }
 
+/// The quarter turn: the mean turned so far (rad) against the step, per method, the steps of
+/// the regrasps shaded grey (their place in the schedule is the same for every seed). `false`
+/// (nothing written) for episodes of one stage.
+pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
+    let longest = trials
+        .iter()
+        .flat_map(|t| &t.episodes)
+        .max_by_key(|e| e.steps.len());
+    let Some(longest) = longest.filter(|e| e.steps.iter().any(|s| s.stage > 0)) else {
+        return Ok(false);
+    };
+    let steps = longest.steps.len();
+    let mut series = Vec::new();
+    for m in methods {
+        let mut total = 0.0;
+        let cum: Vec<(f64, f64)> = per_step_turn(trials, m, steps)
+            .into_iter()
+            .map(|(k, v)| {
+                total += v;
+                (k, total)
+            })
+            .collect();
+        series.push((m.clone(), cum));
+    }
+    let mut all: Vec<f64> = series
+        .iter()
+        .flat_map(|(_, v)| v.iter().map(|p| p.1))
+        .collect();
+    all.push(0.0);
+    let mut c = canvas(1);
+    let p = Panel::fitted(rect(0), (0.0, steps.max(2) as f64 - 1.0), &all, true);
+    let shade = [225, 225, 225];
+    for st in longest.steps.iter().filter(|s| s.mode.lifts_any()) {
+        let x = st.step as f64;
+        c.bars(&p, &[(x, p.y.1), (x, p.y.0)], 1.0, shade);
+    }
+    c.axes(&p);
+    let legend: Vec<String> = methods
+        .iter()
+        .map(|m| format!("{m} {}", colour_name(m)))
+        .collect();
+    c.labels(
+        &p,
+        &format!(
+            "MEAN TURNED SO FAR (RAD) VS STEP, REGRASPS SHADED: {}",
+            legend.join(", ")
+        ),
+    );
+    for (m, xy) in &series {
+        c.line(&p, xy, colour(m));
+        c.points(&p, xy, colour(m));
+    }
+    c.save(path)?;
+    Ok(true)
+}
+
 /// Writes every figure that the methods present allow into `dir`; returns the files written.
 pub fn write_figures(
     trials: &[TrialRecord],
@@ -261,6 +317,10 @@ pub fn write_figures(
     }
     let p = dir.join("contacts.png");
     if contacts_figure(trials, methods, &p)? {
+        out.push(p);
+    }
+    let p = dir.join("quarter_turn_stages.png");
+    if stages_figure(trials, methods, &p)? {
         out.push(p);
     }
     Ok(out)

@@ -62,15 +62,17 @@ pub use campaign::{
 };
 pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
-pub use contact_mode::ContactMode;
 pub use closed_loop::{ClosedLoop, LoopConfig, WorldFactory, PRESS_DEPTH};
+pub use contact_mode::ContactMode;
 pub use demos::{
     collect_demos, expert_episode, expert_episode_in, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION,
 };
 pub use error::{Result, TaskError};
 pub use execution::Execution;
 pub use expert::{expert_step, expert_step_to, ExpertConfig, ExpertGoal, ExpertStep, FingerGoal};
-pub use figures::{colour, contacts_figure, paired_figure, pose_figure, write_figures};
+pub use figures::{
+    colour, contacts_figure, paired_figure, pose_figure, stages_figure, write_figures,
+};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
 pub use lp_ds_correction::{
@@ -86,14 +88,14 @@ pub use pose_tracker::{
     TrackerRegistration, MAX_TILT, MIN_FITNESS,
 };
 pub use projection_correction::ProjectionCorrector;
-pub use regrasp::{FingertipHomes, RegraspPhase, LIFT_M};
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
+pub use regrasp::{FingertipHomes, RegraspPhase, LIFT_M};
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
+pub use slip::{fingertip_slip, FingertipSlip};
 pub use stage_report::{stage_metrics, StageMetrics, StageSummary, SUCCESS_TOLERANCE};
 pub use staged_demos::{collect_staged_demos, staged_expert_episode_in, StagedDemo};
 pub use staged_expert::{StageStep, StagedExpert};
 pub use task::{stage_context, Stage, Task, QUARTER_TURN, REGRASP_STEPS, STAGE_CONTEXT_DIM};
-pub use slip::{fingertip_slip, FingertipSlip};
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 pub use trial_log::read_trials;

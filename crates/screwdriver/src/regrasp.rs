@@ -51,7 +51,10 @@ pub struct FingertipHomes {
 
 /// world_from_object at `q` with yaw and cap set to zero: the screwdriver's frame without the
 /// turn (roll and pitch kept, so a tilted screwdriver carries the homes with it).
-fn world_from_yaw_free(model: &HandScrewdriverModel, q: &[f64; TASK_DOF]) -> Result<Isometry3<f64>> {
+fn world_from_yaw_free(
+    model: &HandScrewdriverModel,
+    q: &[f64; TASK_DOF],
+) -> Result<Isometry3<f64>> {
     let mut q0 = *q;
     q0[TaskLayout::YAW] = 0.0;
     q0[TaskLayout::CAP] = 0.0;

@@ -58,8 +58,14 @@ impl EpisodeRecord {
             last.steps += 1;
             last.yaw_change += s.yaw_change;
             let held = (0..3).filter(|&f| s.mode.in_contact[f]);
-            let (n, touching) = held.fold((0, 0), |(n, t), f| (n + 1, t + usize::from(s.contacts_held[f])));
-            last.held_contacts += if n == 0 { 1.0 } else { touching as f64 / n as f64 };
+            let (n, touching) = held.fold((0, 0), |(n, t), f| {
+                (n + 1, t + usize::from(s.contacts_held[f]))
+            });
+            last.held_contacts += if n == 0 {
+                1.0
+            } else {
+                touching as f64 / n as f64
+            };
             last.landing_error_m = s.landing_error_m.or(last.landing_error_m);
             last.dropped = s.dropped;
         }
@@ -133,7 +139,12 @@ pub fn stage_metrics(episodes: &[&EpisodeRecord], goal_yaw: f64) -> Option<Stage
         regrasp_tilt_change: mean(regrasps().map(|s| s.tilt_change.abs())),
         landing_error_m: mean(regrasps().filter_map(|s| s.landing_error_m)),
         held_contacts: (
-            mean(stages.iter().filter(|s| !s.mode.lifts_any()).map(|s| s.held_contacts)),
+            mean(
+                stages
+                    .iter()
+                    .filter(|s| !s.mode.lifts_any())
+                    .map(|s| s.held_contacts),
+            ),
             mean(regrasps().map(|s| s.held_contacts)),
         ),
     })

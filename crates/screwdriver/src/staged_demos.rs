@@ -38,7 +38,8 @@ pub fn staged_expert_episode_in(
     config: &ExpertConfig,
 ) -> Result<StagedDemo> {
     let contacts = HandContactModel::new(&assets.model, &assets.composite);
-    let mut expert = StagedExpert::new(&assets.model, contacts, *config, assets.sim.joint_stiffness)?;
+    let mut expert =
+        StagedExpert::new(&assets.model, contacts, *config, assets.sim.joint_stiffness)?;
     let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
     expert.record_homes(&start.q)?;
     let mut stages = Vec::new();
@@ -112,7 +113,8 @@ fn stage_demo(
         last.write(&mut flat);
     }
     let yaw_change = end[TaskLayout::YAW] - yaw0;
-    let turned_enough = stage.turn == 0.0 || yaw_change * stage.turn.signum() >= 0.5 * stage.turn.abs();
+    let turned_enough =
+        stage.turn == 0.0 || yaw_change * stage.turn.signum() >= 0.5 * stage.turn.abs();
     Ok(DemoEpisode {
         seed,
         kept: !dropped && flat.len() == HORIZON * STEP_DIM && turned_enough,
@@ -143,7 +145,6 @@ pub fn collect_staged_demos(
             let seed = first_seed + i;
             let run = assets
                 .world()
-                .map_err(crate::TaskError::from)
                 .and_then(|mut w| staged_expert_episode_in(&mut w, assets, seed, task, config))
                 .unwrap_or(StagedDemo {
                     seed,

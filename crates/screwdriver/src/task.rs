@@ -96,7 +96,10 @@ impl Task {
         }];
         for k in 0..turns {
             if k > 0 {
-                let mut pair = [ContactMode::INDEX_REGRASP, ContactMode::THUMB_MIDDLE_REGRASP];
+                let mut pair = [
+                    ContactMode::INDEX_REGRASP,
+                    ContactMode::THUMB_MIDDLE_REGRASP,
+                ];
                 if rng.gen_bool(0.5) {
                     pair.swap(0, 1);
                 }
@@ -125,7 +128,7 @@ impl Task {
 
 /// Salt of the schedule's seed, so the regrasp order is not correlated with the initial state
 /// drawn from the same trial seed.
-const SCHEDULE_SEED_SALT: u64 = 0x5eed_0f_5c4e_d01e;
+const SCHEDULE_SEED_SALT: u64 = 0x005e_ed0f_5c4e_d01e;
 
 /// Values of [`stage_context`]: the three contact flags and the stage's turn.
 pub const STAGE_CONTEXT_DIM: usize = ContactMode::WIDTH + 1;
@@ -168,7 +171,11 @@ mod tests {
         for seed in 0..40 {
             let s = Task::QuarterTurn.schedule(seed);
             let modes: Vec<_> = s.iter().map(|st| st.mode).collect();
-            assert_eq!(s.len(), 8, "pregrasp, turn, 2 regrasps, turn, 2 regrasps, turn");
+            assert_eq!(
+                s.len(),
+                8,
+                "pregrasp, turn, 2 regrasps, turn, 2 regrasps, turn"
+            );
             assert_eq!(modes[0], ContactMode::PREGRASP);
             assert_eq!(s[0].steps, 0);
             for k in [1, 4, 7] {
@@ -182,9 +189,14 @@ mod tests {
                 both.sort_by_key(|m| m.name());
                 assert_eq!(
                     both,
-                    [ContactMode::INDEX_REGRASP, ContactMode::THUMB_MIDDLE_REGRASP]
+                    [
+                        ContactMode::INDEX_REGRASP,
+                        ContactMode::THUMB_MIDDLE_REGRASP
+                    ]
                 );
-                assert!(pair.iter().all(|&k| s[k].steps == REGRASP_STEPS && s[k].turn == 0.0));
+                assert!(pair
+                    .iter()
+                    .all(|&k| s[k].steps == REGRASP_STEPS && s[k].turn == 0.0));
             }
             assert_eq!(s, Task::QuarterTurn.schedule(seed), "seeded");
         }
@@ -218,6 +230,9 @@ mod tests {
             panic!("parsed")
         };
         let err = err.to_string();
-        assert!(err.contains("`half-turn`") && err.contains("quarter-turn"), "{err}");
+        assert!(
+            err.contains("`half-turn`") && err.contains("quarter-turn"),
+            "{err}"
+        );
     }
 }

@@ -3,7 +3,7 @@
 use screwdriver::{
     default_model_dir, read_campaign, read_trials, run_campaign, settings_path, summarise,
     trials_path, write_figures, CampaignConfig, ClosedLoop, DiffusionPlanner, LoopConfig, Method,
-    PlannerConfig, Shard, TaskAssets,
+    PlannerConfig, Shard, Task, TaskAssets,
 };
 
 /// The shipped assets and model.
@@ -131,8 +131,9 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     assert_eq!(recorded.methods, ["baseline", "projection"]);
     assert_eq!(
         recorded.describe(),
-        "seed 40, 1 steps of 1 s, execution planned, press depth 4 mm, upright press depth 4 mm"
+        "task turn, seed 40, 1 steps of 1 s per turn, execution planned, press depth 4 mm, upright press depth 4 mm"
     );
+    assert_eq!(recorded.task, Task::Turn);
     let other_seed = CampaignConfig {
         seed: 41,
         ..config.clone()
@@ -170,6 +171,16 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     });
     let err = refused(&deeper_upright, &config);
     assert!(err.contains("upright press depth 4 mm"), "{err}");
+    // A campaign resumed with another task is refused, naming both.
+    let quarter = one_step(LoopConfig {
+        task: Task::QuarterTurn,
+        ..LoopConfig::default()
+    });
+    let err = refused(&quarter, &config);
+    assert!(
+        err.contains("--task turn") && err.contains("asks for quarter-turn"),
+        "{err}"
+    );
     // The planner and every loop setting are recorded too: another candidate count, or an
     // LP + DS setting the command line does not reach, is refused as well.
     assert!(

@@ -63,3 +63,15 @@ fn report_refuses_an_empty_campaign_and_a_join_without_out() {
     assert_ne!(code, Some(0));
     assert!(err.contains("--out"), "{err}");
 }
+
+#[test]
+fn an_unknown_task_is_refused_naming_the_tasks() {
+    for command in ["run", "compare", "experiment", "demos", "train"] {
+        let (code, err) = screwdriver(&[command, "--task", "half-turn"]);
+        assert_ne!(code, Some(0), "{command}");
+        assert!(
+            err.contains("half-turn") && err.contains("turn, quarter-turn, quarter-turn-2"),
+            "{command}: {err}"
+        );
+    }
+}

@@ -45,6 +45,7 @@ impl Nominal {
             report: &self.report,
             reference_point: self.centre,
             duration_secs: 1.0,
+            held: [true; 3],
         }
     }
 

@@ -118,6 +118,7 @@ fn lp_ds_starts_an_opened_fingers_attractor_on_the_surface() {
         report: &report,
         reference_point: Point3::new(0.0, 0.0, 1.355),
         duration_secs: 1.0,
+        held: [true; 3],
     };
     let run = |base| {
         let mut c = LpDsCorrector::new(LpDsConfig {

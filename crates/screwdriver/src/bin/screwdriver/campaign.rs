@@ -7,9 +7,9 @@ use std::time::Instant;
 
 use anyhow::{bail, Context};
 use screwdriver::{
-    read_campaign, run_campaign, run_trials, summarise, trial_seeds,
-    trials_path, write_atomically, write_figures, CampaignConfig, GravityModel, LoopConfig,
-    PlannerConfig, TrialRecord, NOISE_SEED_OFFSET,
+    read_campaign, run_campaign, run_trials, summarise, trial_seeds, trials_path, write_atomically,
+    write_figures, CampaignConfig, GravityModel, LoopConfig, PlannerConfig, TrialRecord,
+    NOISE_SEED_OFFSET,
 };
 
 use crate::setup::Setup;

@@ -1,6 +1,6 @@
 //! `screwdriver run`: one episode per method, a per-step table and a summary.
 
-use screwdriver::{Task, QUARTER_TURN, write_atomically, EpisodeRecord, LoopConfig, PlannerConfig};
+use screwdriver::{write_atomically, EpisodeRecord, LoopConfig, PlannerConfig, Task, QUARTER_TURN};
 
 use crate::setup::Setup;
 use crate::{mean, parse_methods, RunArgs};
@@ -42,7 +42,14 @@ fn print_summary(records: &[EpisodeRecord], seed: u64, noise_seed: u64) {
     println!("\nseed {seed}, noise seed {noise_seed}: summary (goal -1.571 rad)");
     println!(
         "{:<11} {:>10} {:>8} {:>8} {:>9} {:>12} {:>12} {:>10}",
-        "method", "yaw (rad)", "dropped", "success", "contacts", "compute ms", "roll/pitch°", "yaw err°"
+        "method",
+        "yaw (rad)",
+        "dropped",
+        "success",
+        "contacts",
+        "compute ms",
+        "roll/pitch°",
+        "yaw err°"
     );
     for r in records {
         let tilt = mean(r.steps.iter().map(|s| {

@@ -45,7 +45,8 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     let kept = file.kept().count();
     let dropped = file.episodes.iter().filter(|e| e.dropped).count();
     println!(
-        "expert: {episodes} episodes in {:.0} s; kept {kept}; dropped {dropped} ({:.1}%); yaw change mean {:.3} rad, median {:.3}, min {:.3}, max {:.3}",
+        "expert: {episodes} episodes ({} trajectories, one per stage) in {:.0} s; kept {kept} trajectories; dropped {dropped} episodes ({:.1}%); trajectory yaw change mean {:.3} rad, median {:.3}, min {:.3}, max {:.3}",
+        file.episodes.len(),
         start.elapsed().as_secs_f64(),
         100.0 * dropped as f64 / episodes as f64,
         mean(yaws.iter().copied()),

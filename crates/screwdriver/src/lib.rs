@@ -15,6 +15,10 @@
 //! - [`expert_step`] and [`collect_demos`]: demonstrations; [`train_model`]: the shipped model.
 //! - [`ClosedLoop`] with a [`Method`]: baseline, projection, lp-ds, both, upright and tracking
 //!   (beyond the paper), expert.
+//! - [`Task`]: the paper's 12-step turn (the default), or the quarter turn in stages
+//!   ([`Task::schedule`]: turns with regrasps between them, each stage a [`ContactMode`]); the
+//!   loop plans once per stage, conditioned on [`stage_context`], and [`StagedExpert`] and
+//!   [`collect_staged_demos`] give its demonstrations.
 //! - [`run_campaign`], [`read_campaign`], [`summarise`] and [`write_figures`]: the paper's
 //!   experiments (paired, seeded, resumable, in shards if asked), the summary table and the
 //!   figures.

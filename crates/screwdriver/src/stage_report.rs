@@ -149,3 +149,82 @@ pub fn stage_metrics(episodes: &[&EpisodeRecord], goal_yaw: f64) -> Option<Stage
         ),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::{StageMs, StepRecord};
+
+    fn step(step: usize, stage: usize, mode: ContactMode, yaw_change: f64) -> StepRecord {
+        StepRecord {
+            step,
+            truth_rpy: [0.01 * step as f64, 0.0, 0.0],
+            estimate_rpy: [0.0; 3],
+            yaw_error: 0.0,
+            yaw_change,
+            contacts_held: mode.in_contact,
+            normal_forces: [0.0; 3],
+            dropped: false,
+            handle_top_offset: 0.0,
+            hand_q: vec![0.0; 12],
+            lp_eta: None,
+            projection: None,
+            fitness: 1.0,
+            ms: StageMs::default(),
+            stage,
+            mode,
+            landing_error_m: None,
+        }
+    }
+
+    #[test]
+    fn stages_sum_their_steps_and_a_drop_counts_in_its_stage() {
+        let mut steps = vec![
+            step(0, 1, ContactMode::TURN, -0.2),
+            step(1, 1, ContactMode::TURN, -0.3),
+            step(2, 2, ContactMode::INDEX_REGRASP, 0.05),
+            step(3, 2, ContactMode::INDEX_REGRASP, 0.01),
+            step(4, 3, ContactMode::TURN, -0.1),
+        ];
+        steps[3].landing_error_m = Some(0.002);
+        steps[4].contacts_held = [true, false, true];
+        steps[4].dropped = true;
+        let record = EpisodeRecord {
+            method: "expert".into(),
+            seed: 0,
+            noise_seed: 0,
+            final_yaw_change: steps.iter().map(|s| s.yaw_change).sum(),
+            steps,
+            dropped: true,
+            plan: None,
+            final_tilt: 0.08,
+        };
+        let s = record.stage_summaries();
+        assert_eq!(s.len(), 3);
+        assert_eq!((s[0].stage, s[0].steps), (1, 2));
+        assert!((s[0].yaw_change + 0.5).abs() < 1e-12);
+        assert!(
+            (s[0].tilt_change - 0.02).abs() < 1e-12,
+            "tilt at step 2 minus step 0"
+        );
+        assert_eq!(s[1].mode, ContactMode::INDEX_REGRASP);
+        assert_eq!(s[1].landing_error_m, Some(0.002));
+        assert!((s[1].held_contacts - 1.0).abs() < 1e-12);
+        assert!((s[2].held_contacts - 2.0 / 3.0).abs() < 1e-12);
+        assert!(
+            (s[2].tilt_change - (0.08 - 0.04)).abs() < 1e-12,
+            "to the final tilt"
+        );
+        assert!(s[2].dropped && !s[0].dropped);
+        assert!(!record.success(-0.54), "a drop is no success");
+        let m = stage_metrics(&[&record], -0.54).unwrap();
+        assert_eq!(m.drops_by_mode[0], ("turn".to_string(), 1.0));
+        assert!((m.regrasp_yaw_change - 0.06).abs() < 1e-12);
+        assert!((m.landing_error_m - 0.002).abs() < 1e-12);
+        let whole = EpisodeRecord {
+            dropped: false,
+            ..record.clone()
+        };
+        assert!(whole.success(-0.54 + 0.09) && !whole.success(-0.54 + 0.11));
+    }
+}

@@ -234,8 +234,9 @@ pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) 
     Ok(true)
 }
 
-/// The quarter turn: the mean turned so far (rad) against the step, per method, the steps of
-/// the regrasps shaded grey (their place in the schedule is the same for every seed). `false`
+/// The quarter turn: the mean turned so far (rad) against the step, per method, over the
+/// episodes that reached the step (a dropped episode leaves the mean), the steps of the
+/// regrasps shaded grey (their place in the schedule is the same for every seed). `false`
 /// (nothing written) for episodes of one stage.
 pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
     let longest = trials
@@ -271,17 +272,15 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
         c.bars(&p, &[(x, p.y.1), (x, p.y.0)], 1.0, shade);
     }
     c.axes(&p);
-    let legend: Vec<String> = methods
-        .iter()
-        .map(|m| format!("{m} {}", colour_name(m)))
-        .collect();
-    c.labels(
-        &p,
-        &format!(
-            "MEAN TURNED SO FAR (RAD) VS STEP, REGRASPS SHADED: {}",
-            legend.join(", ")
-        ),
-    );
+    c.labels(&p, "TURNED SO FAR (RAD) VS STEP, REGRASPS SHADED");
+    // The legend: each method's name in its colour, in a row under the panel.
+    let (left, top, _, height) = p.rect;
+    let mut x = left;
+    for m in methods {
+        let name = m.to_uppercase();
+        c.text(x, top + height + 30, &name, colour(m));
+        x += Canvas::text_width(&name) + 24;
+    }
     for (m, xy) in &series {
         c.line(&p, xy, colour(m));
         c.points(&p, xy, colour(m));

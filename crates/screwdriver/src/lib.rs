@@ -93,7 +93,7 @@ pub use pose_tracker::{
 };
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
-pub use regrasp::{FingertipHomes, RegraspPhase, LIFT_M};
+pub use regrasp::{FingertipHomes, RegraspPhase, INDEX_LIFT_M, LIFT_M};
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
 pub use slip::{fingertip_slip, FingertipSlip};
 pub use stage_report::{stage_metrics, StageMetrics, StageSummary, SUCCESS_TOLERANCE};

@@ -10,19 +10,34 @@ use crate::error::Result;
 use crate::expert::FingerGoal;
 use crate::hand_contact_model::HandContactModel;
 
-/// How far a lifted fingertip's centre leaves the surface along its outward normal (m;
-/// default 15 mm, about one fingertip radius, 13.6 mm). The index on the cap lifts straight
-/// up; middle and thumb lift sideways off the handle, far enough that moving round the
-/// handle by the turn's share (about 0.3 rad at the 33 mm fingertip-centre radius, so a
-/// 10 mm chord) cannot graze it.
+/// How far the middle's and the thumb's fingertip centres leave the handle along its outward
+/// normal in a regrasp (m; 15 mm, about one fingertip radius, 13.6 mm): far enough that
+/// moving round the handle by the turn's share (about 0.3 rad at the 33 mm fingertip-centre
+/// radius, a 10 mm chord) cannot graze it.
 pub const LIFT_M: f64 = 0.015;
+
+/// How far the index's fingertip leaves the cap (m; 3 mm). The index on the cap barely
+/// moves round in a turn, and it cannot reach 15 mm above the cap at the end of a turn: the
+/// IK stops 4 mm short and the fingertip drags across the cap as it lifts, tipping the
+/// handle towards the thumb (docs/RESULTS.md, "Quarter turn").
+pub const INDEX_LIFT_M: f64 = 0.003;
+
+/// The lift of fingertip `f` (index, middle, thumb; m).
+fn lift_of(f: usize) -> f64 {
+    if f == 0 {
+        INDEX_LIFT_M
+    } else {
+        LIFT_M
+    }
+}
 
 /// The step of a regrasp ([`crate::REGRASP_STEPS`] of them, in this order).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RegraspPhase {
-    /// Off the surface by [`LIFT_M`] along the outward normal where the fingertip is now.
+    /// Off the surface by its lift ([`LIFT_M`], the index [`INDEX_LIFT_M`]) along the outward
+    /// normal where the fingertip is now.
     Lift,
-    /// To [`LIFT_M`] outside the start-of-episode contact.
+    /// To its lift outside the start-of-episode contact.
     MoveOver,
     /// Onto the start-of-episode contact, pressing with the grip force.
     Place,
@@ -97,13 +112,14 @@ impl FingertipHomes {
             let home = world_from_frame * self.centres[f];
             let normal = world_from_frame * self.normals[f];
             let on_surface = now[f].centre - now[f].outward_normal * now[f].gap;
+            let lift = lift_of(f);
             goals[f] = match phase {
                 RegraspPhase::Lift => FingerGoal::Move {
-                    to: on_surface + now[f].outward_normal * LIFT_M,
+                    to: on_surface + now[f].outward_normal * lift,
                     press: false,
                 },
                 RegraspPhase::MoveOver => FingerGoal::Move {
-                    to: home + normal * LIFT_M,
+                    to: home + normal * lift,
                     press: false,
                 },
                 RegraspPhase::Place => FingerGoal::Move {

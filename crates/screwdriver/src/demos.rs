@@ -4,12 +4,12 @@
 use std::path::Path;
 
 use grasp_lp::{MarginConfig, MarginSolver};
-use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF};
+use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF, TASK_DOF};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{file_error, Result, TaskError};
-use crate::expert::{expert_step, ExpertConfig};
+use crate::expert::{expert_step, ExpertConfig, ExpertStep};
 use crate::hand_contact_model::HandContactModel;
 use crate::layout::{TrajectoryRow, EPISODE_STEPS, FORCE_DIM, HORIZON, STEP_DIM};
 use crate::task_world::{canonical_state, half_turn_shift, TaskAssets};
@@ -93,22 +93,8 @@ pub fn expert_episode_in(
             assets.sim.joint_stiffness,
             &mut lp,
         )?;
-        min_margin = match (min_margin, step.margin) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            _ => None,
-        };
-        let mut row = TrajectoryRow {
-            state: canonical_state(&q, shift),
-            action: [0.0; HAND_TASK_DOF],
-            forces: [0.0; FORCE_DIM],
-        };
-        for ((a, t), q) in row.action.iter_mut().zip(&step.targets).zip(&q) {
-            *a = t - q;
-        }
-        for (f, force) in step.forces.iter().enumerate() {
-            row.forces[3 * f..3 * f + 3].copy_from_slice(force.as_slice());
-        }
-        row.write(&mut flat);
+        min_margin = smaller_margin(min_margin, step.margin);
+        expert_row(&q, shift, &step).write(&mut flat);
         world.set_joint_targets(&step.targets)?;
         let report = world.step(1.0)?;
         if report.status != WorldStatus::Ok {
@@ -139,6 +125,31 @@ pub fn expert_episode_in(
         context: Vec::new(),
         stage: 0,
     })
+}
+
+/// The smaller of two margins, None if either is (a step without a solvable grasp).
+pub(crate) fn smaller_margin(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        _ => None,
+    }
+}
+
+/// The trajectory row of an expert step from `q`: the canonical state (yaw shifted by
+/// `shift`), the action (targets minus the measured joints) and the pressing forces.
+pub(crate) fn expert_row(q: &[f64; TASK_DOF], shift: f64, step: &ExpertStep) -> TrajectoryRow {
+    let mut row = TrajectoryRow {
+        state: canonical_state(q, shift),
+        action: [0.0; HAND_TASK_DOF],
+        forces: [0.0; FORCE_DIM],
+    };
+    for ((a, t), q) in row.action.iter_mut().zip(&step.targets).zip(q) {
+        *a = t - q;
+    }
+    for (f, force) in step.forces.iter().enumerate() {
+        row.forces[3 * f..3 * f + 3].copy_from_slice(force.as_slice());
+    }
+    row
 }
 
 /// Runs `episodes` expert episodes with seeds `first_seed..`, in parallel over episodes;

@@ -62,6 +62,18 @@ fn per_step_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64
         .collect()
 }
 
+/// The running sum of [`per_step_turn`]: the mean turned so far at each step.
+fn cumulative_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64)> {
+    let mut total = 0.0;
+    per_step_turn(trials, method, steps)
+        .into_iter()
+        .map(|(k, v)| {
+            total += v;
+            (k, total)
+        })
+        .collect()
+}
+
 const W: usize = 1000;
 const PANEL_H: usize = 240;
 const LEFT: usize = 90;
@@ -210,15 +222,7 @@ pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) 
             })
             .collect();
         c.line(&top, &share, colour(m));
-        let mut total = 0.0;
-        let cum: Vec<(f64, f64)> = per_step_turn(trials, m, steps)
-            .into_iter()
-            .map(|(k, v)| {
-                total += v;
-                (k, total)
-            })
-            .collect();
-        cumulative.push((m.clone(), cum));
+        cumulative.push((m.clone(), cumulative_turn(trials, m, steps)));
     }
     let all: Vec<f64> = cumulative
         .iter()
@@ -247,18 +251,10 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
         return Ok(false);
     };
     let steps = longest.steps.len();
-    let mut series = Vec::new();
-    for m in methods {
-        let mut total = 0.0;
-        let cum: Vec<(f64, f64)> = per_step_turn(trials, m, steps)
-            .into_iter()
-            .map(|(k, v)| {
-                total += v;
-                (k, total)
-            })
-            .collect();
-        series.push((m.clone(), cum));
-    }
+    let series: Vec<(String, Vec<(f64, f64)>)> = methods
+        .iter()
+        .map(|m| (m.clone(), cumulative_turn(trials, m, steps)))
+        .collect();
     let mut all: Vec<f64> = series
         .iter()
         .flat_map(|(_, v)| v.iter().map(|p| p.1))

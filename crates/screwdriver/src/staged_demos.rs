@@ -4,7 +4,7 @@
 use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF};
 use rayon::prelude::*;
 
-use crate::demos::{DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
+use crate::demos::{expert_row, smaller_margin, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 use crate::error::Result;
 use crate::expert::ExpertConfig;
 use crate::hand_contact_model::HandContactModel;
@@ -80,22 +80,8 @@ fn stage_demo(
         let q = world.state().q;
         let at = StageStep { stage, k, yaw0 };
         let step = expert.step(&q, &at, None)?;
-        min_margin = match (min_margin, step.margin) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            _ => None,
-        };
-        let mut row = TrajectoryRow {
-            state: canonical_state(&q, shift),
-            action: [0.0; HAND_TASK_DOF],
-            forces: [0.0; FORCE_DIM],
-        };
-        for ((a, t), q) in row.action.iter_mut().zip(&step.targets).zip(&q) {
-            *a = t - q;
-        }
-        for (f, force) in step.forces.iter().enumerate() {
-            row.forces[3 * f..3 * f + 3].copy_from_slice(force.as_slice());
-        }
-        row.write(&mut flat);
+        min_margin = smaller_margin(min_margin, step.margin);
+        expert_row(&q, shift, &step).write(&mut flat);
         world.set_joint_targets(&step.targets)?;
         let ok = world.step(1.0)?.status == WorldStatus::Ok;
         if !ok {

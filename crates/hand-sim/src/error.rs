@@ -69,6 +69,14 @@ pub enum HandSimError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// The physics engine refused or failed (MuJoCo's library, scene compiler or state).
+    #[error("{engine}: {message}")]
+    Engine {
+        /// `rapier` or `mujoco`.
+        engine: &'static str,
+        /// What went wrong, and what to do about it.
+        message: String,
+    },
 }
 
 /// Result alias of this crate.

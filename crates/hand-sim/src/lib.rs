@@ -80,9 +80,11 @@ pub use model::robot_model::{
 };
 pub use sim::grasp_closing::{closed_grasp, nearest_object_point, ClosedGrasp, GraspClosingConfig};
 pub use sim::hand_world::HandWorld;
+#[cfg(feature = "mujoco")]
+pub use sim::mujoco::{check_library_version, MujocoConfig, MujocoWorld, MUJOCO_VERSION};
 pub use sim::scripted_turn::turn_targets;
 pub use sim::sim_config::SimConfig;
 pub use sim::simulator::{
-    segment, FingertipContact, InitialState, SimState, Simulator, StepReport, TargetReport,
-    WorldStatus,
+    segment, EngineWarning, FingertipContact, InitialState, SimState, Simulator, StepReport,
+    TargetReport, WorldStatus,
 };

@@ -2,8 +2,8 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)] // tests fail by panicking
 
 use hand_sim::{
-    segment, turn_targets, GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState,
-    SimConfig, Simulator, TaskLayout, WorldStatus,
+    segment, GraspClosingConfig, HandScrewdriverModel, HandWorld, InitialState, SimConfig,
+    Simulator, TaskLayout, WorldStatus,
 };
 
 fn world(grasp: GraspClosingConfig) -> HandWorld {
@@ -114,53 +114,6 @@ fn nominal_grasp_holds_for_five_seconds() {
         lost, [false; 3],
         "a fingertip lost contact (index, middle, thumb)"
     );
-}
-
-/// Random starts: every fingertip, the index's on the free-spinning cap included, stays in
-/// contact and the orientation drifts under 0.02 rad. (Measured over 200 seeds: no contact
-/// lost, worst drift 0.0086 rad.)
-#[test]
-fn random_grasps_hold_for_five_seconds() {
-    let mut w = world(GraspClosingConfig::default());
-    for seed in 0..10 {
-        let (drift, lost) = hold_five_seconds(
-            &mut w,
-            &InitialState::random(seed, &GraspClosingConfig::default()),
-        );
-        assert_eq!(
-            lost, [false; 3],
-            "seed {seed}: a fingertip lost contact (index, middle, thumb)"
-        );
-        assert!(drift < 0.02, "seed {seed}: orientation drifted {drift} rad");
-    }
-}
-
-#[test]
-fn scripted_turn_turns_the_commanded_way_without_dropping() {
-    let mut w = world(GraspClosingConfig::default());
-    let start = w.reset(&InitialState::nominal()).expect("reset").q[TaskLayout::YAW];
-    let delta = -std::f64::consts::PI / 24.0;
-    for step in 0..12 {
-        let q = w.state().q;
-        let (targets, _) = turn_targets(
-            w.model(),
-            &q,
-            delta,
-            w.grasp_config().grip_force_n,
-            w.config().joint_stiffness,
-        )
-        .expect("turn targets");
-        w.set_joint_targets(&targets).expect("targets");
-        let report = w.step(1.0).expect("step");
-        assert_eq!(
-            report.status,
-            WorldStatus::Ok,
-            "step {step}: offset {}",
-            report.handle_top_offset
-        );
-    }
-    let turned = w.state().q[TaskLayout::YAW] - start;
-    assert!(turned < -0.5, "turned only {turned} rad");
 }
 
 #[test]

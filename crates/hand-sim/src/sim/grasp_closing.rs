@@ -3,7 +3,7 @@
 use nalgebra::{Isometry3, Point3, Vector3};
 use rand::{rngs::StdRng, Rng, SeedableRng};
 
-use super::simulator::InitialState;
+use super::simulator::{InitialState, Simulator};
 use super::world_builder::shared_shape;
 use crate::error::{HandSimError, Result};
 use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
@@ -188,4 +188,32 @@ pub fn closed_grasp(
         normals,
         targets,
     })
+}
+
+/// Closes the grasp of a freshly reset `world` on task configuration `q`: closes on `q`, then
+/// again on each settled pose, pressing twice as hard with the fingertips not yet in contact.
+/// `joint_stiffness` is the world's PD stiffness (N m/rad), which turns forces into targets.
+/// Both engines' `reset` end with it.
+pub(crate) fn settle_grasp(
+    world: &mut dyn Simulator,
+    model: &HandScrewdriverModel,
+    grasp: &GraspClosingConfig,
+    joint_stiffness: f64,
+    q: &[f64; TASK_DOF],
+) -> Result<()> {
+    let mut q_measured = *q;
+    let mut forces = [grasp.grip_force_n; 3];
+    let passes = grasp.closing_passes.max(1);
+    for pass in 0..passes {
+        let closed = closed_grasp(model, &q_measured, forces, joint_stiffness)?;
+        world.set_joint_targets(&closed.targets)?;
+        world.step(grasp.settle_secs / passes as f64)?;
+        q_measured = world.state().q;
+        for contact in world.contacts() {
+            if !contact.in_contact && pass + 1 < passes {
+                forces[contact.finger.index()] *= 2.0;
+            }
+        }
+    }
+    Ok(())
 }

@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Point3, Vector3};
 use rapier3d_f64::prelude::*;
 
 use super::contact_report::{fingertip_contacts, link_contacts};
-use super::grasp_closing::{closed_grasp, GraspClosingConfig};
+use super::grasp_closing::{settle_grasp, GraspClosingConfig};
 use super::joint_readout::{
     apply_pd_torques, finger_joints, object_joints, task_vectors, unwrap_angle,
 };
@@ -15,6 +15,7 @@ use super::sim_config::SimConfig;
 use super::simulator::{
     FingertipContact, InitialState, SimState, Simulator, StepReport, TargetReport, WorldStatus,
 };
+use super::target_ramp::TargetRamp;
 use super::world_builder::{build_world, WorldHandles};
 use crate::error::{check_finite, HandSimError, Result};
 use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
@@ -22,36 +23,6 @@ use crate::model::robot_model::clamp_into_limits;
 
 /// Height of the handle's top above the tip (m), for the drop check.
 const HANDLE_TOP: f64 = 0.2;
-
-/// Linear ramp of the joint targets from one action to the next.
-#[derive(Debug, Clone, Copy)]
-struct TargetRamp {
-    from: [f64; HAND_TASK_DOF],
-    to: [f64; HAND_TASK_DOF],
-    elapsed_secs: f64,
-    /// Set when the next `step` starts: the ramp's length.
-    duration_secs: Option<f64>,
-}
-
-impl TargetRamp {
-    fn steady(targets: [f64; HAND_TASK_DOF]) -> Self {
-        Self {
-            from: targets,
-            to: targets,
-            elapsed_secs: 0.0,
-            duration_secs: Some(0.0),
-        }
-    }
-
-    fn current(&self) -> [f64; HAND_TASK_DOF] {
-        let s = match self.duration_secs {
-            Some(d) if d > 0.0 => (self.elapsed_secs / d).min(1.0),
-            Some(_) => 1.0,
-            None => 0.0,
-        };
-        std::array::from_fn(|i| self.from[i] + (self.to[i] - self.from[i]) * s)
-    }
-}
 
 /// The hand + screwdriver + table world. Implements [`Simulator`].
 #[derive(Debug)]
@@ -215,6 +186,14 @@ impl Simulator for HandWorld {
             .collect()
     }
 
+    fn joint_stiffness(&self) -> f64 {
+        self.config.joint_stiffness
+    }
+
+    fn engine(&self) -> &'static str {
+        "rapier"
+    }
+
     fn reset(&mut self, initial: &InitialState) -> Result<SimState> {
         check_finite("initial hand q", &initial.hand_q)?;
         check_finite(
@@ -232,27 +211,9 @@ impl Simulator for HandWorld {
         let mut start = [0.0; HAND_TASK_DOF];
         start.copy_from_slice(&q[..HAND_TASK_DOF]);
         self.ramp = TargetRamp::steady(start);
-        // Close on the initial pose, then again on each settled pose, pressing harder with
-        // the fingertips that are not yet in contact.
-        let mut q_measured = q;
-        let mut forces = [self.grasp.grip_force_n; 3];
-        let passes = self.grasp.closing_passes.max(1);
-        for pass in 0..passes {
-            let grasp = closed_grasp(
-                &self.model,
-                &q_measured,
-                forces,
-                self.config.joint_stiffness,
-            )?;
-            self.set_joint_targets(&grasp.targets)?;
-            self.step(self.grasp.settle_secs / passes as f64)?;
-            q_measured = self.state().q;
-            for contact in self.contacts() {
-                if !contact.in_contact && pass + 1 < passes {
-                    forces[contact.finger.index()] *= 2.0;
-                }
-            }
-        }
+        let model = self.model.clone();
+        let (grasp, stiffness) = (self.grasp, self.config.joint_stiffness);
+        settle_grasp(self, &model, &grasp, stiffness, &q)?;
         self.time_secs = 0.0;
         Ok(self.state())
     }
@@ -269,16 +230,9 @@ impl Simulator for HandWorld {
         let mut to = [0.0; HAND_TASK_DOF];
         to.copy_from_slice(&targets[..HAND_TASK_DOF]);
         let clamped = clamp_into_limits(&mut to, &self.model.task_limits());
-        self.ramp = TargetRamp {
-            from: self.ramp.current(),
-            to,
-            elapsed_secs: 0.0,
-            duration_secs: if self.config.target_ramp_fraction.is_some() {
-                None
-            } else {
-                Some(0.0)
-            },
-        };
+        self.ramp = self
+            .ramp
+            .towards(to, self.config.target_ramp_fraction.is_some());
         Ok(TargetReport {
             targets: to,
             clamped,
@@ -302,10 +256,8 @@ impl Simulator for HandWorld {
             });
         }
         let started = Instant::now();
-        if self.ramp.duration_secs.is_none() {
-            let fraction = self.config.target_ramp_fraction.unwrap_or(0.0);
-            self.ramp.duration_secs = Some(fraction * duration_secs);
-        }
+        self.ramp
+            .begin_step(self.config.target_ramp_fraction, duration_secs);
         let steps = (duration_secs / self.config.dt_secs).round() as usize;
         for _ in 0..steps {
             self.physics_step();

@@ -2,6 +2,8 @@
 
 pub mod grasp_closing;
 pub mod hand_world;
+#[cfg(feature = "mujoco")]
+pub mod mujoco;
 pub mod scripted_turn;
 pub mod sim_config;
 pub mod simulator;
@@ -9,4 +11,5 @@ pub mod simulator;
 mod contact_report;
 mod joint_readout;
 mod physics;
+mod target_ramp;
 mod world_builder;

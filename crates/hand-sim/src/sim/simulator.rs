@@ -78,6 +78,51 @@ pub enum WorldStatus {
     LeftWorkspace,
     /// The engine produced a non-finite value; the world must be reset.
     Diverged,
+    /// The engine warned during the step (MuJoCo's warnings; rapier raises none).
+    Warned(EngineWarning),
+}
+
+/// A warning raised by the physics engine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EngineWarning {
+    /// A non-finite or huge position, velocity or acceleration: MuJoCo resets its state when
+    /// it sees one, so the episode cannot go on.
+    Unstable,
+    /// The contact buffer was full: contacts were dropped in that step.
+    ContactBufferFull,
+    /// The constraint buffer was full: constraints were dropped in that step.
+    ConstraintBufferFull,
+    /// Any other engine warning (bad inertia, bad control).
+    Other,
+}
+
+impl WorldStatus {
+    /// Whether the episode must end: the screwdriver dropped, a body left the workspace, the
+    /// engine diverged or became unstable. A full buffer is recorded but does not end it.
+    pub fn ends_episode(&self) -> bool {
+        !matches!(
+            self,
+            WorldStatus::Ok
+                | WorldStatus::Warned(EngineWarning::ContactBufferFull)
+                | WorldStatus::Warned(EngineWarning::ConstraintBufferFull)
+                | WorldStatus::Warned(EngineWarning::Other)
+        )
+    }
+
+    /// A short name: `ok`, `dropped`, `left workspace`, `diverged`, `unstable`,
+    /// `contact buffer full`, `constraint buffer full`, `engine warning`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            WorldStatus::Ok => "ok",
+            WorldStatus::Dropped => "dropped",
+            WorldStatus::LeftWorkspace => "left workspace",
+            WorldStatus::Diverged => "diverged",
+            WorldStatus::Warned(EngineWarning::Unstable) => "unstable",
+            WorldStatus::Warned(EngineWarning::ContactBufferFull) => "contact buffer full",
+            WorldStatus::Warned(EngineWarning::ConstraintBufferFull) => "constraint buffer full",
+            WorldStatus::Warned(EngineWarning::Other) => "engine warning",
+        }
+    }
 }
 
 /// The outcome of [`Simulator::step`].
@@ -124,4 +169,9 @@ pub trait Simulator {
     /// Every shape in the world at its current pose with its segmentation id, for the
     /// ray-cast camera ([`crate::DepthCamera::render`]).
     fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive>;
+    /// The fingers' joint PD stiffness (N m/rad): fingertip forces become joint targets
+    /// through it ([`crate::HandScrewdriverModel::targets_for_fingertip_forces`]).
+    fn joint_stiffness(&self) -> f64;
+    /// The engine's name: `rapier` or `mujoco`.
+    fn engine(&self) -> &'static str;
 }

@@ -1,0 +1,352 @@
+//! `MujocoWorld`: the same hand, screwdriver and table as [`crate::HandWorld`], on MuJoCo 3.17
+//! through `mujoco-rs` (cargo feature `mujoco`, off by default).
+//!
+//! The scene is written as MJCF from the parsed URDFs ([`mjcf`]); the fingers are driven by
+//! MuJoCo position actuators with the reference's own gains ([`MujocoConfig`]); the depth camera
+//! is the crate's ray-cast camera on MuJoCo's geom poses ([`Simulator::render_primitives`]), so
+//! perception sees the same kind of image on both engines. MuJoCo's warnings (a bad
+//! acceleration, which makes MuJoCo reset its state, or a full contact or constraint buffer)
+//! become [`WorldStatus::Warned`].
+//!
+//! The shared library must be MuJoCo 3.17.0: `crates/hand-sim/tools/fetch_mujoco.sh` fetches it.
+
+mod config;
+mod mjcf;
+mod readout;
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use mujoco_rs::prelude::*;
+use nalgebra::{Isometry3, Point3};
+
+pub use config::MujocoConfig;
+
+use super::grasp_closing::{settle_grasp, GraspClosingConfig};
+use super::simulator::{
+    EngineWarning, FingertipContact, InitialState, SimState, Simulator, StepReport, TargetReport,
+    WorldStatus,
+};
+use super::target_ramp::TargetRamp;
+use crate::error::{check_finite, HandSimError, Result};
+use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
+use crate::model::robot_model::clamp_into_limits;
+use readout::{Addresses, WarningCounts};
+
+/// The MuJoCo version the feature is built and checked against.
+pub const MUJOCO_VERSION: &str = "3.17.";
+
+/// Height of the handle's top above the tip (m), for the drop check (as rapier's world).
+const HANDLE_TOP: f64 = 0.2;
+
+/// The hand + screwdriver + table world on MuJoCo. Implements [`Simulator`].
+pub struct MujocoWorld {
+    model: HandScrewdriverModel,
+    config: MujocoConfig,
+    grasp: GraspClosingConfig,
+    data: MjData<Arc<MjModel>>,
+    addresses: Addresses,
+    ramp: TargetRamp,
+    time_secs: f64,
+    status: WorldStatus,
+    warnings: WarningCounts,
+}
+
+impl std::fmt::Debug for MujocoWorld {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("MujocoWorld")
+            .field("config", &self.config)
+            .field("time_secs", &self.time_secs)
+            .field("status", &self.status)
+            .finish_non_exhaustive()
+    }
+}
+
+/// `Err` unless the loaded shared library is MuJoCo 3.17.x.
+pub fn check_library_version() -> Result<()> {
+    let linked = mujoco_rs::mujoco_version();
+    if linked.starts_with(MUJOCO_VERSION) {
+        Ok(())
+    } else {
+        Err(HandSimError::Engine {
+            engine: "mujoco",
+            message: format!(
+                "the shared library is MuJoCo {linked}; hand-sim needs {MUJOCO_VERSION}: run \
+                 `eval \"$(crates/hand-sim/tools/fetch_mujoco.sh)\"` and rebuild"
+            ),
+        })
+    }
+}
+
+impl MujocoWorld {
+    /// A world at the nominal start (fingers at the default pose, not yet closed). `Err` when
+    /// a setting is invalid, the library is not MuJoCo 3.17, or MuJoCo rejects the scene.
+    pub fn new(
+        model: HandScrewdriverModel,
+        config: MujocoConfig,
+        grasp: GraspClosingConfig,
+    ) -> Result<Self> {
+        config.validate()?;
+        grasp.validate()?;
+        check_library_version()?;
+        let scene = mjcf::scene(&model, &config);
+        let mj = MjModel::from_xml_string(&scene.xml).map_err(|e| HandSimError::Engine {
+            engine: "mujoco",
+            message: format!("MuJoCo rejected the scene: {e}"),
+        })?;
+        let mj = Arc::new(mj);
+        let addresses = Addresses::resolve(&mj, &scene)?;
+        let data = MjData::new(mj);
+        let initial = InitialState::nominal();
+        let mut world = Self {
+            model,
+            config,
+            grasp,
+            data,
+            addresses,
+            ramp: TargetRamp::steady(initial.hand_q),
+            time_secs: 0.0,
+            status: WorldStatus::Ok,
+            warnings: WarningCounts::default(),
+        };
+        world.place(&initial.task_q());
+        Ok(world)
+    }
+
+    /// The kinematic model the world was built from.
+    pub fn model(&self) -> &HandScrewdriverModel {
+        &self.model
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &MujocoConfig {
+        &self.config
+    }
+
+    /// The grasp settings.
+    pub fn grasp_config(&self) -> &GraspClosingConfig {
+        &self.grasp
+    }
+
+    /// Every contact MuJoCo reports now: the two geoms' names and the signed distance (m).
+    pub fn engine_contacts(&self) -> Vec<(String, String, f64)> {
+        let mj = self.data.model();
+        let name = |g: i32| {
+            usize::try_from(g)
+                .ok()
+                .and_then(|g| mj.id_to_name(MjtObjBase::mjOBJ_GEOM, g))
+                .unwrap_or("?")
+                .to_owned()
+        };
+        self.data
+            .contact()
+            .iter()
+            .map(|c| (name(c.geom1), name(c.geom2), c.dist))
+            .collect()
+    }
+
+    /// The MJCF text of the scene (for inspection: it is what MuJoCo compiled).
+    pub fn scene_xml(&self) -> String {
+        mjcf::scene(&self.model, &self.config).xml
+    }
+
+    /// Sets the state to task configuration `q` at rest and recomputes the kinematics.
+    fn place(&mut self, q: &[f64; TASK_DOF]) {
+        self.data.reset();
+        let a = &self.addresses;
+        {
+            let qpos = self.data.qpos_mut();
+            for (t, &adr) in a.hand_qpos.iter().enumerate() {
+                qpos[adr] = q[t];
+            }
+            for (k, &adr) in a.object_qpos.iter().enumerate() {
+                qpos[adr] = q[HAND_TASK_DOF + k];
+            }
+        }
+        let targets: [f64; HAND_TASK_DOF] = std::array::from_fn(|t| q[t]);
+        self.write_ctrl(&targets);
+        self.data.forward();
+        self.time_secs = 0.0;
+        self.status = WorldStatus::Ok;
+        self.warnings = WarningCounts::read(&self.data);
+        self.ramp = TargetRamp::steady(targets);
+    }
+
+    fn write_ctrl(&mut self, targets: &[f64; HAND_TASK_DOF]) {
+        let actuators = self.addresses.actuators;
+        let ctrl = self.data.ctrl_mut();
+        for (t, &u) in actuators.iter().enumerate() {
+            ctrl[u] = targets[t];
+        }
+    }
+
+    fn physics_step(&mut self) {
+        let targets = self.ramp.current();
+        self.write_ctrl(&targets);
+        self.data.step();
+        self.time_secs += self.config.sim.dt_secs;
+        self.ramp.elapsed_secs += self.config.sim.dt_secs;
+    }
+
+    fn health(&mut self) -> WorldStatus {
+        let now = WarningCounts::read(&self.data);
+        let warned = now.new_since(&self.warnings);
+        self.warnings = now;
+        if let Some(EngineWarning::Unstable) = warned {
+            return WorldStatus::Warned(EngineWarning::Unstable);
+        }
+        let tip = self
+            .model
+            .mounting
+            .world_from_screwdriver_base
+            .translation
+            .vector;
+        let mut status = WorldStatus::Ok;
+        // Body 0 is MuJoCo's world body, at the origin.
+        for p in self.data.xpos().iter().skip(1) {
+            let p = nalgebra::Vector3::from(*p);
+            if !p.iter().all(|v| v.is_finite()) {
+                return WorldStatus::Diverged;
+            }
+            if (p - tip).norm() > self.config.sim.workspace_radius {
+                status = WorldStatus::LeftWorkspace;
+            }
+        }
+        if status == WorldStatus::Ok && self.handle_top_offset() > self.config.sim.drop_threshold {
+            status = WorldStatus::Dropped;
+        }
+        match (status, warned) {
+            (WorldStatus::Ok, Some(w)) => WorldStatus::Warned(w),
+            _ => status,
+        }
+    }
+}
+
+impl Simulator for MujocoWorld {
+    fn reset(&mut self, initial: &InitialState) -> Result<SimState> {
+        check_finite("initial hand q", &initial.hand_q)?;
+        check_finite(
+            "initial roll/pitch/yaw",
+            &[initial.roll, initial.pitch, initial.yaw],
+        )?;
+        let mut q = initial.task_q();
+        self.model.clamp_task_q(&mut q)?;
+        self.place(&q);
+        let model = self.model.clone();
+        let (grasp, stiffness) = (self.grasp, self.config.sim.joint_stiffness);
+        settle_grasp(self, &model, &grasp, stiffness, &q)?;
+        self.time_secs = 0.0;
+        Ok(self.state())
+    }
+
+    fn set_joint_targets(&mut self, targets: &[f64]) -> Result<TargetReport> {
+        if targets.len() != HAND_TASK_DOF && targets.len() != TASK_DOF {
+            return Err(HandSimError::WrongLength {
+                what: "joint targets (12 hand joints or a 16-entry task q)",
+                expected: HAND_TASK_DOF,
+                got: targets.len(),
+            });
+        }
+        check_finite("joint targets", targets)?;
+        let mut to = [0.0; HAND_TASK_DOF];
+        to.copy_from_slice(&targets[..HAND_TASK_DOF]);
+        let clamped = clamp_into_limits(&mut to, &self.model.task_limits());
+        self.ramp = self
+            .ramp
+            .towards(to, self.config.sim.target_ramp_fraction.is_some());
+        Ok(TargetReport {
+            targets: to,
+            clamped,
+        })
+    }
+
+    fn step(&mut self, duration_secs: f64) -> Result<StepReport> {
+        if !(duration_secs.is_finite() && duration_secs >= 0.0) {
+            return Err(HandSimError::InvalidParameter {
+                what: "step duration_secs",
+                value: duration_secs,
+                reason: "must be finite and non-negative",
+            });
+        }
+        if matches!(
+            self.status,
+            WorldStatus::Diverged | WorldStatus::Warned(EngineWarning::Unstable)
+        ) {
+            return Ok(StepReport {
+                status: self.status,
+                physics_steps: 0,
+                handle_top_offset: f64::NAN,
+                wall_secs: 0.0,
+            });
+        }
+        let started = Instant::now();
+        self.ramp
+            .begin_step(self.config.sim.target_ramp_fraction, duration_secs);
+        let steps = (duration_secs / self.config.sim.dt_secs).round() as usize;
+        let mut status = WorldStatus::Ok;
+        for _ in 0..steps {
+            self.physics_step();
+            // A warning is kept for the step's report; instability ends the step at once.
+            match self.health() {
+                WorldStatus::Ok => {}
+                s @ WorldStatus::Warned(EngineWarning::Unstable) => {
+                    status = s;
+                    break;
+                }
+                s @ WorldStatus::Warned(_) => status = s,
+                _ => {}
+            }
+        }
+        let health = self.health();
+        self.status = match (status, health) {
+            (WorldStatus::Warned(EngineWarning::Unstable), _) => status,
+            (_, WorldStatus::Ok) => status,
+            (_, h) => h,
+        };
+        Ok(StepReport {
+            status: self.status,
+            physics_steps: steps,
+            handle_top_offset: self.handle_top_offset(),
+            wall_secs: started.elapsed().as_secs_f64(),
+        })
+    }
+
+    fn state(&self) -> SimState {
+        let (q, q_dot) = readout::task_vectors(&self.data, &self.addresses);
+        SimState {
+            q,
+            q_dot,
+            time_secs: self.time_secs,
+        }
+    }
+
+    fn contacts(&self) -> [FingertipContact; 3] {
+        readout::fingertip_contacts(&self.data, &self.addresses)
+    }
+
+    fn object_pose(&self) -> Isometry3<f64> {
+        readout::body_pose(&self.data, self.addresses.object_body)
+    }
+
+    fn commanded_targets(&self) -> [f64; HAND_TASK_DOF] {
+        self.ramp.current()
+    }
+
+    fn handle_top_offset(&self) -> f64 {
+        let nominal =
+            self.model.mounting.world_from_screwdriver_base * Point3::new(0.0, 0.0, HANDLE_TOP);
+        (self.object_pose() * Point3::new(0.0, 0.0, HANDLE_TOP) - nominal).norm()
+    }
+
+    fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive> {
+        readout::render_primitives(&self.data, &self.addresses)
+    }
+
+    fn joint_stiffness(&self) -> f64 {
+        self.config.sim.joint_stiffness
+    }
+
+    fn engine(&self) -> &'static str {
+        "mujoco"
+    }
+}

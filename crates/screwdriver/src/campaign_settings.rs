@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::atomic_file::write_atomically;
 use crate::campaign::{CampaignConfig, Shard};
 use crate::closed_loop::ClosedLoop;
+use crate::engine::Engine;
 use crate::error::{file_error, Result};
 use crate::execution::Execution;
 use crate::task::Task;
@@ -39,6 +40,9 @@ pub struct CampaignSettings {
     /// The task (files written before it was recorded ran the turn).
     #[serde(default)]
     pub task: Task,
+    /// The physics engine (files written before it was recorded ran on rapier).
+    #[serde(default)]
+    pub engine: Engine,
     /// The loop's steps per turn stage (the whole episode of the paper's turn).
     pub steps: usize,
     /// The loop's step length (s).
@@ -70,6 +74,7 @@ impl CampaignSettings {
             seed: config.seed,
             shard: config.shard,
             task: l.task,
+            engine: closed_loop.assets().engine,
             steps: l.steps,
             step_secs: l.step_secs,
             press_depth_m: l.press_depth_m,
@@ -117,8 +122,9 @@ impl CampaignSettings {
     /// press depths.
     pub fn describe(&self) -> String {
         format!(
-            "task {}, seed {}, {} steps of {} s per turn, execution {}, press depth {} mm, upright press depth {} mm",
+            "task {}, engine {}, seed {}, {} steps of {} s per turn, execution {}, press depth {} mm, upright press depth {} mm",
             self.task,
+            self.engine,
             self.seed,
             self.steps,
             self.step_secs,
@@ -139,6 +145,12 @@ impl CampaignSettings {
                 self.task != other.task,
                 other.task.to_string(),
                 self.task.to_string(),
+            ),
+            (
+                "--engine",
+                self.engine != other.engine,
+                other.engine.to_string(),
+                self.engine.to_string(),
             ),
             (
                 "methods",

@@ -130,12 +130,17 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// The same loop, its episodes (in [`ClosedLoop::run`], and so in campaigns) in worlds
-    /// made by `engine` instead of the assets' rapier world ([`TaskAssets::world`]).
+    /// made by `engine` instead of the assets' own ([`TaskAssets::simulator`]).
     pub fn with_engine(self, engine: &'a WorldFactory<'a>) -> Self {
         Self {
             engine: Some(engine),
             ..self
         }
+    }
+
+    /// The task's assets (and the engine of their worlds).
+    pub fn assets(&self) -> &TaskAssets {
+        self.assets
     }
 
     /// The loop's settings.
@@ -148,12 +153,12 @@ impl<'a> ClosedLoop<'a> {
         self.planner
     }
 
-    /// One episode of `method` in a fresh world (of [`ClosedLoop::with_engine`]'s engine, by
-    /// default [`TaskAssets::world`]); see [`ClosedLoop::run_in`].
+    /// One episode of `method` in a fresh world (of [`ClosedLoop::with_engine`]'s factory, by
+    /// default [`TaskAssets::simulator`], on the assets' engine); see [`ClosedLoop::run_in`].
     pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {
         match self.engine {
             Some(make) => self.run_in(make(self.assets)?.as_mut(), method, seed, noise_seed),
-            None => self.run_in(&mut self.assets.world()?, method, seed, noise_seed),
+            None => self.run_in(self.assets.simulator()?.as_mut(), method, seed, noise_seed),
         }
     }
 
@@ -259,8 +264,12 @@ impl<'a> ClosedLoop<'a> {
                 let dt = self.config.step_secs / targets.len().max(1) as f64;
                 for t in targets {
                     world.set_joint_targets(&t)?;
-                    status = world.step(dt)?.status;
-                    if status != WorldStatus::Ok {
+                    // An engine warning of an earlier sub-step is kept for the record.
+                    let now = world.step(dt)?.status;
+                    if now != WorldStatus::Ok {
+                        status = now;
+                    }
+                    if status.ends_episode() {
                         break;
                     }
                 }
@@ -337,7 +346,8 @@ fn step_record(
         yaw_change: after.q[TaskLayout::YAW] - before.q[TaskLayout::YAW],
         contacts_held: world.contacts().map(|c| c.in_contact),
         normal_forces: world.contacts().map(|c| c.normal_force),
-        dropped: status != WorldStatus::Ok,
+        dropped: status.ends_episode(),
+        world_status: (status != WorldStatus::Ok).then(|| status.name().to_string()),
         handle_top_offset: world.handle_top_offset(),
         hand_q: after.q[..HAND_TASK_DOF].to_vec(),
         lp_eta,

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use grasp_lp::{MarginConfig, MarginSolver};
-use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF, TASK_DOF};
+use hand_sim::{InitialState, Simulator, TaskLayout, HAND_TASK_DOF, TASK_DOF};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -63,7 +63,7 @@ pub fn expert_episode(
     seed: u64,
     config: &ExpertConfig,
 ) -> Result<DemoEpisode> {
-    expert_episode_in(&mut assets.world()?, assets, seed, config)
+    expert_episode_in(assets.simulator()?.as_mut(), assets, seed, config)
 }
 
 /// Runs the expert in `world` (any engine) from the random initial state of `seed`.
@@ -90,14 +90,14 @@ pub fn expert_episode_in(
             &q,
             yaw_target,
             config,
-            assets.sim.joint_stiffness,
+            world.joint_stiffness(),
             &mut lp,
         )?;
         min_margin = smaller_margin(min_margin, step.margin);
         expert_row(&q, shift, &step).write(&mut flat);
         world.set_joint_targets(&step.targets)?;
         let report = world.step(1.0)?;
-        if report.status != WorldStatus::Ok {
+        if report.status.ends_episode() {
             dropped = true;
             break;
         }

@@ -30,6 +30,7 @@ mod campaign_settings;
 mod closed_loop;
 mod contact_mode;
 mod demos;
+mod engine;
 mod episode;
 mod error;
 mod execution;
@@ -71,6 +72,7 @@ pub use contact_mode::ContactMode;
 pub use demos::{
     collect_demos, expert_episode, expert_episode_in, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION,
 };
+pub use engine::{Engine, MUJOCO_BUILD_HINT};
 pub use error::{Result, TaskError};
 pub use execution::Execution;
 pub use expert::{expert_step, expert_step_to, ExpertConfig, ExpertGoal, ExpertStep, FingerGoal};

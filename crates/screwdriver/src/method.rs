@@ -112,7 +112,7 @@ impl Method {
                 &assets.model,
                 HandContactModel::new(&assets.model, &assets.composite),
                 config.expert,
-                assets.sim.joint_stiffness,
+                assets.joint_stiffness(),
             )
         };
         Ok(match self {

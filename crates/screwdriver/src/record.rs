@@ -68,6 +68,11 @@ pub struct StepRecord {
     /// from its start-of-episode contact (m, ground truth).
     #[serde(default)]
     pub landing_error_m: Option<f64>,
+    /// The world's status after the step when it was not ok: `dropped`, `left workspace`,
+    /// `diverged`, or an engine warning (`unstable`, `contact buffer full`, ...; MuJoCo's).
+    /// Absent when ok.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub world_status: Option<String>,
 }
 
 /// One episode of one method.

@@ -174,6 +174,7 @@ mod tests {
             stage,
             mode,
             landing_error_m: None,
+            world_status: None,
         }
     }
 

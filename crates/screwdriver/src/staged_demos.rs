@@ -1,7 +1,7 @@
 //! Expert demonstrations of the quarter-turn tasks: one trajectory per stage, each conditioned
 //! on its stage's context (the contact mode's flags and the stage's turn).
 
-use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus, HAND_TASK_DOF};
+use hand_sim::{InitialState, Simulator, TaskLayout, HAND_TASK_DOF};
 use rayon::prelude::*;
 
 use crate::demos::{expert_row, smaller_margin, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
@@ -38,8 +38,7 @@ pub fn staged_expert_episode_in(
     config: &ExpertConfig,
 ) -> Result<StagedDemo> {
     let contacts = HandContactModel::new(&assets.model, &assets.composite);
-    let mut expert =
-        StagedExpert::new(&assets.model, contacts, *config, assets.sim.joint_stiffness)?;
+    let mut expert = StagedExpert::new(&assets.model, contacts, *config, world.joint_stiffness())?;
     let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
     expert.record_homes(&start.q)?;
     let mut stages = Vec::new();
@@ -83,7 +82,7 @@ fn stage_demo(
         min_margin = smaller_margin(min_margin, step.margin);
         expert_row(&q, shift, &step).write(&mut flat);
         world.set_joint_targets(&step.targets)?;
-        let ok = world.step(1.0)?.status == WorldStatus::Ok;
+        let ok = !world.step(1.0)?.status.ends_episode();
         if !ok {
             dropped = true;
             break;
@@ -130,8 +129,8 @@ pub fn collect_staged_demos(
         .map(|i| {
             let seed = first_seed + i;
             let run = assets
-                .world()
-                .and_then(|mut w| staged_expert_episode_in(&mut w, assets, seed, task, config))
+                .simulator()
+                .and_then(|mut w| staged_expert_episode_in(w.as_mut(), assets, seed, task, config))
                 .unwrap_or(StagedDemo {
                     seed,
                     stages: Vec::new(),

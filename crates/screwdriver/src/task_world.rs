@@ -5,10 +5,11 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
 use hand_sim::{
-    GraspClosingConfig, HandScrewdriverModel, HandWorld, SimConfig, TaskLayout, TASK_DOF,
+    GraspClosingConfig, HandScrewdriverModel, HandWorld, SimConfig, Simulator, TaskLayout, TASK_DOF,
 };
 use sdf_contact::Composite;
 
+use crate::engine::Engine;
 use crate::error::{file_error, Result};
 use crate::object_geometry::screwdriver_composite;
 use crate::pose_tracker::TrackerRegistration;
@@ -20,8 +21,13 @@ pub struct TaskAssets {
     pub model: HandScrewdriverModel,
     /// The screwdriver's SDF in its object frame.
     pub composite: Composite,
-    /// Physics settings.
+    /// The physics engine of [`TaskAssets::simulator`] (default: rapier).
+    pub engine: Engine,
+    /// rapier's physics settings.
     pub sim: SimConfig,
+    /// MuJoCo's physics settings.
+    #[cfg(feature = "mujoco")]
+    pub mujoco: hand_sim::MujocoConfig,
     /// Initial-state and grasp-closing settings.
     pub grasp: GraspClosingConfig,
     /// Where the URDFs were read from.
@@ -49,7 +55,10 @@ impl TaskAssets {
         Ok(Self {
             model,
             composite,
+            engine: Engine::default(),
             sim: SimConfig::default(),
+            #[cfg(feature = "mujoco")]
+            mujoco: hand_sim::MujocoConfig::default(),
             grasp: GraspClosingConfig::default(),
             dir: dir.to_path_buf(),
             registration: OnceLock::new(),
@@ -67,7 +76,40 @@ impl TaskAssets {
         Ok(self.registration.get_or_init(|| built).clone())
     }
 
-    /// A fresh simulated world.
+    /// The same assets with worlds on `engine`; `Err` saying how to build with it when this
+    /// build lacks it.
+    pub fn with_engine(mut self, engine: Engine) -> Result<Self> {
+        engine.check_built()?;
+        self.engine = engine;
+        Ok(self)
+    }
+
+    /// A fresh world on [`TaskAssets::engine`].
+    pub fn simulator(&self) -> Result<Box<dyn Simulator>> {
+        match self.engine {
+            Engine::Rapier => Ok(Box::new(self.world()?)),
+            #[cfg(feature = "mujoco")]
+            Engine::Mujoco => Ok(Box::new(hand_sim::MujocoWorld::new(
+                self.model.clone(),
+                self.mujoco.clone(),
+                self.grasp,
+            )?)),
+            #[cfg(not(feature = "mujoco"))]
+            Engine::Mujoco => Err(Engine::Mujoco.not_built()),
+        }
+    }
+
+    /// The fingers' PD stiffness of [`TaskAssets::engine`]'s world (N m/rad): the planners
+    /// and the experts turn fingertip forces into joint targets through it.
+    pub fn joint_stiffness(&self) -> f64 {
+        match self.engine {
+            #[cfg(feature = "mujoco")]
+            Engine::Mujoco => self.mujoco.sim.joint_stiffness,
+            _ => self.sim.joint_stiffness,
+        }
+    }
+
+    /// A fresh rapier world (whatever [`TaskAssets::engine`] is).
     pub fn world(&self) -> Result<HandWorld> {
         Ok(HandWorld::new(
             self.model.clone(),

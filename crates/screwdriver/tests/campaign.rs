@@ -131,9 +131,20 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     assert_eq!(recorded.methods, ["baseline", "projection"]);
     assert_eq!(
         recorded.describe(),
-        "task turn, seed 40, 1 steps of 1 s per turn, execution planned, press depth 4 mm, upright press depth 4 mm"
+        "task turn, engine rapier, seed 40, 1 steps of 1 s per turn, execution planned, press depth 4 mm, upright press depth 4 mm"
     );
     assert_eq!(recorded.task, Task::Turn);
+    assert_eq!(recorded.engine, screwdriver::Engine::Rapier);
+    // A campaign resumed on another engine is refused, naming both (the settings are
+    // checked before any world is made, so this holds in a build without MuJoCo too).
+    let mut on_mujoco = assets.clone();
+    on_mujoco.engine = screwdriver::Engine::Mujoco;
+    let mujoco_loop = ClosedLoop::new(&on_mujoco, &planner, closed_loop.config().clone());
+    let err = refused(&mujoco_loop, &config);
+    assert!(
+        err.contains("--engine rapier") && err.contains("asks for mujoco"),
+        "{err}"
+    );
     let other_seed = CampaignConfig {
         seed: 41,
         ..config.clone()

@@ -65,6 +65,32 @@ fn report_refuses_an_empty_campaign_and_a_join_without_out() {
 }
 
 #[test]
+fn an_unknown_engine_is_refused_naming_the_engines() {
+    for command in ["run", "compare", "experiment", "demos"] {
+        let (code, err) = screwdriver(&[command, "--engine", "bullet"]);
+        assert_ne!(code, Some(0), "{command}");
+        assert!(
+            err.contains("bullet") && err.contains("rapier, mujoco"),
+            "{command}: {err}"
+        );
+    }
+}
+
+/// In a build without the `mujoco` feature, `--engine mujoco` says how to build with it.
+#[cfg(not(feature = "mujoco"))]
+#[test]
+fn mujoco_in_a_build_without_it_says_how_to_build_with_it() {
+    for command in ["run", "compare", "experiment", "demos"] {
+        let (code, err) = screwdriver(&[command, "--engine", "mujoco", "--seed", "0"]);
+        assert_ne!(code, Some(0), "{command}");
+        assert!(
+            err.contains("--features mujoco") && err.contains("fetch_mujoco.sh"),
+            "{command}: {err}"
+        );
+    }
+}
+
+#[test]
 fn an_unknown_task_is_refused_naming_the_tasks() {
     for command in ["run", "compare", "experiment", "demos", "train"] {
         let (code, err) = screwdriver(&[command, "--task", "half-turn"]);

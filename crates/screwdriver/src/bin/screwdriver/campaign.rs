@@ -44,7 +44,7 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<()> {
     if args.lp_gravity {
         loop_config.lp_ds.gravity = Some(GravityModel::default());
     }
-    let setup = Setup::load(None, planner, loop_config)?;
+    let setup = Setup::load(None, planner, loop_config, args.engine.engine)?;
     let start = Instant::now();
     let indices: Vec<usize> = (0..args.trials).collect();
     let jobs = rayon::current_num_threads();
@@ -100,7 +100,12 @@ pub fn experiment(args: &ExperimentArgs) -> anyhow::Result<()> {
         resume: args.resume,
         shard: args.shard,
     };
-    let setup = Setup::load(None, PlannerConfig::default(), experiment_loop(args)?)?;
+    let setup = Setup::load(
+        args.model.as_deref(),
+        PlannerConfig::default(),
+        experiment_loop(args)?,
+        args.engine.engine,
+    )?;
     let closed_loop = setup.closed_loop();
     let (trials, out) = (config.trials, config.out.clone());
     let start = Instant::now();

@@ -15,7 +15,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         task: args.task.task,
         ..LoopConfig::default()
     };
-    let setup = Setup::load(args.model.as_deref(), PlannerConfig::default(), loop_config)?;
+    let setup = Setup::load(
+        args.model.as_deref(),
+        PlannerConfig::default(),
+        loop_config,
+        args.engine.engine,
+    )?;
     let closed_loop = setup.closed_loop();
     let mut records = Vec::new();
     for m in methods {

@@ -18,7 +18,7 @@ mod training;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use screwdriver::{Execution, Method, Shard, Task};
+use screwdriver::{Engine, Execution, Method, Shard, Task};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -48,6 +48,15 @@ pub struct TaskFlag {
     pub task: Task,
 }
 
+/// `--engine`, shared by the commands that run episodes.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct EngineFlag {
+    /// The physics engine: rapier, or mujoco (a build with `--features mujoco`, after
+    /// `eval "$(crates/hand-sim/tools/fetch_mujoco.sh)"`).
+    #[arg(long, default_value = "rapier")]
+    pub engine: Engine,
+}
+
 /// `screwdriver run`.
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
@@ -72,6 +81,8 @@ pub struct RunArgs {
     #[command(flatten)]
     pub task: TaskFlag,
     #[command(flatten)]
+    pub engine: EngineFlag,
+    #[command(flatten)]
     pub execution: ExecutionFlag,
 }
 
@@ -95,6 +106,8 @@ pub struct CompareArgs {
     pub lp_gravity: bool,
     #[command(flatten)]
     pub task: TaskFlag,
+    #[command(flatten)]
+    pub engine: EngineFlag,
     #[command(flatten)]
     pub execution: ExecutionFlag,
 }
@@ -132,8 +145,14 @@ pub struct ExperimentArgs {
     /// The same for the upright method alone (mm; default: --press-depth-mm).
     #[arg(long)]
     pub upright_press_depth_mm: Option<f64>,
+    /// The model directory (default: the task's shipped model, assets/model or
+    /// assets/model-quarter-turn).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     #[command(flatten)]
     pub task: TaskFlag,
+    #[command(flatten)]
+    pub engine: EngineFlag,
     #[command(flatten)]
     pub execution: ExecutionFlag,
 }
@@ -165,6 +184,8 @@ pub struct DemosArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub task: TaskFlag,
+    #[command(flatten)]
+    pub engine: EngineFlag,
 }
 
 /// `screwdriver train`.

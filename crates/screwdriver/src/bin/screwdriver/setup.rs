@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use screwdriver::{
-    task_model_dir, ClosedLoop, DiffusionPlanner, LoopConfig, PlannerConfig, TaskAssets,
+    task_model_dir, ClosedLoop, DiffusionPlanner, Engine, LoopConfig, PlannerConfig, TaskAssets,
 };
 
 /// The assets, the planner and the loop's settings.
@@ -19,15 +19,16 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// Loads the assets and the model in `model_dir` (None: the loop's task's shipped
-    /// model, [`task_model_dir`]); errors name the file, and a model whose context width is
-    /// not the task's is refused.
+    /// Loads the assets with worlds on `engine` and the model in `model_dir` (None: the
+    /// loop's task's shipped model, [`task_model_dir`]); errors name the file, a model whose
+    /// context width is not the task's is refused, and so is an engine this build lacks.
     pub fn load(
         model_dir: Option<&Path>,
         planner: PlannerConfig,
         loop_config: LoopConfig,
+        engine: Engine,
     ) -> anyhow::Result<Self> {
-        let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+        let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(engine)?;
         let task = loop_config.task;
         let model_dir = model_dir.map_or_else(|| task_model_dir(task), Path::to_path_buf);
         let planner = DiffusionPlanner::load_for(&model_dir, planner, task)

@@ -19,7 +19,7 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     if episodes == 0 {
         bail!("--episodes must be at least 1");
     }
-    let assets = TaskAssets::load(&TaskAssets::default_dir())?;
+    let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(args.engine.engine)?;
     let config = ExpertConfig::default();
     let done = AtomicUsize::new(0);
     let start = Instant::now();

@@ -26,6 +26,13 @@
 //!   reference's armature), the screwdriver on a damped spherical joint at its tip, the cap on
 //!   a free revolute joint, fingertip contact reports, seeded random starts with a settled grasp
 //!   ([`InitialState::random`]), targets held for an action with an optional linear ramp.
+//! - `MujocoWorld` (cargo feature `mujoco`, off by default): the same world on MuJoCo 3.17
+//!   through `mujoco-rs`, written as MJCF from the same parsed URDFs, with position actuators,
+//!   finger self-collision (parent and child links excluded) and MuJoCo's warnings reported as
+//!   [`WorldStatus::Warned`]. `tools/fetch_mujoco.sh` fetches the shared library from the
+//!   `mujoco==3.17.0` wheel and prints the two variables the build and the run need.
+//! - [`Simulator`] is the one interface of both worlds: reset, targets, step, state,
+//!   fingertip contacts, the ground-truth pose, the camera's primitives, the PD stiffness.
 //! - [`DepthCamera`]: a pinhole depth and segmentation camera ray cast against the world
 //!   (conventions in [`camera`]).
 //!

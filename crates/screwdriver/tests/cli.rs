@@ -90,6 +90,34 @@ fn mujoco_in_a_build_without_it_says_how_to_build_with_it() {
     }
 }
 
+/// With MuJoCo built in, a campaign runs on it, records the engine, and a resume on rapier
+/// is refused.
+#[cfg(feature = "mujoco")]
+#[test]
+fn a_campaign_on_mujoco_records_its_engine() {
+    let dir = temp_dir("mujoco");
+    let out = dir.to_str().unwrap();
+    let args = [
+        "experiment",
+        "--methods",
+        "baseline",
+        "--trials",
+        "1",
+        "--jobs",
+        "1",
+    ];
+    let (code, err) = screwdriver(&[&args[..], &["--engine", "mujoco", "--out", out]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    let settings = std::fs::read_to_string(dir.join("campaign.json")).unwrap();
+    assert!(settings.contains("\"engine\": \"mujoco\""), "{settings}");
+    let (code, err) = screwdriver(&[&args[..], &["--resume", "--out", out]].concat());
+    assert_ne!(code, Some(0));
+    assert!(
+        err.contains("--engine mujoco") && err.contains("asks for rapier"),
+        "{err}"
+    );
+}
+
 #[test]
 fn an_unknown_task_is_refused_naming_the_tasks() {
     for command in ["run", "compare", "experiment", "demos", "train"] {

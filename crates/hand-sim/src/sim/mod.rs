@@ -1,4 +1,5 @@
-//! The physics world: hand, screwdriver and table on rapier.
+//! The physics world: hand, screwdriver and table on rapier, and with the `mujoco` feature on
+//! MuJoCo; both behind the [`simulator::Simulator`] trait.
 
 pub mod grasp_closing;
 pub mod hand_world;

@@ -175,3 +175,21 @@ pub trait Simulator {
     /// The engine's name: `rapier` or `mujoco`.
     fn engine(&self) -> &'static str;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_instability_ends_an_episode() {
+        assert!(WorldStatus::Warned(EngineWarning::Unstable).ends_episode());
+        assert!(!WorldStatus::Warned(EngineWarning::ContactBufferFull).ends_episode());
+        assert!(!WorldStatus::Warned(EngineWarning::ConstraintBufferFull).ends_episode());
+        assert!(!WorldStatus::Ok.ends_episode());
+        assert!(WorldStatus::Dropped.ends_episode());
+        assert_eq!(
+            WorldStatus::Warned(EngineWarning::ContactBufferFull).name(),
+            "contact buffer full"
+        );
+    }
+}

@@ -1,12 +1,12 @@
 //! `MujocoWorld`: the same hand, screwdriver and table as [`crate::HandWorld`], on MuJoCo 3.17
 //! through `mujoco-rs` (cargo feature `mujoco`, off by default).
 //!
-//! The scene is written as MJCF from the parsed URDFs ([`mjcf`]); the fingers are driven by
-//! MuJoCo position actuators with the reference's own gains ([`MujocoConfig`]); the depth camera
-//! is the crate's ray-cast camera on MuJoCo's geom poses ([`Simulator::render_primitives`]), so
-//! perception sees the same kind of image on both engines. MuJoCo's warnings (a bad
-//! acceleration, which makes MuJoCo reset its state, or a full contact or constraint buffer)
-//! become [`WorldStatus::Warned`].
+//! The scene is written as MJCF from the parsed URDFs (`sim/mujoco/mjcf.rs`); the fingers
+//! are driven by MuJoCo position actuators ([`MujocoConfig`]: rapier's stiffness, the
+//! reference's damping); the depth camera is the crate's ray-cast camera on MuJoCo's geom
+//! poses ([`Simulator::render_primitives`]), so perception sees the same kind of image on both
+//! engines. MuJoCo's warnings (a bad acceleration, which makes MuJoCo reset its state, or a
+//! full contact or constraint buffer) become [`WorldStatus::Warned`].
 //!
 //! The shared library must be MuJoCo 3.17.0: `crates/hand-sim/tools/fetch_mujoco.sh` fetches it.
 

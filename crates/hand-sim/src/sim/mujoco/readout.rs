@@ -279,3 +279,46 @@ impl WarningCounts {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn counts(pairs: &[(mjtWarning, i32)]) -> WarningCounts {
+        let mut c = [0; 8];
+        for &(w, n) in pairs {
+            c[w as usize] = n;
+        }
+        WarningCounts(c)
+    }
+
+    #[test]
+    fn warnings_map_to_the_most_severe_new_one() {
+        let none = counts(&[]);
+        assert_eq!(none.new_since(&none), None);
+        let full = counts(&[(mjtWarning::mjWARN_CONTACTFULL, 1)]);
+        assert_eq!(
+            full.new_since(&none),
+            Some(EngineWarning::ContactBufferFull)
+        );
+        assert_eq!(
+            full.new_since(&full),
+            None,
+            "an old warning is not raised again"
+        );
+        let both = counts(&[
+            (mjtWarning::mjWARN_CONTACTFULL, 2),
+            (mjtWarning::mjWARN_BADQACC, 1),
+        ]);
+        assert_eq!(both.new_since(&full), Some(EngineWarning::Unstable));
+        let constraints = counts(&[(mjtWarning::mjWARN_CNSTRFULL, 3)]);
+        assert_eq!(
+            constraints.new_since(&none),
+            Some(EngineWarning::ConstraintBufferFull)
+        );
+        let inertia = counts(&[(mjtWarning::mjWARN_INERTIA, 1)]);
+        assert_eq!(inertia.new_since(&none), Some(EngineWarning::Other));
+        // MuJoCo's reset after a bad acceleration zeroes the other counters.
+        assert_eq!(none.new_since(&full), Some(EngineWarning::Unstable));
+    }
+}

@@ -19,15 +19,7 @@ pub(crate) fn fingertip_contacts(
         let centre = physics.colliders.get(tip).map_or(Point3::origin(), |c| {
             Point3::from(c.position().translation.vector)
         });
-        let mut report = FingertipContact {
-            finger,
-            in_contact: false,
-            world_point: centre,
-            world_normal: Vector3::zeros(),
-            normal_force: 0.0,
-            tangential_force: 0.0,
-            body: segment::BACKGROUND,
-        };
+        let mut report = FingertipContact::free(finger, centre);
         let mut weighted_point = Vector3::zeros();
         let mut weighted_normal = Vector3::zeros();
         let mut weight_sum = 0.0;

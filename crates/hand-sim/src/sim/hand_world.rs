@@ -17,12 +17,11 @@ use super::simulator::{
 };
 use super::target_ramp::TargetRamp;
 use super::world_builder::{build_world, WorldHandles};
-use crate::error::{check_finite, HandSimError, Result};
-use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
-use crate::model::robot_model::clamp_into_limits;
-
-/// Height of the handle's top above the tip (m), for the drop check.
-const HANDLE_TOP: f64 = 0.2;
+use super::world_checks::{
+    body_health, check_duration, hand_targets, handle_top_offset, initial_task_q, HANDLE_TOP,
+};
+use crate::error::{check_finite, Result};
+use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF};
 
 /// The hand + screwdriver + table world. Implements [`Simulator`].
 #[derive(Debug)]
@@ -137,26 +136,11 @@ impl HandWorld {
     }
 
     fn health(&self) -> WorldStatus {
-        let tip = self
-            .model
-            .mounting
-            .world_from_screwdriver_base
-            .translation
-            .vector;
-        let mut status = WorldStatus::Ok;
-        for (_, body) in self.physics.bodies.iter() {
-            let p = body.position().translation.vector;
-            if !(p.iter().all(|v| v.is_finite()) && body.linvel().iter().all(|v| v.is_finite())) {
-                return WorldStatus::Diverged;
-            }
-            if (p - tip).norm() > self.config.workspace_radius {
-                status = WorldStatus::LeftWorkspace;
-            }
-        }
-        if status == WorldStatus::Ok && self.handle_top_offset() > self.config.drop_threshold {
-            status = WorldStatus::Dropped;
-        }
-        status
+        let bodies = self.physics.bodies.iter().map(|(_, body)| {
+            let finite = body.linvel().iter().all(|v| v.is_finite());
+            (body.position().translation.vector, finite)
+        });
+        body_health(&self.model, &self.config, bodies, self.handle_top_offset())
     }
 }
 
@@ -168,9 +152,7 @@ impl Simulator for HandWorld {
 
     /// Distance of the handle top from its upright position (m).
     fn handle_top_offset(&self) -> f64 {
-        let nominal =
-            self.model.mounting.world_from_screwdriver_base * Point3::new(0.0, 0.0, HANDLE_TOP);
-        (self.object_pose() * Point3::new(0.0, 0.0, HANDLE_TOP) - nominal).norm()
+        handle_top_offset(&self.model, &self.object_pose())
     }
 
     /// Every collider with its world pose and segmentation id, for the camera.
@@ -195,13 +177,7 @@ impl Simulator for HandWorld {
     }
 
     fn reset(&mut self, initial: &InitialState) -> Result<SimState> {
-        check_finite("initial hand q", &initial.hand_q)?;
-        check_finite(
-            "initial roll/pitch/yaw",
-            &[initial.roll, initial.pitch, initial.yaw],
-        )?;
-        let mut q = initial.task_q();
-        self.model.clamp_task_q(&mut q)?;
+        let q = initial_task_q(&self.model, initial)?;
         let (physics, handles) = build_world(&self.model, &self.config, &q)?;
         self.physics = physics;
         self.handles = handles;
@@ -219,17 +195,7 @@ impl Simulator for HandWorld {
     }
 
     fn set_joint_targets(&mut self, targets: &[f64]) -> Result<TargetReport> {
-        if targets.len() != HAND_TASK_DOF && targets.len() != TASK_DOF {
-            return Err(HandSimError::WrongLength {
-                what: "joint targets (12 hand joints or a 16-entry task q)",
-                expected: HAND_TASK_DOF,
-                got: targets.len(),
-            });
-        }
-        check_finite("joint targets", targets)?;
-        let mut to = [0.0; HAND_TASK_DOF];
-        to.copy_from_slice(&targets[..HAND_TASK_DOF]);
-        let clamped = clamp_into_limits(&mut to, &self.model.task_limits());
+        let (to, clamped) = hand_targets(&self.model, targets)?;
         self.ramp = self
             .ramp
             .towards(to, self.config.target_ramp_fraction.is_some());
@@ -240,13 +206,7 @@ impl Simulator for HandWorld {
     }
 
     fn step(&mut self, duration_secs: f64) -> Result<StepReport> {
-        if !(duration_secs.is_finite() && duration_secs >= 0.0) {
-            return Err(HandSimError::InvalidParameter {
-                what: "step duration_secs",
-                value: duration_secs,
-                reason: "must be finite and non-negative",
-            });
-        }
+        check_duration(duration_secs)?;
         if self.status == WorldStatus::Diverged {
             return Ok(StepReport {
                 status: WorldStatus::Diverged,

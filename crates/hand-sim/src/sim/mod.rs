@@ -14,3 +14,4 @@ mod joint_readout;
 mod physics;
 mod target_ramp;
 mod world_builder;
+mod world_checks;

@@ -67,6 +67,21 @@ pub struct FingertipContact {
     pub body: u16,
 }
 
+impl FingertipContact {
+    /// The report of a fingertip touching nothing, its sphere centred at `centre`.
+    pub fn free(finger: Finger, centre: Point3<f64>) -> Self {
+        Self {
+            finger,
+            in_contact: false,
+            world_point: centre,
+            world_normal: Vector3::zeros(),
+            normal_force: 0.0,
+            tangential_force: 0.0,
+            body: segment::BACKGROUND,
+        }
+    }
+}
+
 /// Health of the world after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum WorldStatus {

@@ -168,12 +168,7 @@ impl Writer<'_> {
     }
 
     fn table(&mut self) {
-        let tip = self
-            .model
-            .mounting
-            .world_from_screwdriver_base
-            .translation
-            .vector;
+        let tip = crate::sim::world_checks::tip(self.model);
         let [hx, hy, hz] = TABLE_HALF_EXTENTS;
         let _ = writeln!(
             self.xml,

@@ -18,7 +18,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use mujoco_rs::prelude::*;
-use nalgebra::{Isometry3, Point3};
+use nalgebra::Isometry3;
 
 pub use config::MujocoConfig;
 
@@ -28,16 +28,15 @@ use super::simulator::{
     WorldStatus,
 };
 use super::target_ramp::TargetRamp;
-use crate::error::{check_finite, HandSimError, Result};
+use super::world_checks::{
+    body_health, check_duration, hand_targets, handle_top_offset, initial_task_q,
+};
+use crate::error::{HandSimError, Result};
 use crate::model::hand_screwdriver::{HandScrewdriverModel, HAND_TASK_DOF, TASK_DOF};
-use crate::model::robot_model::clamp_into_limits;
 use readout::{Addresses, WarningCounts};
 
 /// The MuJoCo version the feature is built and checked against.
 pub const MUJOCO_VERSION: &str = "3.17.";
-
-/// Height of the handle's top above the tip (m), for the drop check (as rapier's world).
-const HANDLE_TOP: f64 = 0.2;
 
 /// The hand + screwdriver + table world on MuJoCo. Implements [`Simulator`].
 pub struct MujocoWorld {
@@ -195,26 +194,19 @@ impl MujocoWorld {
         if let Some(EngineWarning::Unstable) = warned {
             return WorldStatus::Warned(EngineWarning::Unstable);
         }
-        let tip = self
-            .model
-            .mounting
-            .world_from_screwdriver_base
-            .translation
-            .vector;
-        let mut status = WorldStatus::Ok;
         // Body 0 is MuJoCo's world body, at the origin.
-        for p in self.data.xpos().iter().skip(1) {
-            let p = nalgebra::Vector3::from(*p);
-            if !p.iter().all(|v| v.is_finite()) {
-                return WorldStatus::Diverged;
-            }
-            if (p - tip).norm() > self.config.sim.workspace_radius {
-                status = WorldStatus::LeftWorkspace;
-            }
-        }
-        if status == WorldStatus::Ok && self.handle_top_offset() > self.config.sim.drop_threshold {
-            status = WorldStatus::Dropped;
-        }
+        let bodies = self
+            .data
+            .xpos()
+            .iter()
+            .skip(1)
+            .map(|p| (nalgebra::Vector3::from(*p), true));
+        let status = body_health(
+            &self.model,
+            &self.config.sim,
+            bodies,
+            self.handle_top_offset(),
+        );
         match (status, warned) {
             (WorldStatus::Ok, Some(w)) => WorldStatus::Warned(w),
             _ => status,
@@ -224,13 +216,7 @@ impl MujocoWorld {
 
 impl Simulator for MujocoWorld {
     fn reset(&mut self, initial: &InitialState) -> Result<SimState> {
-        check_finite("initial hand q", &initial.hand_q)?;
-        check_finite(
-            "initial roll/pitch/yaw",
-            &[initial.roll, initial.pitch, initial.yaw],
-        )?;
-        let mut q = initial.task_q();
-        self.model.clamp_task_q(&mut q)?;
+        let q = initial_task_q(&self.model, initial)?;
         self.place(&q);
         let model = self.model.clone();
         let (grasp, stiffness) = (self.grasp, self.config.sim.joint_stiffness);
@@ -240,17 +226,7 @@ impl Simulator for MujocoWorld {
     }
 
     fn set_joint_targets(&mut self, targets: &[f64]) -> Result<TargetReport> {
-        if targets.len() != HAND_TASK_DOF && targets.len() != TASK_DOF {
-            return Err(HandSimError::WrongLength {
-                what: "joint targets (12 hand joints or a 16-entry task q)",
-                expected: HAND_TASK_DOF,
-                got: targets.len(),
-            });
-        }
-        check_finite("joint targets", targets)?;
-        let mut to = [0.0; HAND_TASK_DOF];
-        to.copy_from_slice(&targets[..HAND_TASK_DOF]);
-        let clamped = clamp_into_limits(&mut to, &self.model.task_limits());
+        let (to, clamped) = hand_targets(&self.model, targets)?;
         self.ramp = self
             .ramp
             .towards(to, self.config.sim.target_ramp_fraction.is_some());
@@ -261,13 +237,7 @@ impl Simulator for MujocoWorld {
     }
 
     fn step(&mut self, duration_secs: f64) -> Result<StepReport> {
-        if !(duration_secs.is_finite() && duration_secs >= 0.0) {
-            return Err(HandSimError::InvalidParameter {
-                what: "step duration_secs",
-                value: duration_secs,
-                reason: "must be finite and non-negative",
-            });
-        }
+        check_duration(duration_secs)?;
         if matches!(
             self.status,
             WorldStatus::Diverged | WorldStatus::Warned(EngineWarning::Unstable)
@@ -333,9 +303,7 @@ impl Simulator for MujocoWorld {
     }
 
     fn handle_top_offset(&self) -> f64 {
-        let nominal =
-            self.model.mounting.world_from_screwdriver_base * Point3::new(0.0, 0.0, HANDLE_TOP);
-        (self.object_pose() * Point3::new(0.0, 0.0, HANDLE_TOP) - nominal).norm()
+        handle_top_offset(&self.model, &self.object_pose())
     }
 
     fn render_primitives(&self) -> Vec<crate::camera::RenderPrimitive> {

@@ -172,15 +172,7 @@ pub(crate) fn fingertip_contacts(
             .geom_xpos()
             .get(tip)
             .map_or(Point3::origin(), |p| Point3::from(*p));
-        FingertipContact {
-            finger,
-            in_contact: false,
-            world_point: centre,
-            world_normal: Vector3::zeros(),
-            normal_force: 0.0,
-            tangential_force: 0.0,
-            body: segment::BACKGROUND,
-        }
+        FingertipContact::free(finger, centre)
     });
     let mut sums = [(Vector3::zeros(), Vector3::zeros(), 0.0, f64::INFINITY); 3];
     for (i, c) in data.contact().iter().enumerate() {

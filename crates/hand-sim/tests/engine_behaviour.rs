@@ -246,3 +246,34 @@ macro_rules! suite {
 suite!(rapier);
 #[cfg(feature = "mujoco")]
 suite!(mujoco);
+
+/// MuJoCo's warnings become the step's status: a time step far too long for the fingers'
+/// stiffness blows the state up, MuJoCo warns of a bad acceleration and resets, and the step
+/// reports `Warned(Unstable)`, which ends an episode; the world then refuses to go on until
+/// it is reset.
+#[cfg(feature = "mujoco")]
+#[test]
+fn mujoco_instability_is_a_status_not_silence() {
+    use hand_sim::{EngineWarning, MujocoConfig, MujocoWorld};
+    let mut config = MujocoConfig::default();
+    config.sim.dt_secs = 0.05;
+    config.sim.joint_stiffness = 1e6;
+    config.sim.max_joint_torque = 1e6;
+    config.contact_time_constant = 0.1;
+    let mut w = MujocoWorld::new(model(), config, GraspClosingConfig::default()).expect("world");
+    let mut targets = InitialState::nominal().hand_q;
+    let mut status = WorldStatus::Ok;
+    for k in 0..40 {
+        for t in targets.iter_mut() {
+            *t = if k % 2 == 0 { -0.4 } else { 1.5 };
+        }
+        w.set_joint_targets(&targets).expect("targets");
+        status = w.step(0.5).expect("step").status;
+        if status != WorldStatus::Ok {
+            break;
+        }
+    }
+    assert_eq!(status, WorldStatus::Warned(EngineWarning::Unstable));
+    assert!(status.ends_episode());
+    assert_eq!(w.step(1.0).expect("step").physics_steps, 0);
+}

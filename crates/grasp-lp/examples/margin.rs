@@ -1,6 +1,6 @@
 //! Solves the grasp-margin problem of a JSON grasp file and prints the result as JSON.
 //!
-//! `cargo run --release -p grasp-lp --example margin -- GRASP.json`
+//! `cargo run --release -p grasp-lp --features serde --example margin -- GRASP.json`
 //! (the file format: `grasp_lp::parse_grasp_file`). Exit code 0 when the solver's status is
 //! solved, 1 when it is not (the JSON, with the status, is printed all the same), 2 on a bad
 //! file.

@@ -32,6 +32,7 @@ mod config;
 mod contact;
 mod error;
 mod ferrari_canny;
+#[cfg(feature = "serde")]
 mod grasp_file;
 mod grasp_matrix;
 mod margin_solver;
@@ -45,6 +46,7 @@ pub use config::{
 pub use contact::{contact_frame, Contact, EnvironmentContact, Grasp};
 pub use error::{GraspError, Result};
 pub use ferrari_canny::{FerrariCanny, MAX_SUBSETS};
+#[cfg(feature = "serde")]
 pub use grasp_file::parse_grasp_file;
 pub use grasp_matrix::{contact_block, grasp_matrix, wrench_rows};
 pub use margin_solver::MarginSolver;

@@ -3,9 +3,10 @@
 mod common;
 
 use common::around_cylinder;
+#[cfg(feature = "serde")]
+use grasp_lp::parse_grasp_file;
 use grasp_lp::{
-    parse_grasp_file, Contact, EnvironmentContact, FerrariCanny, Grasp, GraspError, MarginConfig,
-    MarginSolver,
+    Contact, EnvironmentContact, FerrariCanny, Grasp, GraspError, MarginConfig, MarginSolver,
 };
 use nalgebra::{Point3, Vector3, Vector6};
 
@@ -139,6 +140,7 @@ fn bad_grasps_are_errors() {
     };
 }
 
+#[cfg(feature = "serde")]
 #[test]
 fn bad_grasp_files_are_clear_errors() {
     let ok = r#"{"contacts": [{"position": [0.02, 0, 0], "normal": [-1, 0, 0]},
@@ -180,6 +182,7 @@ fn bad_grasp_files_are_clear_errors() {
     }
 }
 
+#[cfg(feature = "serde")]
 #[test]
 fn out_of_range_facets_friction_and_forces_are_refused_before_solving() {
     let contact = r#""contacts": [{"position": [0, 0, 0], "normal": [1, 0, 0]}]"#;

@@ -3,9 +3,11 @@
 mod common;
 
 use common::{around_cylinder, random_grasps, worst_violation};
+#[cfg(feature = "serde")]
+use grasp_lp::parse_grasp_file;
 use grasp_lp::{
-    parse_grasp_file, ConeModel, Contact, EnvironmentContact, Formulation, Grasp, GraspStatus,
-    MarginConfig, MarginSolver, WrenchSpace,
+    ConeModel, Contact, EnvironmentContact, Formulation, Grasp, GraspStatus, MarginConfig,
+    MarginSolver, WrenchSpace,
 };
 use nalgebra::{Point3, Vector3, Vector6};
 
@@ -128,6 +130,7 @@ fn every_solution_satisfies_its_constraints_on_1000_random_grasps() {
     println!("worst constraint violation over 1000 grasps: {worst:.2e}");
 }
 
+#[cfg(feature = "serde")]
 #[test]
 fn lp_optimum_matches_scipy_highs_on_50_grasps() {
     let fixtures: Vec<serde_json::Value> =

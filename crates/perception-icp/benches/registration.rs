@@ -71,6 +71,9 @@ fn bench(c: &mut Criterion) {
             tracking.estimate(&cases[k].1, Some(cases[k].0)).unwrap()
         })
     });
+    c.bench_function("voxel downsample of one scan (5 mm)", |b| {
+        b.iter(|| voxel_downsample(&cases[0].1, 0.005).unwrap())
+    });
     let mut down = voxel_downsample(&cases[0].1, 0.005).unwrap();
     estimate_normals(
         &mut down,

@@ -141,6 +141,19 @@ pub struct RobotModel {
 }
 
 impl RobotModel {
+    /// The link whose body carries `link`: up from `link` through fixed joints to the first
+    /// link that a movable joint moves (or the root). A fingertip's contact frame gives its
+    /// distal link.
+    pub fn moving_link_of(&self, mut link: usize) -> usize {
+        while let Some(j) = self.links[link].parent_joint {
+            if self.joints[j].kind != JointKind::Fixed {
+                break;
+            }
+            link = self.joints[j].parent_link;
+        }
+        link
+    }
+
     /// Number of coordinates in q.
     pub fn dof(&self) -> usize {
         self.dof_joints.len()

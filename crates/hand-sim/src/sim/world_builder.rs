@@ -114,17 +114,6 @@ fn is_ring_link(model: &HandScrewdriverModel, link: usize) -> bool {
     false
 }
 
-/// The link a fingertip is fixed to: up from `link` through fixed joints.
-fn distal_link(model: &HandScrewdriverModel, mut link: usize) -> usize {
-    while let Some(j) = model.hand.links[link].parent_joint {
-        if model.hand.joints[j].kind != JointKind::Fixed {
-            break;
-        }
-        link = model.hand.joints[j].parent_link;
-    }
-    link
-}
-
 fn add_hand(
     physics: &mut Physics,
     masses: &mut MassAccumulator,
@@ -157,7 +146,7 @@ fn add_hand(
     }
     let distal: Vec<usize> = Finger::ALL
         .iter()
-        .map(|&f| distal_link(model, model.fingertip_link(f)))
+        .map(|&f| model.hand.moving_link_of(model.fingertip_link(f)))
         .collect();
     for (link, &(body, body_from_link)) in link_bodies.iter().enumerate() {
         let id = segment::HAND_LINK_BASE + link as u16;

@@ -66,7 +66,7 @@ pub(crate) fn scene(model: &HandScrewdriverModel, config: &MujocoConfig) -> Scen
         geoms: Vec::new(),
         model,
         config,
-        distal: Finger::ALL.map(|f| distal_link(&model.hand, model.fingertip_link(f))),
+        distal: Finger::ALL.map(|f| model.hand.moving_link_of(model.fingertip_link(f))),
     };
     w.header();
     w.xml.push_str("  <worldbody>\n");
@@ -99,17 +99,6 @@ pub(crate) fn scene(model: &HandScrewdriverModel, config: &MujocoConfig) -> Scen
 /// The MJCF name of collision `k` of link `link`.
 fn geom_name(link: &str, k: usize) -> String {
     format!("{link}/collision{k}")
-}
-
-/// The link a fingertip is fixed to: up from `link` through fixed joints.
-fn distal_link(robot: &RobotModel, mut link: usize) -> usize {
-    while let Some(j) = robot.links[link].parent_joint {
-        if robot.joints[j].kind != JointKind::Fixed {
-            break;
-        }
-        link = robot.joints[j].parent_link;
-    }
-    link
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -418,7 +407,7 @@ impl Writer<'_> {
             if joint.kind == JointKind::Fixed {
                 continue;
             }
-            let parent = distal_link(hand, joint.parent_link);
+            let parent = hand.moving_link_of(joint.parent_link);
             let _ = writeln!(
                 self.xml,
                 "    <exclude body1=\"{}\" body2=\"{}\"/>",

@@ -187,13 +187,17 @@ impl MujocoWorld {
         self.ramp.elapsed_secs += self.config.sim.dt_secs;
     }
 
-    fn health(&mut self) -> WorldStatus {
+    /// The most severe warning MuJoCo raised since the last call (its counters are cheap to
+    /// read, so this runs after every physics step).
+    fn new_warning(&mut self) -> Option<EngineWarning> {
         let now = WarningCounts::read(&self.data);
         let warned = now.new_since(&self.warnings);
         self.warnings = now;
-        if let Some(EngineWarning::Unstable) = warned {
-            return WorldStatus::Warned(EngineWarning::Unstable);
-        }
+        warned
+    }
+
+    /// Diverged, left the workspace, dropped or ok, from the bodies' positions.
+    fn body_status(&self) -> WorldStatus {
         // Body 0 is MuJoCo's world body, at the origin.
         let bodies = self
             .data
@@ -201,16 +205,12 @@ impl MujocoWorld {
             .iter()
             .skip(1)
             .map(|p| (nalgebra::Vector3::from(*p), true));
-        let status = body_health(
+        body_health(
             &self.model,
             &self.config.sim,
             bodies,
             self.handle_top_offset(),
-        );
-        match (status, warned) {
-            (WorldStatus::Ok, Some(w)) => WorldStatus::Warned(w),
-            _ => status,
-        }
+        )
     }
 }
 
@@ -253,29 +253,26 @@ impl Simulator for MujocoWorld {
         self.ramp
             .begin_step(self.config.sim.target_ramp_fraction, duration_secs);
         let steps = (duration_secs / self.config.sim.dt_secs).round() as usize;
-        let mut status = WorldStatus::Ok;
-        for _ in 0..steps {
+        // A warning is kept for the step's report; instability ends the step at once.
+        let (mut warned, mut taken) = (None, 0);
+        while taken < steps {
             self.physics_step();
-            // A warning is kept for the step's report; instability ends the step at once.
-            match self.health() {
-                WorldStatus::Ok => {}
-                s @ WorldStatus::Warned(EngineWarning::Unstable) => {
-                    status = s;
+            taken += 1;
+            if let Some(w) = self.new_warning() {
+                warned = Some(w);
+                if w == EngineWarning::Unstable {
                     break;
                 }
-                s @ WorldStatus::Warned(_) => status = s,
-                _ => {}
             }
         }
-        let health = self.health();
-        self.status = match (status, health) {
-            (WorldStatus::Warned(EngineWarning::Unstable), _) => status,
-            (_, WorldStatus::Ok) => status,
-            (_, h) => h,
+        self.status = match (warned, self.body_status()) {
+            (Some(EngineWarning::Unstable), _) => WorldStatus::Warned(EngineWarning::Unstable),
+            (Some(w), WorldStatus::Ok) => WorldStatus::Warned(w),
+            (_, body) => body,
         };
         Ok(StepReport {
             status: self.status,
-            physics_steps: steps,
+            physics_steps: taken,
             handle_top_offset: self.handle_top_offset(),
             wall_secs: started.elapsed().as_secs_f64(),
         })

@@ -17,8 +17,8 @@ use diffusion_traj::{
     DiffusionModel, MlpConfig, ModelConfig, Result, SampleRequest, Sampler, TrainConfig,
     TrajectoryDataset, TrajectorySample,
 };
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 const HORIZON: usize = 10;
 
@@ -33,7 +33,7 @@ fn arc(a0: f64, r: f64, turn: f64) -> Vec<f64> {
 }
 
 fn dataset(n: usize, seed: u64) -> Result<TrajectoryDataset> {
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let samples = (0..n)
         .map(|i| {
             let (a0, r) = (rng.gen_range(-2.1..-1.1), rng.gen_range(0.5..1.0));

@@ -1,8 +1,8 @@
 //! Trajectory datasets and per-dimension normalisation.
 
-use rand::rngs::StdRng;
 use rand::seq::SliceRandom;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_finite, DiffusionError, Result};
@@ -81,7 +81,7 @@ impl TrajectoryDataset {
             });
         }
         let mut order: Vec<usize> = (0..self.samples.len()).collect();
-        order.shuffle(&mut StdRng::seed_from_u64(seed));
+        order.shuffle(&mut ChaCha12Rng::seed_from_u64(seed));
         let n_val = ((self.samples.len() as f64) * validation_fraction).round() as usize;
         let pick = |idx: &[usize]| Self {
             horizon: self.horizon,

@@ -6,7 +6,7 @@ use std::sync::OnceLock;
 
 use candle_core::{DType, Device, Tensor, Var};
 use candle_nn::{VarBuilder, VarMap};
-use rand::rngs::StdRng;
+use rand_chacha::ChaCha12Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::config::{Metadata, ModelConfig, FORMAT_VERSION};
@@ -73,7 +73,7 @@ impl std::fmt::Debug for DiffusionModel {
     }
 }
 
-pub(crate) fn normal_vec(rng: &mut StdRng, n: usize) -> Vec<f32> {
+pub(crate) fn normal_vec(rng: &mut ChaCha12Rng, n: usize) -> Vec<f32> {
     (0..n).map(|_| StandardNormal.sample(rng)).collect()
 }
 
@@ -286,7 +286,7 @@ fn seeded_init(weights: &VarMap, seed: u64) -> Result<()> {
         .map_err(|_| DiffusionError::Candle("poisoned weights lock".into()))?;
     let mut names: Vec<&String> = vars.keys().collect();
     names.sort();
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     for name in names {
         let var = &vars[name];
         let dims = var.as_tensor().dims().to_vec();

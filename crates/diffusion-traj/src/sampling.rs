@@ -1,8 +1,8 @@
 //! Sampling: DDPM or DDIM with inpainting of the start state and classifier-free guidance.
 
 use candle_core::{Device, Tensor};
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 
 use crate::config::{Metadata, Sampler};
 use crate::denoiser::Denoiser;
@@ -225,7 +225,7 @@ impl DiffusionModel {
         let w = m.horizon * m.dim;
         let cond = Conditioning::new(m, request);
         let clip = DataRange::of(self)?;
-        let mut rng = StdRng::seed_from_u64(request.seed);
+        let mut rng = ChaCha12Rng::seed_from_u64(request.seed);
         let mut x = normal_vec(&mut rng, request.count * w);
         let steps = self.sampler_steps(request.sampler);
         for (k, &t) in steps.iter().enumerate() {

@@ -4,8 +4,8 @@ use std::time::Instant;
 
 use candle_core::{Device, Tensor};
 use candle_nn::{AdamW, Optimizer, ParamsAdamW};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 use crate::config::{TrainConfig, TrainSummary};
 use crate::dataset::TrajectoryDataset;
@@ -81,7 +81,7 @@ impl DiffusionModel {
                 ..Default::default()
             },
         )?;
-        let mut rng = StdRng::seed_from_u64(config.seed);
+        let mut rng = ChaCha12Rng::seed_from_u64(config.seed);
         let (mut best, mut since_best, mut last_loss, mut stopped) =
             (None::<f64>, 0usize, f64::NAN, false);
         let mut steps_run = 0;
@@ -131,7 +131,7 @@ impl DiffusionModel {
         best: &mut Option<f64>,
         since_best: &mut usize,
     ) -> Result<Validated> {
-        let mut vrng = StdRng::seed_from_u64(config.seed ^ 0x5EED);
+        let mut vrng = ChaCha12Rng::seed_from_u64(config.seed ^ 0x5EED);
         let all: Vec<usize> = (0..validation.samples.len()).collect();
         let v = f64::from(
             self.loss(&self.ema_net, validation, &all, &mut vrng, false)?
@@ -159,7 +159,7 @@ impl DiffusionModel {
         net: &Network,
         data: &TrajectoryDataset,
         idx: &[usize],
-        rng: &mut StdRng,
+        rng: &mut ChaCha12Rng,
         dropout: bool,
     ) -> Result<Tensor> {
         let (b, w, c) = (

@@ -377,8 +377,9 @@ fn clipping_switched_on_at_sampling_keeps_samples_in_the_data_range() {
 /// Trajectories of 12 planar points on a 2-dimensional linear subspace of their 24 values:
 /// point k is (z1 cos 0.3k, z2 sin 0.3k) with z standard normal.
 fn subspace_data(n: usize, seed: u64) -> TrajectoryDataset {
-    use rand::{rngs::StdRng, Rng, SeedableRng};
-    let mut rng = StdRng::seed_from_u64(seed);
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha12Rng;
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let mut normal = move || {
         let (u, v): (f64, f64) = (rng.gen_range(1e-9..1.0), rng.gen_range(0.0..1.0));
         (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()

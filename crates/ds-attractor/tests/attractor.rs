@@ -2,8 +2,8 @@
 
 use ds_attractor::{AttractorBuilder, ContactStiffness, DsError, ForceMap};
 use nalgebra::{Point3, UnitQuaternion, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 fn builder() -> AttractorBuilder {
     AttractorBuilder::new(ContactStiffness::default(), ForceMap::ContactFrame).unwrap()
@@ -42,7 +42,7 @@ fn the_attractor_reproduces_the_force_through_the_contact_stiffness() {
     // K (x* - x) = lambda with K = R diag(k_t, k_t, k_n) R^T, for any normal and force; and a
     // rotated contact gives the rotated displacement.
     let b = builder();
-    let mut rng = StdRng::seed_from_u64(1);
+    let mut rng = ChaCha12Rng::seed_from_u64(1);
     for _ in 0..200 {
         let n = Vector3::new(
             rng.gen_range(-1.0..1.0),

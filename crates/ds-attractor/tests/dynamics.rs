@@ -5,8 +5,8 @@ use ds_attractor::{
     DsError, DynamicalSystem, FingertipDs, LinearDs, PassiveDsConfig, Scheme,
 };
 use nalgebra::{DMatrix, DVector, Matrix3, Vector2, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 #[test]
 fn linear_ds_converges_at_the_rate_of_its_gain() {
@@ -90,7 +90,7 @@ fn passive_ds_dissipates_energy_from_random_starts() {
     let ds = FingertipDs::new(config, Vector3::new(0.0, 0.0, 1.3)).unwrap();
     let mass = 0.05;
     let dt = 1e-4;
-    let mut rng = StdRng::seed_from_u64(3);
+    let mut rng = ChaCha12Rng::seed_from_u64(3);
     for _ in 0..20 {
         let mut x = ds.target
             + Vector3::new(

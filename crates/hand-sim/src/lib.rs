@@ -8,7 +8,10 @@
 //!   q in R^16 = index, middle, thumb joints (Allegro 0-3, 4-7, 12-15), then the screwdriver's
 //!   roll, pitch, yaw and cap ([`TaskLayout`]); fingertip positions and 3 x 16 Jacobians.
 //!
-//! ```no_run
+//! First use: load the hand and the screwdriver from their URDFs (the repository's `assets/`
+//! folder; see [`HandScrewdriverModel::default_assets_dir`]) and ask where the fingertips are.
+//!
+//! ```
 //! use hand_sim::{HandScrewdriverModel, Finger};
 //! # fn main() -> hand_sim::Result<()> {
 //! let model = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir())?;
@@ -18,6 +21,7 @@
 //! let jacobians = model.fingertip_jacobians(&kin)?;
 //! println!("index tip at {} moves with column 1 as {}", tips[Finger::Index.index()],
 //!          jacobians[0].column(1));
+//! assert_eq!(jacobians[0].shape(), (3, 16));
 //! # Ok(()) }
 //! ```
 //!
@@ -36,7 +40,10 @@
 //! - [`DepthCamera`]: a pinhole depth and segmentation camera ray cast against the world
 //!   (conventions in [`camera`]).
 //!
-//! ```no_run
+//! Then step the world: settle a seeded grasp, command a turn of -0.13 rad for 0.1 s, and look
+//! through the camera.
+//!
+//! ```
 //! use hand_sim::*;
 //! # fn main() -> hand_sim::Result<()> {
 //! let model = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir())?;
@@ -44,9 +51,11 @@
 //! let state = world.reset(&InitialState::random(7, &GraspClosingConfig::default()))?;
 //! let (targets, _) = turn_targets(world.model(), &state.q, -0.13, 4.0, world.config().joint_stiffness)?;
 //! world.set_joint_targets(&targets)?;
-//! let report = world.step(1.0)?;
-//! let (depth, segmentation) = DepthCamera::new(CameraConfig::default())?.render(&world.render_primitives());
-//! # let _ = (report, depth, segmentation); Ok(()) }
+//! let report = world.step(0.1)?;
+//! assert_eq!(report.status, WorldStatus::Ok);
+//! let (_depth, segmentation) = DepthCamera::new(CameraConfig::default())?.render(&world.render_primitives());
+//! assert!(segmentation.ids.contains(&segment::SCREWDRIVER), "the camera sees the handle");
+//! # Ok(()) }
 //! ```
 //!
 //! Limitations:

@@ -3,9 +3,10 @@
 
 use hand_sim::{Finger, HandScrewdriverModel, TaskJacobian, TASK_DOF};
 use nalgebra::Point3;
-use rand::{rngs::StdRng, Rng, SeedableRng};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
-fn random_q(m: &HandScrewdriverModel, rng: &mut StdRng) -> [f64; TASK_DOF] {
+fn random_q(m: &HandScrewdriverModel, rng: &mut ChaCha12Rng) -> [f64; TASK_DOF] {
     let mut q = [0.0; TASK_DOF];
     for (v, (lo, hi)) in q.iter_mut().zip(m.task_limits()) {
         let (lo, hi) = (lo.max(-3.0), hi.min(3.0));
@@ -32,7 +33,7 @@ fn finite_difference(
 #[test]
 fn fingertip_jacobians_match_finite_differences() {
     let m = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    let mut rng = StdRng::seed_from_u64(7);
+    let mut rng = ChaCha12Rng::seed_from_u64(7);
     for _ in 0..100 {
         let q = random_q(&m, &mut rng);
         let kin = m.kinematics(&q).expect("fk");
@@ -52,7 +53,7 @@ fn fingertip_jacobians_match_finite_differences() {
 #[test]
 fn link_and_object_point_jacobians_match_finite_differences() {
     let m = HandScrewdriverModel::load(HandScrewdriverModel::default_assets_dir()).expect("assets");
-    let mut rng = StdRng::seed_from_u64(11);
+    let mut rng = ChaCha12Rng::seed_from_u64(11);
     let link = m.hand.link_index("link_14.0").expect("link");
     let local = Point3::new(0.01, -0.005, 0.02);
     let object_local = Point3::new(0.02, 0.0, 0.17);

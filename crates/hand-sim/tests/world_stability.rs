@@ -6,7 +6,8 @@ use hand_sim::{
     WorldStatus,
 };
 use nalgebra::Vector3;
-use rand::{rngs::StdRng, Rng, SeedableRng};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use rayon::prelude::*;
 
 /// 1,000 seeded episodes: a settled random grasp (0.1 s of closing), then four 0.1 s actions
@@ -24,7 +25,7 @@ fn thousand_random_episodes_stay_finite_and_in_the_workspace() {
         .into_par_iter()
         .filter_map(|seed| {
             let mut w = HandWorld::new(model.clone(), SimConfig::default(), grasp).expect("world");
-            let mut rng = StdRng::seed_from_u64(seed);
+            let mut rng = ChaCha12Rng::seed_from_u64(seed);
             w.reset(&InitialState::random(seed, &grasp)).expect("reset");
             for action in 0..4 {
                 let mut targets = w.commanded_targets();

@@ -9,8 +9,8 @@ mod common;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Point3, Vector3};
 use perception_icp::*;
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 
 fn bench(c: &mut Criterion) {
     let config = RegistrationConfig {
@@ -18,7 +18,7 @@ fn bench(c: &mut Criterion) {
         ..Default::default()
     };
     let pipeline = RegistrationPipeline::new(&common::model(), config.clone()).unwrap();
-    let mut rng = StdRng::seed_from_u64(77);
+    let mut rng = ChaCha12Rng::seed_from_u64(77);
     let cases: Vec<_> = (0..16)
         .map(|k| {
             let truth = common::random_pose(&mut rng);

@@ -9,8 +9,8 @@
 mod common;
 
 use perception_icp::{write_ply, PlyFormat};
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -26,7 +26,7 @@ fn main() {
         PlyFormat::BinaryLittleEndian,
     )
     .unwrap();
-    let mut rng = StdRng::seed_from_u64(77);
+    let mut rng = ChaCha12Rng::seed_from_u64(77);
     let mut entries = Vec::new();
     for k in 0..count {
         let truth = common::random_pose(&mut rng);

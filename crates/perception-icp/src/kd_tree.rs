@@ -118,7 +118,7 @@ mod tests {
 
     #[test]
     fn keep_nearest_keeps_the_k_smallest_with_ties_by_index() {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(11);
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(11);
         for case in 0..400 {
             let n = rng.gen_range(0..300);
             let k = rng.gen_range(0..120);

@@ -19,6 +19,46 @@
 //!   (global), with an optional [`AxisSweep`] for objects symmetric about an axis. Each
 //!   [`Estimate`] carries its fitness, RMSE, status and stage times.
 //!
+//! First use: register two clouds without a prior. The model is an L-shaped block (a
+//! 60 x 40 x 20 mm box with a 20 x 20 x 30 mm block on one corner), the scan the same block
+//! turned by 0.8 rad and moved by 3 cm; FPFH features and RANSAC find the pose, ICP refines it.
+//!
+//! ```
+//! use nalgebra::{Isometry3, Point3, Vector3};
+//! use perception_icp::{PointCloud, PoseEstimator, RegistrationConfig, RegistrationPipeline};
+//! # fn main() -> perception_icp::Result<()> {
+//! // Points every 2 mm on the faces of an axis-aligned box (centre and half sizes in m).
+//! fn box_faces(centre: Vector3<f64>, half: Vector3<f64>, points: &mut Vec<Point3<f64>>) {
+//!     for axis in 0..3 {
+//!         let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+//!         let (nu, nv) = ((half[u] / 0.001).round() as i32, (half[v] / 0.001).round() as i32);
+//!         for side in [-1.0, 1.0] {
+//!             for i in (-nu..=nu).step_by(2) {
+//!                 for j in (-nv..=nv).step_by(2) {
+//!                     let mut p = centre;
+//!                     p[axis] += side * half[axis];
+//!                     p[u] += f64::from(i) * 0.001;
+//!                     p[v] += f64::from(j) * 0.001;
+//!                     points.push(Point3::from(p));
+//!                 }
+//!             }
+//!         }
+//!     }
+//! }
+//! let mut points = Vec::new();
+//! box_faces(Vector3::zeros(), Vector3::new(0.03, 0.02, 0.01), &mut points);
+//! box_faces(Vector3::new(0.02, 0.01, 0.025), Vector3::new(0.01, 0.01, 0.015), &mut points);
+//! let model = PointCloud::new(points)?;
+//! let pipeline = RegistrationPipeline::new(&model, RegistrationConfig::default())?;
+//! let truth = Isometry3::new(Vector3::new(0.03, -0.01, 0.02), Vector3::new(0.2, -0.1, 0.8));
+//! let mut scan = model.transformed(&truth);
+//! scan.sensor_origin = Some(Point3::new(0.0, 0.0, 0.5));
+//! let estimate = pipeline.estimate(&scan, None)?;
+//! let error = estimate.world_from_object.inverse() * truth;
+//! assert!(error.translation.vector.norm() < 1e-3 && error.rotation.angle() < 0.02);
+//! # Ok(()) }
+//! ```
+//!
 //! Tracking a box that moved by 4 mm and 0.05 rad since the last estimate (with `alpha` 0
 //! and a prior, RANSAC is skipped):
 //!

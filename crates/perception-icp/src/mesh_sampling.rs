@@ -1,8 +1,8 @@
 //! Model clouds from triangle meshes: points uniform by area, with face normals, seeded.
 
 use nalgebra::{Point3, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 use crate::error::{PerceptionError, Result};
 use crate::point_cloud::{check_points, PointCloud};
@@ -39,7 +39,7 @@ pub fn sample_mesh_surface(
     if total <= 0.0 {
         return Err(PerceptionError::Degenerate("mesh has zero area".into()));
     }
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let (mut points, mut normals) = (Vec::with_capacity(count), Vec::with_capacity(count));
     for _ in 0..count {
         let u = rng.gen_range(0.0..total);

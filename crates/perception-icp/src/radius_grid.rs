@@ -265,7 +265,7 @@ mod tests {
 
     #[test]
     fn grid_neighbourhoods_equal_the_k_d_tree_s() {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(3);
         let points: Vec<Point3<f64>> = (0..2000)
             .map(|_| {
                 Point3::new(
@@ -302,7 +302,7 @@ mod tests {
     /// same neighbourhoods, runs and indexing.
     #[test]
     fn a_cloud_too_wide_for_the_grid_falls_back_to_the_k_d_tree() {
-        let mut rng = rand::rngs::StdRng::seed_from_u64(4);
+        let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(4);
         let points: Vec<Point3<f64>> = (0..300)
             .map(|k| {
                 // Clusters 100 m apart along a diagonal: far more than 2^21 cells of 25 mm.

@@ -1,8 +1,8 @@
 //! Global registration: RANSAC on feature correspondences (the paper's Eq. 7).
 
 use nalgebra::{Isometry3, Point3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use rayon::prelude::*;
 
 use crate::error::{check_positive, PerceptionError, Result};
@@ -180,7 +180,7 @@ fn search(
         let found: Vec<Vec<(usize, Isometry3<f64>)>> = (0..GENERATORS)
             .into_par_iter()
             .map(|k| {
-                let mut rng = StdRng::seed_from_u64(
+                let mut rng = ChaCha12Rng::seed_from_u64(
                     config.seed ^ (batch * 1024 + k).wrapping_mul(0x9E37_79B9_7F4A_7C15),
                 );
                 let mut local: Vec<(usize, Isometry3<f64>)> = Vec::new();

@@ -4,8 +4,8 @@ mod common;
 
 use nalgebra::{Point3, Vector3};
 use perception_icp::{AxisSweep, PoseEstimator, RegistrationConfig, RegistrationPipeline};
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 
 fn pipeline() -> RegistrationPipeline {
     let config = RegistrationConfig {
@@ -18,7 +18,7 @@ fn pipeline() -> RegistrationPipeline {
 #[test]
 fn no_prior_on_100_random_poses() {
     let p = pipeline();
-    let mut rng = StdRng::seed_from_u64(10);
+    let mut rng = ChaCha12Rng::seed_from_u64(10);
     let (mut axis_ok, mut about_ok, mut n) = (0, 0, 0);
     let mut total_ms = Vec::new();
     for k in 0..100 {

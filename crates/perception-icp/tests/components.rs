@@ -4,8 +4,8 @@ mod common;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception_icp::*;
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 #[test]
 fn pinhole_round_trip_and_the_papers_form_agree() {
@@ -77,7 +77,7 @@ fn depth_image_of_a_plane_back_projects_onto_it_with_the_mask() {
 
 #[test]
 fn voxel_centroids_and_plane_normals() {
-    let mut rng = StdRng::seed_from_u64(1);
+    let mut rng = ChaCha12Rng::seed_from_u64(1);
     let pts: Vec<Point3<f64>> = (0..5000)
         .map(|_| Point3::new(rng.gen_range(0.0..0.1), rng.gen_range(0.0..0.1), 0.0))
         .collect();
@@ -244,7 +244,7 @@ fn ransac_with_nothing_to_find_says_so() {
         tree: &grid,
     };
     // Random points far away, random matches: no hypothesis explains them.
-    let mut rng = StdRng::seed_from_u64(3);
+    let mut rng = ChaCha12Rng::seed_from_u64(3);
     let source: Vec<Point3<f64>> = (0..200)
         .map(|_| {
             Point3::new(
@@ -275,7 +275,7 @@ fn nearest_grid_agrees_with_the_kd_tree() {
     let model = voxel_downsample(&common::model(), 0.005).unwrap();
     let grid = NearestGrid::new(&model.points, 0.002, 0.015).unwrap();
     let tree = KdTree::new(&model.points).unwrap();
-    let mut rng = StdRng::seed_from_u64(4);
+    let mut rng = ChaCha12Rng::seed_from_u64(4);
     for _ in 0..20_000 {
         let q = Point3::new(
             rng.gen_range(-0.1..0.1),
@@ -375,7 +375,7 @@ fn ply_round_trips_in_both_encodings_and_mesh_sampling() {
 fn nearest_grid_answers_exactly_as_brute_force() {
     let model = voxel_downsample(&common::model(), 0.005).unwrap();
     let grid = NearestGrid::new(&model.points, 0.002, 0.015).unwrap();
-    let mut rng = StdRng::seed_from_u64(11);
+    let mut rng = ChaCha12Rng::seed_from_u64(11);
     let (mut lo, mut hi) = (model.points[0], model.points[0]);
     for p in &model.points {
         lo = lo.inf(p);

@@ -8,8 +8,8 @@ use std::process::Command;
 
 use nalgebra::Point3;
 use perception_icp::{write_ply, PlyFormat};
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 
 fn example() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
@@ -25,7 +25,7 @@ fn example() -> PathBuf {
 fn register_prints_the_pose_as_json_and_rejects_bad_input() {
     let dir = std::env::temp_dir().join(format!("perception-example-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let mut rng = StdRng::seed_from_u64(8);
+    let mut rng = ChaCha12Rng::seed_from_u64(8);
     let truth = common::random_pose(&mut rng);
     let camera = common::camera_for(&truth, &mut rng);
     let scan = common::scan(&truth, camera, 0.001, 9);

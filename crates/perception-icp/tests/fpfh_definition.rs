@@ -7,8 +7,8 @@ mod common;
 
 use nalgebra::{Point3, Vector3};
 use perception_icp::*;
-use rand::rngs::StdRng;
 use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 
 const BINS: usize = 11;
 
@@ -101,7 +101,7 @@ fn fpfh_by_definition(cloud: &PointCloud, radius: f64, k: usize) -> Vec<[f64; 33
 
 #[test]
 fn fpfh_matches_its_definition_on_a_scan() {
-    let mut rng = StdRng::seed_from_u64(5);
+    let mut rng = ChaCha12Rng::seed_from_u64(5);
     let truth = common::random_pose(&mut rng);
     let camera = common::camera_for(&truth, &mut rng);
     let mut cloud = voxel_downsample(&common::scan(&truth, camera, 0.0015, 41), 0.005).unwrap();

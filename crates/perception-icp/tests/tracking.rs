@@ -4,8 +4,8 @@ mod common;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use perception_icp::{AxisSweep, PoseEstimator, RegistrationConfig, RegistrationPipeline};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 #[test]
 fn previous_pose_as_prior_on_100_random_poses() {
@@ -19,7 +19,7 @@ fn previous_pose_as_prior_on_100_random_poses() {
         },
     )
     .unwrap();
-    let mut rng = StdRng::seed_from_u64(20);
+    let mut rng = ChaCha12Rng::seed_from_u64(20);
     let mut ok = 0;
     let mut worst: f64 = 0.0;
     for k in 0..100 {
@@ -79,7 +79,7 @@ fn sweep_keep_margin_decides_between_the_prior_and_the_nub() {
         .unwrap()
     };
     let (free, kept) = (pipeline(0.0), pipeline(1.0));
-    let mut rng = StdRng::seed_from_u64(21);
+    let mut rng = ChaCha12Rng::seed_from_u64(21);
     let (mut found, mut stayed) = (0, 0);
     for k in 0..10 {
         let truth = common::random_pose(&mut rng);
@@ -105,7 +105,7 @@ fn sweep_keep_margin_decides_between_the_prior_and_the_nub() {
 
 #[test]
 fn a_fit_below_min_fitness_is_poor_fit_and_the_threshold_is_checked() {
-    let mut rng = StdRng::seed_from_u64(21);
+    let mut rng = ChaCha12Rng::seed_from_u64(21);
     let truth = common::random_pose(&mut rng);
     let camera = common::camera_for(&truth, &mut rng);
     let scan = common::scan(&truth, camera, 0.0015, 77);

@@ -1,7 +1,7 @@
 //! The campaign's summary: per-method statistics against the baseline, as Markdown and JSON.
 
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use serde::Serialize;
 
 use crate::campaign::TrialRecord;
@@ -120,7 +120,7 @@ pub fn bootstrap_ci95(values: &[f64], seed: u64) -> (f64, f64) {
     if values.is_empty() {
         return (f64::NAN, f64::NAN);
     }
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let n = values.len();
     let mut means: Vec<f64> = (0..2000)
         .map(|_| (0..n).map(|_| values[rng.gen_range(0..n)]).sum::<f64>() / n as f64)

@@ -2,8 +2,8 @@
 
 use hand_sim::{HandScrewdriverModel, TaskLayout, TASK_DOF};
 use nalgebra::{DVector, Isometry3, Point3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use screwdriver::{
     model_cloud, nearest_branch, roll_pitch_yaw, rotation_from_rpy, screwdriver_composite,
     HandContactModel, TaskAssets,
@@ -52,7 +52,7 @@ fn model_cloud_lies_on_the_sdf_zero_set() {
     }
 }
 
-fn random_q(rng: &mut StdRng) -> [f64; TASK_DOF] {
+fn random_q(rng: &mut ChaCha12Rng) -> [f64; TASK_DOF] {
     let mut q = HandScrewdriverModel::default_task_q();
     for v in q.iter_mut().take(12) {
         *v += rng.gen_range(-0.15..0.15);
@@ -70,7 +70,7 @@ fn contact_model_jacobian_matches_finite_differences() {
     let cm = HandContactModel::new(&a.model, &a.composite);
     assert_eq!((cm.dim(), cm.n_contacts()), (16, 3));
     assert_eq!(cm.object_dofs(), &[12, 13, 14, 15]);
-    let mut rng = StdRng::seed_from_u64(11);
+    let mut rng = ChaCha12Rng::seed_from_u64(11);
     let h = 1e-6;
     let mut checked = 0;
     for _ in 0..50 {
@@ -109,7 +109,7 @@ fn contact_model_jacobian_matches_finite_differences() {
 fn gaps_agree_with_evaluate_and_put_contact_points_on_the_surface() {
     let a = assets();
     let cm = HandContactModel::new(&a.model, &a.composite);
-    let mut rng = StdRng::seed_from_u64(5);
+    let mut rng = ChaCha12Rng::seed_from_u64(5);
     for _ in 0..20 {
         let q = random_q(&mut rng);
         let gaps = cm.gaps(&q).unwrap();
@@ -133,7 +133,7 @@ fn gaps_agree_with_evaluate_and_put_contact_points_on_the_surface() {
 
 #[test]
 fn roll_pitch_yaw_round_trip_and_half_turn_unwrapping() {
-    let mut rng = StdRng::seed_from_u64(2);
+    let mut rng = ChaCha12Rng::seed_from_u64(2);
     for _ in 0..100 {
         let (r, p, y) = (
             rng.gen_range(-0.5..0.5),
@@ -164,7 +164,7 @@ fn one_sided_model_counts_penetrating_fingertips_as_in_contact() {
     let a = assets();
     let two = HandContactModel::new(&a.model, &a.composite);
     let one = HandContactModel::new(&a.model, &a.composite).one_sided();
-    let mut rng = StdRng::seed_from_u64(9);
+    let mut rng = ChaCha12Rng::seed_from_u64(9);
     let (mut inside, mut outside) = (0, 0);
     for _ in 0..40 {
         let q = DVector::from_column_slice(&random_q(&mut rng));

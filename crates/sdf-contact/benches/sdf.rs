@@ -10,7 +10,7 @@ use rand::{Rng, SeedableRng};
 use sdf_contact::{sample_surface, GridSdf, Sdf};
 
 fn points(n: usize) -> Vec<Point3<f64>> {
-    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    let mut rng = rand_chacha::ChaCha12Rng::seed_from_u64(1);
     (0..n)
         .map(|_| {
             Point3::new(

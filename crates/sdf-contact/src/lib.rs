@@ -15,6 +15,55 @@
 //!   [`ContactProjector`] moves q until every contact is on the surface: the paper's gradient
 //!   descent (Algorithm 1, Eq. 11-14) or Levenberg-Marquardt, with an optional smoothness term.
 //!
+//! First use: put a fingertip on an object's surface. A planar two-link finger (joints about
+//! z at the origin and 40 mm out, a 40 mm distal link) touches a cylinder of radius 20 mm that
+//! may slide along x; q = (joint 1, joint 2, the object's x). The projector moves q until the
+//! tip is on the surface, keeping the object where it was (Eq. 13).
+//!
+//! ```
+//! use nalgebra::{DMatrix, DVector, Point3, Vector3};
+//! use sdf_contact::{ContactEval, ContactModel, ContactProjector, Cylinder, ProjectorConfig, Sdf};
+//!
+//! struct Finger { object: Cylinder, limits: Vec<(f64, f64)> }
+//!
+//! impl ContactModel for Finger {
+//!     fn dim(&self) -> usize { 3 }
+//!     fn n_contacts(&self) -> usize { 1 }
+//!     fn object_dofs(&self) -> &[usize] { &[2] }
+//!     fn limits(&self) -> &[(f64, f64)] { &self.limits }
+//!     fn evaluate(&self, q: &DVector<f64>) -> sdf_contact::Result<ContactEval> {
+//!         let (a, b) = (q[0], q[0] + q[1]);
+//!         let knuckle = Point3::new(0.04 * a.cos(), 0.04 * a.sin(), 0.0);
+//!         let tip = knuckle + Vector3::new(0.04 * b.cos(), 0.04 * b.sin(), 0.0);
+//!         let centre = Vector3::new(q[2], 0.0, 0.0);
+//!         let (d, n) = self.object.distance_and_gradient(&(tip - centre));
+//!         // Eq. 12: dSDF/dp times dp/dq, one column per coordinate of q.
+//!         let z = Vector3::z();
+//!         let jacobian = DMatrix::from_row_slice(1, 3, &[
+//!             n.dot(&z.cross(&tip.coords)),
+//!             n.dot(&z.cross(&(tip - knuckle))),
+//!             -n.x,
+//!         ]);
+//!         Ok(ContactEval { distances: DVector::from_element(1, d), jacobian })
+//!     }
+//! }
+//!
+//! # fn main() -> sdf_contact::Result<()> {
+//! let finger = Finger {
+//!     object: Cylinder::new(0.05, 0.02)?,
+//!     limits: vec![(-1.5, 1.5), (-1.5, 1.5), (f64::NEG_INFINITY, f64::INFINITY)],
+//! };
+//! // The object sits 70 mm out on x; the finger starts bent away from it, 21 mm off.
+//! let q0 = DVector::from_vec(vec![0.4, 0.3, 0.07]);
+//! let projector = ContactProjector::new(ProjectorConfig::levenberg_marquardt())?;
+//! let projection = projector.project(&finger, &q0, None)?;
+//! assert!(projection.converged());
+//! assert!(projection.max_residual < 1.5e-3 && projection.object_drift < 1e-3);
+//! # Ok(()) }
+//! ```
+//!
+//! Distances come from exact primitives and their unions:
+//!
 //! ```
 //! use nalgebra::{Isometry3, Point3, Vector3};
 //! use sdf_contact::{Composite, Cylinder, Primitive, Sdf, Sphere};

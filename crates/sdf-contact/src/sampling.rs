@@ -1,8 +1,8 @@
 //! Uniform surface samples of a [`Composite`]: the model cloud of perception.
 
 use nalgebra::{Point3, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 use crate::composite::Composite;
 use crate::error::{Result, SdfError};
@@ -27,7 +27,7 @@ pub fn sample_surface(composite: &Composite, count: usize, seed: u64) -> Result<
     let parts = composite.parts();
     let areas: Vec<f64> = parts.iter().map(|p| p.shape.area()).collect();
     let total: f64 = areas.iter().sum();
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(count);
     let max_attempts = count.saturating_mul(1000).max(1000);
     let mut attempts = 0usize;

@@ -4,8 +4,8 @@ mod common;
 
 use common::ThreeFingers;
 use nalgebra::DVector;
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use sdf_contact::{ContactModel, ContactProjector, ProjectionStatus, ProjectorConfig};
 
 /// Bound on the object's drift (rad, l2 over roll, pitch, yaw, cap) stated for these starts.
@@ -117,7 +117,7 @@ fn smoothness_term_keeps_the_projection_near_the_previous_configuration() {
     // to 0.15 rad (the fingertips would slide or leave); the object where q_prev had it.
     let model = ThreeFingers::new();
     let lm = ContactProjector::new(ProjectorConfig::levenberg_marquardt()).unwrap();
-    let mut rng = StdRng::seed_from_u64(21);
+    let mut rng = ChaCha12Rng::seed_from_u64(21);
     let cases: Vec<(DVector<f64>, DVector<f64>)> = model
         .random_starts(50, 21)
         .iter()

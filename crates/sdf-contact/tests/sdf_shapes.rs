@@ -3,8 +3,8 @@
 mod common;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use sdf_contact::{
     sample_surface, Capsule, Composite, Cuboid, Cylinder, GridSdf, MeshSdf, Primitive, Sdf, SdfFn,
     Sphere, Transformed, WorldSdf,
@@ -22,7 +22,7 @@ fn central_difference<S: Sdf>(sdf: &S, p: &Point3<f64>) -> Vector3<f64> {
 /// Gradient = central differences to 1e-6 and unit norm at random points that are at least
 /// `margin` from every crease and medial surface (checked by `smooth_at`).
 fn check_gradients<S: Sdf>(name: &str, sdf: &S, smooth_at: impl Fn(&Point3<f64>) -> bool) {
-    let mut rng = StdRng::seed_from_u64(2);
+    let mut rng = ChaCha12Rng::seed_from_u64(2);
     let mut checked = 0;
     while checked < 500 {
         let p = Point3::new(
@@ -117,7 +117,7 @@ fn transformed_and_world_sdf_move_the_shape_rigidly() {
     let box_ = Cuboid::new(Vector3::new(0.01, 0.02, 0.03)).unwrap();
     let placed = Transformed::new(box_, pose).unwrap();
     let world = WorldSdf::new(box_, pose);
-    let mut rng = StdRng::seed_from_u64(9);
+    let mut rng = ChaCha12Rng::seed_from_u64(9);
     for _ in 0..200 {
         let local = Point3::new(
             rng.gen_range(-0.1..0.1),
@@ -178,7 +178,7 @@ fn tilted_screwdriver() -> Composite {
     Composite::from_parts(parts).unwrap()
 }
 
-fn random_points(rng: &mut StdRng, n: usize, centre: Point3<f64>) -> Vec<Point3<f64>> {
+fn random_points(rng: &mut ChaCha12Rng, n: usize, centre: Point3<f64>) -> Vec<Point3<f64>> {
     (0..n)
         .map(|_| {
             centre
@@ -193,7 +193,7 @@ fn random_points(rng: &mut StdRng, n: usize, centre: Point3<f64>) -> Vec<Point3<
 
 #[test]
 fn composite_is_the_nearest_part_and_its_batch_matches_one_point_calls() {
-    let mut rng = StdRng::seed_from_u64(17);
+    let mut rng = ChaCha12Rng::seed_from_u64(17);
     let with_sphere = Composite::from_parts(vec![
         (
             Cylinder::new(0.05, 0.02).unwrap().into(),
@@ -294,7 +294,7 @@ fn mesh_sdf_agrees_with_the_analytic_cylinder_within_the_mesh_resolution() {
     let exact = Cylinder::new(half, radius).unwrap();
     // The polygon's largest gap to the circle: r (1 - cos(pi / n)).
     let resolution = radius * (1.0 - (std::f64::consts::PI / n as f64).cos());
-    let mut rng = StdRng::seed_from_u64(4);
+    let mut rng = ChaCha12Rng::seed_from_u64(4);
     let mut worst: f64 = 0.0;
     for _ in 0..2000 {
         let p = Point3::new(
@@ -329,7 +329,7 @@ fn grid_sdf_interpolates_and_its_gradient_is_that_of_the_interpolant() {
         cell,
     )
     .unwrap();
-    let mut rng = StdRng::seed_from_u64(5);
+    let mut rng = ChaCha12Rng::seed_from_u64(5);
     let mut worst: f64 = 0.0;
     for _ in 0..2000 {
         let p = Point3::new(

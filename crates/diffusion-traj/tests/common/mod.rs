@@ -5,15 +5,15 @@
 use std::path::Path;
 
 use diffusion_traj::*;
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 pub const H: usize = 8;
 pub const GOALS: [[f64; 2]; 2] = [[2.0, 1.0], [2.0, -1.0]];
 
 /// Straight lines from a random start to goal A or B; context one-hot of the goal.
 pub fn dataset(n: usize, seed: u64) -> TrajectoryDataset {
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let samples = (0..n)
         .map(|i| {
             let s = [rng.gen_range(-0.5..0.5), rng.gen_range(-0.5..0.5)];

@@ -6,8 +6,8 @@ use grasp_lp::{
     MarginConfig,
 };
 use nalgebra::{DVector, Point3, Vector3};
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 /// Contacts at the given angles (rad) around a z-axis cylinder of radius r, pushing inwards.
 pub fn around_cylinder(angles: &[f64], r: f64) -> Vec<Contact> {
@@ -26,7 +26,7 @@ pub fn around_cylinder(angles: &[f64], r: f64) -> Vec<Contact> {
 /// Random grasps: 3 contacts around a 2 cm handle at random heights and angles, normals tilted
 /// from inwards by up to ~0.3 rad, reference point near the axis.
 pub fn random_grasps(count: usize, seed: u64) -> Vec<Grasp> {
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     (0..count)
         .map(|_| {
             let contacts = (0..3)

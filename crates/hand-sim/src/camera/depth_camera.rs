@@ -3,7 +3,8 @@
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::query::Ray;
 use parry3d_f64::shape::SharedShape;
-use rand::{rngs::StdRng, SeedableRng};
+use rand::SeedableRng;
+use rand_chacha::ChaCha12Rng;
 use rand_distr::{Distribution, Normal};
 use rayon::prelude::*;
 
@@ -149,8 +150,9 @@ impl DepthCamera {
             .zip(ids.par_chunks_mut(w))
             .enumerate()
             .for_each(|(v, (depth_row, id_row))| {
-                let mut rng =
-                    StdRng::seed_from_u64(seed ^ (v as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+                let mut rng = ChaCha12Rng::seed_from_u64(
+                    seed ^ (v as u64).wrapping_mul(0xD1B5_4A32_D192_ED03),
+                );
                 for u in 0..w {
                     let candidates = &tiles[(v / TILE) * tiles_x + u / TILE];
                     if let Some((z, id)) = self.cast(scene, candidates, u, v) {

@@ -151,7 +151,11 @@ impl HandScrewdriverModel {
         Self::new(hand, screwdriver, Mounting::default())
     }
 
-    /// The workspace's `assets/` directory (for tests, examples and the default program).
+    /// The workspace's `assets/` directory (for tests, examples and the default program):
+    /// `allegro_right.urdf` and `screwdriver.urdf`. The URDFs do not travel with the crate: a
+    /// hand-sim from crates.io resolves this path inside its own unpacked source, where there is
+    /// no `assets/`, so pass [`HandScrewdriverModel::load`] the folder of a checkout of the
+    /// repository's `assets/` (or of your own URDFs with the same joint and link names).
     pub fn default_assets_dir() -> std::path::PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
     }

@@ -1,7 +1,8 @@
 //! Seeded initial states and the kinematic grasp that closes the fingers onto the handle.
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use rand::{rngs::StdRng, Rng, SeedableRng};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 
 use super::simulator::{InitialState, Simulator};
 use super::world_builder::shared_shape;
@@ -77,7 +78,7 @@ impl InitialState {
     /// A seeded random start: yaw uniform in [-pi, pi], roll and pitch uniform within
     /// `tilt_noise`, hand joints within `hand_noise` of the default pose.
     pub fn random(seed: u64, config: &GraspClosingConfig) -> Self {
-        let mut rng = StdRng::seed_from_u64(seed);
+        let mut rng = ChaCha12Rng::seed_from_u64(seed);
         let mut state = Self::nominal();
         let pi = std::f64::consts::PI;
         state.yaw = rng.gen_range(-pi..pi);

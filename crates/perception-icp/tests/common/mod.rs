@@ -4,8 +4,8 @@
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use perception_icp::PointCloud;
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use rand_distr::{Distribution, Normal};
 
 /// A solid cylinder: centre, unit axis, radius, half length.
@@ -26,7 +26,7 @@ impl Cyl {
         Rotation3::rotation_between(&Vector3::z(), &self.axis)
             .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
     }
-    fn sample(&self, rng: &mut StdRng) -> (Point3<f64>, Vector3<f64>) {
+    fn sample(&self, rng: &mut ChaCha12Rng) -> (Point3<f64>, Vector3<f64>) {
         let side = std::f64::consts::TAU * self.radius * 2.0 * self.half;
         let phi: f64 = rng.gen_range(0.0..std::f64::consts::TAU);
         let (local, n) = if rng.gen_range(0.0..self.area()) < side {
@@ -88,7 +88,7 @@ pub fn screwdriver_parts() -> Vec<Cyl> {
 pub fn surface(count: usize, seed: u64) -> (Vec<Point3<f64>>, Vec<Vector3<f64>>) {
     let parts = screwdriver_parts();
     let total: f64 = parts.iter().map(|c| c.area()).sum();
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed);
     let (mut pts, mut ns) = (Vec::new(), Vec::new());
     while pts.len() < count {
         let mut u = rng.gen_range(0.0..total);
@@ -120,7 +120,7 @@ pub fn model() -> PointCloud {
 }
 
 /// A random pose: uniform rotation, translation near the reference's tip (0, 0, 1.205).
-pub fn random_pose(rng: &mut StdRng) -> Isometry3<f64> {
+pub fn random_pose(rng: &mut ChaCha12Rng) -> Isometry3<f64> {
     let q = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
         rng.gen_range(-1.0..1.0),
         rng.gen_range(-1.0..1.0),
@@ -144,7 +144,7 @@ pub fn scan(
     seed: u64,
 ) -> PointCloud {
     let (pts, ns) = surface(60_000, seed);
-    let mut rng = StdRng::seed_from_u64(seed ^ 0xABCD);
+    let mut rng = ChaCha12Rng::seed_from_u64(seed ^ 0xABCD);
     let noise = Normal::new(0.0, sigma).unwrap();
     let centre = world_from_object * Point3::new(0.0, 0.0, 0.12);
     let forward = (centre - camera).normalize();
@@ -195,7 +195,7 @@ pub fn scan(
 }
 
 /// The reference camera position relative to the object: 0.5 m away, from the side and above.
-pub fn camera_for(world_from_object: &Isometry3<f64>, rng: &mut StdRng) -> Point3<f64> {
+pub fn camera_for(world_from_object: &Isometry3<f64>, rng: &mut ChaCha12Rng) -> Point3<f64> {
     let centre = world_from_object * Point3::new(0.0, 0.0, 0.12);
     let az: f64 = rng.gen_range(0.0..std::f64::consts::TAU);
     let el: f64 = rng.gen_range(0.1..0.5);

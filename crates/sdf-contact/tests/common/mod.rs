@@ -6,8 +6,8 @@
 use nalgebra::{
     DMatrix, DVector, Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3,
 };
-use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha12Rng;
 use sdf_contact::{
     Composite, ContactEval, ContactModel, Cylinder, Primitive, Result, Sdf, SdfError,
 };
@@ -144,7 +144,7 @@ impl ThreeFingers {
     /// Random starts: joints within +-0.25 rad of nominal, roll and pitch within +-0.05, yaw
     /// anywhere, kept when every contact is between 1 cm inside and 2 cm outside the surface.
     pub fn random_starts(&self, count: usize, seed: u64) -> Vec<DVector<f64>> {
-        let mut rng = StdRng::seed_from_u64(seed);
+        let mut rng = ChaCha12Rng::seed_from_u64(seed);
         let mut out = Vec::new();
         while out.len() < count {
             let mut q = Self::nominal_q();
@@ -174,7 +174,7 @@ impl ThreeFingers {
         seed: u64,
         on_surface: impl Fn(&DVector<f64>) -> DVector<f64>,
     ) -> Vec<DVector<f64>> {
-        let mut rng = StdRng::seed_from_u64(seed);
+        let mut rng = ChaCha12Rng::seed_from_u64(seed);
         let mut out = Vec::new();
         for start in self.random_starts(count, seed) {
             let mut q = on_surface(&start);

@@ -3,7 +3,7 @@
 //! The weights are copied once into panels (W^T, transposed and zero-padded to whole SIMD
 //! vectors) and the product runs as register-blocked multiply-adds, four rows at a time, with
 //! runtime-dispatched SIMD (pulp: AVX2 + FMA where the CPU has them). It serves the MLP
-//! sampler ([`crate::packed_mlp`]), whose layers are 16 to 32 rows by a few hundred inputs and
+//! sampler (`packed_mlp.rs`), whose layers are 16 to 32 rows by a few hundred inputs and
 //! outputs. The `matmul` bench measures it against faer's matmul on the same weights.
 
 use candle_nn::Linear;
@@ -202,5 +202,52 @@ impl WithSimd for Product<'_> {
                 r0 += block;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::expect_used, clippy::unwrap_used)]
+    use super::*;
+
+    #[test]
+    fn forward_is_x_w_transposed_plus_b() {
+        // Outputs not a whole panel, and row counts with a partial block of four.
+        let (outputs, inputs) = (37, 11);
+        let w: Vec<f32> = (0..outputs * inputs)
+            .map(|i| (i as f32 * 0.7).sin())
+            .collect();
+        let b: Vec<f32> = (0..outputs).map(|o| o as f32 * 0.01).collect();
+        let layer = PackedLinear::from_row_major(&w, outputs, inputs, &b).unwrap();
+        for rows in [1, 4, 6] {
+            let x: Vec<f32> = (0..rows * inputs).map(|i| (i as f32 * 0.3).cos()).collect();
+            let y = layer.forward(&x, rows).unwrap();
+            for r in 0..rows {
+                for o in 0..outputs {
+                    let want: f32 = b[o]
+                        + (0..inputs)
+                            .map(|k| x[r * inputs + k] * w[o * inputs + k])
+                            .sum::<f32>();
+                    assert!(
+                        (y[r * outputs + o] - want).abs() < 1e-5,
+                        "row {r}, output {o}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn bad_shapes_and_values_are_errors() {
+        let w = vec![0.5; 6];
+        assert!(PackedLinear::from_row_major(&w, 2, 4, &[0.0; 2]).is_err());
+        assert!(PackedLinear::from_row_major(&w, 2, 3, &[0.0; 3]).is_err());
+        assert!(PackedLinear::from_row_major(&w, 0, 3, &[]).is_err());
+        let mut bad = w.clone();
+        bad[1] = f32::NAN;
+        assert!(PackedLinear::from_row_major(&bad, 2, 3, &[0.0; 2]).is_err());
+        let layer = PackedLinear::from_row_major(&w, 2, 3, &[0.0; 2]).unwrap();
+        assert!(layer.forward(&[1.0; 5], 2).is_err());
+        assert_eq!(layer.forward(&[1.0; 6], 2).unwrap(), vec![1.5; 4]);
     }
 }

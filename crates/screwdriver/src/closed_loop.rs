@@ -6,6 +6,7 @@ use hand_sim::{
     CameraConfig, HandScrewdriverModel, InitialState, SimState, Simulator, TaskLayout, WorldStatus,
     HAND_TASK_DOF, TASK_DOF,
 };
+use nalgebra::Point3;
 use sdf_contact::ProjectorConfig;
 
 use crate::contact_mode::ContactMode;
@@ -18,12 +19,13 @@ use crate::layout::EPISODE_STEPS;
 use crate::lp_ds_correction::LpDsConfig;
 use crate::method::Method;
 use crate::methods::Command;
-use crate::planner::Planner;
+use crate::planner::{Plan, Planner};
 use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
 use crate::record::{EpisodeRecord, StageMs, StepRecord};
 use crate::regrasp::FingertipHomes;
 use crate::task::{Stage, Task};
 use crate::task_world::TaskAssets;
+use crate::video::{ControlUpdate, NoObserver, StepObserver};
 
 /// Settings of an episode.
 #[derive(Debug, Clone, PartialEq)]
@@ -156,10 +158,23 @@ impl<'a> ClosedLoop<'a> {
     /// One episode of `method` in a fresh world (of [`ClosedLoop::with_engine`]'s factory, by
     /// default [`TaskAssets::simulator`], on the assets' engine); see [`ClosedLoop::run_in`].
     pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {
-        match self.engine {
-            Some(make) => self.run_in(make(self.assets)?.as_mut(), method, seed, noise_seed),
-            None => self.run_in(self.assets.simulator()?.as_mut(), method, seed, noise_seed),
-        }
+        self.run_observed(method, seed, noise_seed, &mut NoObserver)
+    }
+
+    /// [`ClosedLoop::run`], showing `observer` every control update (an [`crate::EpisodeVideo`]
+    /// records them).
+    pub fn run_observed(
+        &self,
+        method: Method,
+        seed: u64,
+        noise_seed: u64,
+        observer: &mut dyn StepObserver,
+    ) -> Result<EpisodeRecord> {
+        let mut world = match self.engine {
+            Some(make) => make(self.assets)?,
+            None => self.assets.simulator()?,
+        };
+        self.run_in_observed(world.as_mut(), method, (seed, noise_seed), observer)
     }
 
     /// One episode of `method` in `world` (any engine), from the random initial state of
@@ -171,6 +186,18 @@ impl<'a> ClosedLoop<'a> {
         method: Method,
         seed: u64,
         noise_seed: u64,
+    ) -> Result<EpisodeRecord> {
+        self.run_in_observed(world, method, (seed, noise_seed), &mut NoObserver)
+    }
+
+    /// [`ClosedLoop::run_in`], showing `observer` every control update before its command
+    /// is executed; `(seed, noise_seed)` as there.
+    pub fn run_in_observed(
+        &self,
+        world: &mut dyn Simulator,
+        method: Method,
+        (seed, noise_seed): (u64, u64),
+        observer: &mut dyn StepObserver,
     ) -> Result<EpisodeRecord> {
         let mut tracker = self.tracker(seed)?;
         let mut correction = method.correction(self.assets, &self.config)?;
@@ -202,6 +229,12 @@ impl<'a> ClosedLoop<'a> {
                     &self.config,
                 );
                 let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
+                observer.on_control_update(&ControlUpdate {
+                    step,
+                    world: &*world,
+                    estimate: observation.estimate.world_from_object,
+                    planned_tips: self.planned_tips(ctx.plan, t)?,
+                })?;
                 let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
                 let ms = StageMs {
                     render: observation.render_ms,
@@ -228,6 +261,16 @@ impl<'a> ClosedLoop<'a> {
             }
         }
         Ok(episode.finish(&world.state()))
+    }
+
+    /// The fingertips at the plan's state after step `t` of its stage (the last row's at the
+    /// end), for an observer; `None` without a plan.
+    fn planned_tips(&self, plan: Option<&Plan>, t: usize) -> Result<Option<[Point3<f64>; 3]>> {
+        let Some(row) = plan.and_then(|p| p.rows.get(t + 1).or(p.rows.last())) else {
+            return Ok(None);
+        };
+        let kin = self.assets.model.kinematics(&row.state)?;
+        Ok(Some(self.assets.model.fingertip_positions(&kin)))
     }
 
     /// The true fingertip contacts at the start, for the regrasps' landing errors.

@@ -59,6 +59,7 @@ mod task;
 mod task_world;
 mod training;
 mod trial_log;
+mod video;
 
 pub use atomic_file::write_atomically;
 pub use campaign::{
@@ -105,6 +106,7 @@ pub use task::{stage_context, Stage, Task, QUARTER_TURN, REGRASP_STEPS, STAGE_CO
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 pub use trial_log::read_trials;
+pub use video::{ControlUpdate, EpisodeVideo, NoObserver, StepObserver};
 
 /// The shipped model's directory: `assets/model` of the workspace.
 pub fn default_model_dir() -> std::path::PathBuf {

@@ -1,6 +1,9 @@
 //! `screwdriver run`: one episode per method, a per-step table and a summary.
 
-use screwdriver::{write_atomically, EpisodeRecord, LoopConfig, PlannerConfig, Task, QUARTER_TURN};
+use hand_sim::CameraConfig;
+use screwdriver::{
+    write_atomically, EpisodeRecord, EpisodeVideo, LoopConfig, PlannerConfig, Task, QUARTER_TURN,
+};
 
 use crate::setup::Setup;
 use crate::{mean, parse_methods, RunArgs};
@@ -15,6 +18,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         task: args.task.task,
         ..LoopConfig::default()
     };
+    let camera = loop_config.camera;
     let setup = Setup::load(
         args.model.as_deref(),
         PlannerConfig::default(),
@@ -22,11 +26,28 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         args.engine.engine,
     )?;
     let closed_loop = setup.closed_loop();
+    let mut video = match &args.video {
+        Some(_) if methods.len() != 1 => {
+            anyhow::bail!(
+                "--video records one episode: give a single --method, not {}",
+                args.method
+            )
+        }
+        Some(_) => Some(EpisodeVideo::new(CameraConfig {
+            width: 320,
+            height: 320,
+            fov_y_deg: 40.0,
+            ..camera
+        })?),
+        None => None,
+    };
     let mut records = Vec::new();
     for m in methods {
-        let record = closed_loop
-            .run(m, seed, noise_seed)
-            .with_context(|| format!("method {m}, seed {seed}"))?;
+        let record = match video.as_mut() {
+            Some(video) => closed_loop.run_observed(m, seed, noise_seed, video),
+            None => closed_loop.run(m, seed, noise_seed),
+        }
+        .with_context(|| format!("method {m}, seed {seed}"))?;
         if !args.quiet && args.task.task == Task::Turn {
             print_steps(&record);
         } else if !args.quiet {
@@ -35,6 +56,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         records.push(record);
     }
     print_summary(&records, seed, noise_seed);
+    if let (Some(path), Some(video)) = (&args.video, &video) {
+        video.write_gif(path)?;
+        println!("wrote {} ({} frames)", path.display(), video.frames());
+    }
     if let Some(path) = &args.json {
         write_atomically(path, serde_json::to_string_pretty(&records)?.as_bytes())?;
         println!("wrote {}", path.display());

@@ -78,6 +78,11 @@ pub struct RunArgs {
     /// Print only the summaries.
     #[arg(long)]
     pub quiet: bool,
+    /// Write a GIF of the episode to this file: a frame per control update from the task
+    /// camera's eye, zoomed to a 40 degree field of view (320 x 320, no depth noise), with the
+    /// estimated axis (cyan) and the planned fingertip targets (red). Needs a single --method.
+    #[arg(long)]
+    pub video: Option<PathBuf>,
     #[command(flatten)]
     pub task: TaskFlag,
     #[command(flatten)]

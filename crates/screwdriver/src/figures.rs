@@ -1,39 +1,16 @@
-//! The report's figures (PNG): the paper's Fig. 7-8, 9-10, 11-12, and contact persistence.
+//! The report's figures (PNG, plotters): the paper's Fig. 7-8, 9-10, 11-12, contact
+//! persistence and the quarter turn's stages, with axis labels, legends and 95% intervals.
 
 use std::path::{Path, PathBuf};
 
 use crate::campaign::TrialRecord;
 use crate::error::Result;
-use crate::plot::{Canvas, Panel, Rgb, PALETTE};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::chart::{colour, drawn, mean_ci95, write_png, y_range, DrawResult, FAMILY, LESS, MORE};
 use crate::pose_tracker::nearest_branch;
 use crate::record::EpisodeRecord;
-
-/// A method's colour in every figure: baseline blue, projection orange, lp-ds green, both
-/// red, expert purple, others (tracking) grey.
-pub fn colour(method: &str) -> Rgb {
-    match method {
-        "baseline" => PALETTE[0],
-        "projection" => PALETTE[1],
-        "lp-ds" => PALETTE[2],
-        "both" => PALETTE[3],
-        "expert" => PALETTE[4],
-        "upright" => PALETTE[6],
-        _ => PALETTE[5],
-    }
-}
-
-/// The colour's name, for titles.
-pub fn colour_name(method: &str) -> &'static str {
-    match method {
-        "baseline" => "BLUE",
-        "projection" => "ORANGE",
-        "lp-ds" => "GREEN",
-        "both" => "RED",
-        "expert" => "PURPLE",
-        "upright" => "BROWN",
-        _ => "GREY",
-    }
-}
 
 fn episode<'a>(t: &'a TrialRecord, method: &str) -> Option<&'a EpisodeRecord> {
     t.episodes.iter().find(|e| e.method == method)
@@ -49,51 +26,160 @@ fn max_steps(trials: &[TrialRecord]) -> usize {
         .unwrap_or(0)
 }
 
-/// Mean turned per step (minus the yaw change) over the episodes that reached each step.
-fn per_step_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64)> {
+/// Turned in each step (minus the yaw change): mean and 95% half-width over the episodes that
+/// reached the step.
+fn per_step_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64, f64)> {
+    per_step(trials, method, steps, |e, k| {
+        e.steps.get(k).map(|s| -s.yaw_change)
+    })
+}
+
+/// Turned so far after each step: mean and 95% half-width over the episodes that reached it
+/// (a dropped episode leaves the mean).
+fn cumulative_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64, f64)> {
+    per_step(trials, method, steps, |e, k| {
+        (k < e.steps.len()).then(|| -e.steps[..=k].iter().map(|s| s.yaw_change).sum::<f64>())
+    })
+}
+
+/// Share of the three fingertips in contact after each step: mean and 95% half-width.
+fn contact_share(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64, f64)> {
+    per_step(trials, method, steps, |e, k| {
+        let s = e.steps.get(k)?;
+        Some(s.contacts_held.iter().filter(|&&x| x).count() as f64 / 3.0)
+    })
+}
+
+/// (step, mean, 95% half-width) of `value` over `method`'s episodes, for every step that
+/// some episode reached.
+fn per_step(
+    trials: &[TrialRecord],
+    method: &str,
+    steps: usize,
+    value: impl Fn(&EpisodeRecord, usize) -> Option<f64>,
+) -> Vec<(f64, f64, f64)> {
     (0..steps)
         .filter_map(|k| {
             let v: Vec<f64> = trials
                 .iter()
-                .filter_map(|t| episode(t, method)?.steps.get(k).map(|s| -s.yaw_change))
+                .filter_map(|t| value(episode(t, method)?, k))
                 .collect();
-            (!v.is_empty()).then(|| (k as f64, v.iter().sum::<f64>() / v.len() as f64))
+            mean_ci95(&v).map(|(m, h)| (k as f64, m, h))
         })
         .collect()
 }
 
-/// The running sum of [`per_step_turn`]: the mean turned so far at each step.
-fn cumulative_turn(trials: &[TrialRecord], method: &str, steps: usize) -> Vec<(f64, f64)> {
-    let mut total = 0.0;
-    per_step_turn(trials, method, steps)
-        .into_iter()
-        .map(|(k, v)| {
-            total += v;
-            (k, total)
-        })
-        .collect()
+/// (step, mean, 95% half-width) per step of a method, from the trials.
+type PerStep = fn(&[TrialRecord], &str, usize) -> Vec<(f64, f64, f64)>;
+
+/// A figure's drawing area.
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+/// One line of a panel: its legend label, colour, and (x, y, 95% half-width) points; the
+/// interval is drawn as a band when `band`.
+struct Line {
+    label: String,
+    colour: RGBColor,
+    points: Vec<(f64, f64, f64)>,
+    band: bool,
 }
 
-const W: usize = 1000;
-const PANEL_H: usize = 240;
-const LEFT: usize = 90;
-const GAP: usize = 60;
+/// The x and y axes' names, with units.
+struct Axes<'a> {
+    x: &'a str,
+    y: &'a str,
+}
 
-fn rect(row: usize) -> (usize, usize, usize, usize) {
-    (
-        LEFT,
-        GAP / 2 + 10 + row * (PANEL_H + GAP),
-        W - LEFT - 20,
-        PANEL_H,
+const WIDTH: u32 = 1000;
+const PANEL_HEIGHT: u32 = 320;
+const GREY_BAND: RGBColor = RGBColor(228, 228, 228);
+
+/// A panel of lines over `x` (steps), the steps in `shaded` drawn as grey columns beneath.
+fn line_panel(
+    area: &Area<'_>,
+    title: &str,
+    axes: &Axes<'_>,
+    x: (f64, f64),
+    lines: &[Line],
+    shaded: &[f64],
+    legend: SeriesLabelPosition,
+) -> DrawResult {
+    let y = y_range(
+        lines
+            .iter()
+            .flat_map(|l| l.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2])),
+        false,
+    );
+    let mut chart = drawn(
+        ChartBuilder::on(area)
+            .caption(title, (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x.0..x.1, y.0..y.1),
+    )?;
+    drawn(
+        chart
+            .configure_mesh()
+            .x_desc(axes.x)
+            .y_desc(axes.y)
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 15))
+            .light_line_style(RGBColor(242, 242, 242))
+            .bold_line_style(RGBColor(218, 218, 218))
+            .draw(),
+    )?;
+    drawn(
+        chart.draw_series(
+            shaded
+                .iter()
+                .map(|&s| Rectangle::new([(s - 0.5, y.0), (s + 0.5, y.1)], GREY_BAND.filled())),
+        ),
+    )?;
+    for line in lines {
+        let colour = line.colour;
+        if line.band && line.points.len() > 1 {
+            let upper = line.points.iter().map(|p| (p.0, p.1 + p.2));
+            let lower = line.points.iter().rev().map(|p| (p.0, p.1 - p.2));
+            let outline: Vec<(f64, f64)> = upper.chain(lower).collect();
+            drawn(chart.draw_series(std::iter::once(Polygon::new(
+                outline,
+                colour.mix(0.18).filled(),
+            ))))?;
+        }
+        drawn(chart.draw_series(LineSeries::new(
+            line.points.iter().map(|p| (p.0, p.1)),
+            colour.stroke_width(2),
+        )))?
+        .label(line.label.as_str())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], colour.stroke_width(3)));
+        drawn(
+            chart.draw_series(
+                line.points
+                    .iter()
+                    .map(|p| Circle::new((p.0, p.1), 3, colour.filled())),
+            ),
+        )?;
+    }
+    drawn(
+        chart
+            .configure_series_labels()
+            .position(legend)
+            .label_font((FAMILY, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .draw(),
     )
 }
 
-fn canvas(rows: usize) -> Canvas {
-    Canvas::new(W, GAP / 2 + 10 + rows * (PANEL_H + GAP))
+/// Steps 0..n-1 as the x range, with half a step of margin.
+fn step_range(steps: usize) -> (f64, f64) {
+    (-0.5, steps.max(1) as f64 - 0.5)
 }
 
-/// Fig. 7-8: estimated (orange) and true (blue) roll, pitch, yaw (rad) over the steps of the
-/// first `method` episode without a drop; yaw truth on the estimate's half-turn branch.
+/// Fig. 7-8: estimated and true roll, pitch and yaw (rad) over the steps of the first `method`
+/// episode without a drop; the yaw truth on the estimate's half-turn branch.
 pub fn pose_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<bool> {
     let full = trials
         .iter()
@@ -107,45 +193,55 @@ pub fn pose_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<
     let Some((trial, e)) = full else {
         return Ok(false);
     };
-    let mut c = canvas(3);
-    let n = e.steps.len().max(2) as f64 - 1.0;
-    for axis in 0..3 {
-        let truth: Vec<(f64, f64)> = e
-            .steps
-            .iter()
-            .map(|s| {
+    write_png(path, (WIDTH, 3 * PANEL_HEIGHT), |root| {
+        let panels = root.split_evenly((3, 1));
+        for (axis, area) in panels.iter().enumerate() {
+            let truth = e.steps.iter().map(|s| {
                 let v = if axis == 2 {
                     nearest_branch(s.truth_rpy[2], s.estimate_rpy[2], 2)
                 } else {
                     s.truth_rpy[axis]
                 };
-                (s.step as f64, v)
-            })
-            .collect();
-        let est: Vec<(f64, f64)> = e
-            .steps
-            .iter()
-            .map(|s| (s.step as f64, s.estimate_rpy[axis]))
-            .collect();
-        let all: Vec<f64> = truth.iter().chain(&est).map(|p| p.1).collect();
-        let p = Panel::fitted(rect(axis), (0.0, n), &all, axis < 2);
-        c.axes(&p);
-        let name = ["ROLL", "PITCH", "YAW"][axis];
-        c.labels(
-            &p,
-            &format!("{name} (RAD) VS STEP, {method} TRIAL {trial}: TRUTH BLUE, ESTIMATE ORANGE"),
-        );
-        c.line(&p, &truth, PALETTE[0]);
-        c.points(&p, &truth, PALETTE[0]);
-        c.line(&p, &est, PALETTE[1]);
-        c.points(&p, &est, PALETTE[1]);
-    }
-    c.save(path)?;
+                (s.step as f64, v, 0.0)
+            });
+            let estimate = e
+                .steps
+                .iter()
+                .map(|s| (s.step as f64, s.estimate_rpy[axis], 0.0));
+            let name = ["Roll", "Pitch", "Yaw"][axis];
+            let lines = [
+                Line {
+                    label: "true".into(),
+                    colour: colour("baseline"),
+                    points: truth.collect(),
+                    band: false,
+                },
+                Line {
+                    label: "estimated (FPFH + RANSAC, ICP)".into(),
+                    colour: colour("projection"),
+                    points: estimate.collect(),
+                    band: false,
+                },
+            ];
+            let title = format!("{name} of the screwdriver, {method}, test trial {trial}");
+            let y = format!("{} (rad)", name.to_lowercase());
+            let axes = Axes { x: "step", y: &y };
+            let legend = if axis == 2 {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::LowerRight
+            };
+            let x = step_range(e.steps.len());
+            line_panel(area, &title, &axes, x, &lines, &[], legend)?;
+        }
+        Ok(())
+    })?;
     Ok(true)
 }
 
-/// Fig. 9-10 or 11-12: per trial, turned(`method`) - turned(baseline) as bars (top), and the
-/// mean turned per step of the baseline and `method` (bottom).
+/// Fig. 9-10 or 11-12: per trial, turned(`method`) - turned(baseline), as bars coloured by
+/// sign about a zero line (top), and the mean turn per step of the baseline and `method` with
+/// their 95% intervals (bottom).
 pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Result<bool> {
     let diffs: Vec<(f64, f64)> = trials
         .iter()
@@ -157,91 +253,158 @@ pub fn paired_figure(trials: &[TrialRecord], method: &str, path: &Path) -> Resul
     if diffs.is_empty() {
         return Ok(false);
     }
-    let mut c = canvas(2);
-    let n = trials.len() as f64;
-    let values: Vec<f64> = diffs.iter().map(|d| d.1).collect();
-    let top = Panel::fitted(rect(0), (-1.0, n), &values, true);
-    c.axes(&top);
-    c.labels(
-        &top,
-        &format!("TURNED {method} MINUS BASELINE (RAD) PER TRIAL: GREEN MORE, RED LESS"),
-    );
-    let pos: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 >= 0.0).collect();
-    let neg: Vec<(f64, f64)> = diffs.iter().copied().filter(|d| d.1 < 0.0).collect();
-    c.bars(&top, &pos, 0.7, PALETTE[2]);
-    c.bars(&top, &neg, 0.7, PALETTE[3]);
     let steps = max_steps(trials).max(1);
-    let base = per_step_turn(trials, "baseline", steps);
-    let other = per_step_turn(trials, method, steps);
-    let all: Vec<f64> = base.iter().chain(&other).map(|p| p.1).collect();
-    let bottom = Panel::fitted(rect(1), (0.0, steps.max(2) as f64 - 1.0), &all, true);
-    c.axes(&bottom);
-    c.labels(
-        &bottom,
-        &format!(
-            "MEAN TURN PER STEP (RAD) VS STEP: BASELINE BLUE, {method} {}",
-            colour_name(method)
-        ),
-    );
-    for (series, m) in [(&base, "baseline"), (&other, method)] {
-        c.line(&bottom, series, colour(m));
-        c.points(&bottom, series, colour(m));
-    }
-    c.save(path)?;
+    let lines = [
+        Line {
+            label: "baseline".into(),
+            colour: colour("baseline"),
+            points: per_step_turn(trials, "baseline", steps),
+            band: true,
+        },
+        Line {
+            label: method.to_string(),
+            colour: colour(method),
+            points: per_step_turn(trials, method, steps),
+            band: true,
+        },
+    ];
+    let n = trials.len() as f64;
+    write_png(path, (WIDTH, 2 * PANEL_HEIGHT + 40), |root| {
+        let (top, bottom) = root.split_vertically(PANEL_HEIGHT + 40);
+        paired_bars(&top, method, &diffs, n)?;
+        let axes = Axes {
+            x: "step",
+            y: "turned in the step (rad)",
+        };
+        let title = "Mean turn per step, with its 95% interval";
+        let legend = SeriesLabelPosition::UpperRight;
+        line_panel(
+            &bottom,
+            title,
+            &axes,
+            step_range(steps),
+            &lines,
+            &[],
+            legend,
+        )
+    })?;
     Ok(true)
 }
 
+/// The per-trial differences as bars, green above zero and red below.
+fn paired_bars(area: &Area<'_>, method: &str, diffs: &[(f64, f64)], n: f64) -> DrawResult {
+    let y = y_range(diffs.iter().map(|d| d.1), true);
+    let mean = diffs.iter().map(|d| d.1).sum::<f64>() / diffs.len() as f64;
+    let title = format!(
+        "Turned by {method} minus the baseline, per paired trial (mean {mean:+.3} rad, {} trials)",
+        diffs.len()
+    );
+    let mut chart = drawn(
+        ChartBuilder::on(area)
+            .caption(title, (FAMILY, 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-1.0..n, y.0..y.1),
+    )?;
+    drawn(
+        chart
+            .configure_mesh()
+            .x_desc("test trial")
+            .y_desc("difference (rad)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 15))
+            .light_line_style(RGBColor(242, 242, 242))
+            .bold_line_style(RGBColor(218, 218, 218))
+            .draw(),
+    )?;
+    drawn(chart.draw_series(diffs.iter().map(|&(x, d)| {
+        let c = if d >= 0.0 { MORE } else { LESS };
+        Rectangle::new([(x - 0.4, 0.0), (x + 0.4, d)], c.filled())
+    })))?;
+    drawn(chart.draw_series(LineSeries::new(
+        [(-1.0, 0.0), (n, 0.0)],
+        BLACK.stroke_width(1),
+    )))?;
+    for (label, c) in [
+        (format!("{method} turned more"), MORE),
+        (format!("{method} turned less"), LESS),
+    ] {
+        drawn(chart.draw_series(std::iter::empty::<Rectangle<(f64, f64)>>()))?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], c.filled()));
+    }
+    drawn(
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font((FAMILY, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .draw(),
+    )
+}
+
 /// Contact persistence: the share of fingertips touching after each step, per method (top),
-/// and the mean turned so far per step (bottom).
+/// and the mean turned so far per step (bottom), each with its 95% interval.
 pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
     let steps = max_steps(trials);
     if steps == 0 {
         return Ok(false);
     }
-    let mut c = canvas(2);
-    let top = Panel {
-        rect: rect(0),
-        x: (0.0, steps.max(2) as f64 - 1.0),
-        y: (0.0, 1.0),
-    };
-    c.axes(&top);
-    c.labels(
-        &top,
-        "SHARE OF FINGERTIPS IN CONTACT AFTER EACH STEP, PER METHOD",
-    );
-    let mut cumulative = Vec::new();
-    for m in methods {
-        let share: Vec<(f64, f64)> = (0..steps)
-            .filter_map(|k| {
-                let v: Vec<f64> = trials
-                    .iter()
-                    .filter_map(|t| episode(t, m)?.steps.get(k))
-                    .map(|s| s.contacts_held.iter().filter(|&&x| x).count() as f64 / 3.0)
-                    .collect();
-                (!v.is_empty()).then(|| (k as f64, v.iter().sum::<f64>() / v.len() as f64))
+    let lines = |value: PerStep| -> Vec<Line> {
+        methods
+            .iter()
+            .map(|m| Line {
+                label: m.clone(),
+                colour: colour(m),
+                points: value(trials, m, steps),
+                band: true,
             })
-            .collect();
-        c.line(&top, &share, colour(m));
-        cumulative.push((m.clone(), cumulative_turn(trials, m, steps)));
-    }
-    let all: Vec<f64> = cumulative
-        .iter()
-        .flat_map(|(_, v)| v.iter().map(|p| p.1))
-        .collect();
-    let bottom = Panel::fitted(rect(1), (0.0, steps.max(2) as f64 - 1.0), &all, true);
-    c.axes(&bottom);
-    c.labels(&bottom, "MEAN TURNED SO FAR (RAD) VS STEP, PER METHOD");
-    for (m, series) in &cumulative {
-        c.line(&bottom, series, colour(m));
-    }
-    c.save(path)?;
+            .collect()
+    };
+    let (shares, turned) = (lines(contact_share), lines(cumulative_turn));
+    write_png(path, (WIDTH, 2 * PANEL_HEIGHT), |root| {
+        let panels = root.split_evenly((2, 1));
+        let axes = Axes {
+            x: "step",
+            y: "share in contact",
+        };
+        let title = "Fingertips in contact after each step, with the 95% interval";
+        let legend = SeriesLabelPosition::LowerLeft;
+        line_panel(
+            &panels[0],
+            title,
+            &axes,
+            step_range(steps),
+            &shares,
+            &[],
+            legend,
+        )?;
+        let axes = Axes {
+            x: "step",
+            y: "turned so far (rad)",
+        };
+        let title = "Mean turned so far, with its 95% interval";
+        let legend = SeriesLabelPosition::UpperLeft;
+        line_panel(
+            &panels[1],
+            title,
+            &axes,
+            step_range(steps),
+            &turned,
+            &[],
+            legend,
+        )
+    })?;
     Ok(true)
 }
 
-/// The quarter turn: the mean turned so far (rad) against the step, per method, over the
-/// episodes that reached the step (a dropped episode leaves the mean), the steps of the
-/// regrasps shaded grey (their place in the schedule is the same for every seed). `false`
-/// (nothing written) for episodes of one stage.
+/// The quarter turn: the mean turned so far (rad) against the step, per method, with its 95%
+/// interval, over the episodes that reached the step (a dropped episode leaves the mean); the
+/// regrasps' steps shaded grey (their place in the schedule is the same for every seed).
+/// `false` (nothing written) for episodes of one stage.
 pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
     let longest = trials
         .iter()
@@ -251,37 +414,38 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
         return Ok(false);
     };
     let steps = longest.steps.len();
-    let series: Vec<(String, Vec<(f64, f64)>)> = methods
+    let lines: Vec<Line> = methods
         .iter()
-        .map(|m| (m.clone(), cumulative_turn(trials, m, steps)))
+        .map(|m| Line {
+            label: m.clone(),
+            colour: colour(m),
+            points: cumulative_turn(trials, m, steps),
+            band: true,
+        })
         .collect();
-    let mut all: Vec<f64> = series
+    let shaded: Vec<f64> = longest
+        .steps
         .iter()
-        .flat_map(|(_, v)| v.iter().map(|p| p.1))
+        .filter(|s| s.mode.lifts_any())
+        .map(|s| s.step as f64)
         .collect();
-    all.push(0.0);
-    let mut c = canvas(1);
-    let p = Panel::fitted(rect(0), (0.0, steps.max(2) as f64 - 1.0), &all, true);
-    let shade = [225, 225, 225];
-    for st in longest.steps.iter().filter(|s| s.mode.lifts_any()) {
-        let x = st.step as f64;
-        c.bars(&p, &[(x, p.y.1), (x, p.y.0)], 1.0, shade);
-    }
-    c.axes(&p);
-    c.labels(&p, "TURNED SO FAR (RAD) VS STEP, REGRASPS SHADED");
-    // The legend: each method's name in its colour, in a row under the panel.
-    let (left, top, _, height) = p.rect;
-    let mut x = left;
-    for m in methods {
-        let name = m.to_uppercase();
-        c.text(x, top + height + 30, &name, colour(m));
-        x += Canvas::text_width(&name) + 24;
-    }
-    for (m, xy) in &series {
-        c.line(&p, xy, colour(m));
-        c.points(&p, xy, colour(m));
-    }
-    c.save(path)?;
+    write_png(path, (WIDTH, PANEL_HEIGHT + 120), |root| {
+        let axes = Axes {
+            x: "step (grey: regrasp steps)",
+            y: "turned so far (rad)",
+        };
+        let title = "The quarter turn: mean turned so far, with its 95% interval";
+        let legend = SeriesLabelPosition::UpperLeft;
+        line_panel(
+            root,
+            title,
+            &axes,
+            step_range(steps),
+            &lines,
+            &shaded,
+            legend,
+        )
+    })?;
     Ok(true)
 }
 

@@ -27,6 +27,7 @@ mod atomic_file;
 mod campaign;
 mod campaign_merge;
 mod campaign_settings;
+mod chart;
 mod closed_loop;
 mod contact_mode;
 mod demos;
@@ -44,8 +45,6 @@ mod method;
 pub mod methods;
 mod object_geometry;
 mod planner;
-pub mod plot;
-mod plot_font;
 mod pose_tracker;
 mod projection_correction;
 mod record;
@@ -68,6 +67,7 @@ pub use campaign::{
 };
 pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
+pub use chart::colour;
 pub use closed_loop::{ClosedLoop, LoopConfig, WorldFactory, PRESS_DEPTH};
 pub use contact_mode::ContactMode;
 pub use demos::{
@@ -77,9 +77,7 @@ pub use engine::{Engine, MUJOCO_BUILD_HINT};
 pub use error::{Result, TaskError};
 pub use execution::Execution;
 pub use expert::{expert_step, expert_step_to, ExpertConfig, ExpertGoal, ExpertStep, FingerGoal};
-pub use figures::{
-    colour, contacts_figure, paired_figure, pose_figure, stages_figure, write_figures,
-};
+pub use figures::{contacts_figure, paired_figure, pose_figure, stages_figure, write_figures};
 pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
 pub use lp_ds_correction::{

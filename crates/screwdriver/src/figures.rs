@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use crate::campaign::TrialRecord;
 use crate::error::Result;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -94,22 +95,18 @@ const WIDTH: u32 = 1000;
 const PANEL_HEIGHT: u32 = 320;
 const GREY_BAND: RGBColor = RGBColor(228, 228, 228);
 
-/// A panel of lines over `x` (steps), the steps in `shaded` drawn as grey columns beneath.
-fn line_panel(
-    area: &Area<'_>,
+/// A panel's chart: f64 on both axes.
+type Chart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A titled chart over `x` and `y` with its grid and the axes' names (integer x ticks).
+fn titled_chart<'a, 'b>(
+    area: &'a Area<'b>,
     title: &str,
     axes: &Axes<'_>,
     x: (f64, f64),
-    lines: &[Line],
-    shaded: &[f64],
-    legend: SeriesLabelPosition,
-) -> DrawResult {
-    let y = y_range(
-        lines
-            .iter()
-            .flat_map(|l| l.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2])),
-        false,
-    );
+    y: (f64, f64),
+) -> std::result::Result<Chart<'a, 'b>, String> {
     let mut chart = drawn(
         ChartBuilder::on(area)
             .caption(title, (FAMILY, 20))
@@ -130,6 +127,57 @@ fn line_panel(
             .bold_line_style(RGBColor(218, 218, 218))
             .draw(),
     )?;
+    Ok(chart)
+}
+
+/// The chart's legend box at `position`.
+fn draw_legend<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> DrawResult {
+    drawn(
+        chart
+            .configure_series_labels()
+            .position(position)
+            .label_font((FAMILY, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(160, 160, 160))
+            .draw(),
+    )
+}
+
+/// One banded line per method of `value`'s per-step means.
+fn method_lines(
+    trials: &[TrialRecord],
+    methods: &[String],
+    steps: usize,
+    value: PerStep,
+) -> Vec<Line> {
+    methods
+        .iter()
+        .map(|m| Line {
+            label: m.clone(),
+            colour: colour(m),
+            points: value(trials, m, steps),
+            band: true,
+        })
+        .collect()
+}
+
+/// A panel of lines over `x` (steps), the steps in `shaded` drawn as grey columns beneath.
+fn line_panel(
+    area: &Area<'_>,
+    title: &str,
+    axes: &Axes<'_>,
+    x: (f64, f64),
+    lines: &[Line],
+    shaded: &[f64],
+    legend: SeriesLabelPosition,
+) -> DrawResult {
+    let y = y_range(
+        lines
+            .iter()
+            .flat_map(|l| l.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2])),
+        false,
+    );
+    let mut chart = titled_chart(area, title, axes, x, y)?;
     drawn(
         chart.draw_series(
             shaded
@@ -162,15 +210,7 @@ fn line_panel(
             ),
         )?;
     }
-    drawn(
-        chart
-            .configure_series_labels()
-            .position(legend)
-            .label_font((FAMILY, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw(),
-    )
+    draw_legend(&mut chart, legend)
 }
 
 /// Steps 0..n-1 as the x range, with half a step of margin.
@@ -299,26 +339,11 @@ fn paired_bars(area: &Area<'_>, method: &str, diffs: &[(f64, f64)], n: f64) -> D
         "Turned by {method} minus the baseline, per paired trial (mean {mean:+.3} rad, {} trials)",
         diffs.len()
     );
-    let mut chart = drawn(
-        ChartBuilder::on(area)
-            .caption(title, (FAMILY, 20))
-            .margin(12)
-            .x_label_area_size(44)
-            .y_label_area_size(70)
-            .build_cartesian_2d(-1.0..n, y.0..y.1),
-    )?;
-    drawn(
-        chart
-            .configure_mesh()
-            .x_desc("test trial")
-            .y_desc("difference (rad)")
-            .x_label_formatter(&|x| format!("{x:.0}"))
-            .label_style((FAMILY, 14))
-            .axis_desc_style((FAMILY, 15))
-            .light_line_style(RGBColor(242, 242, 242))
-            .bold_line_style(RGBColor(218, 218, 218))
-            .draw(),
-    )?;
+    let axes = Axes {
+        x: "test trial",
+        y: "difference (rad)",
+    };
+    let mut chart = titled_chart(area, &title, &axes, (-1.0, n), y)?;
     drawn(chart.draw_series(diffs.iter().map(|&(x, d)| {
         let c = if d >= 0.0 { MORE } else { LESS };
         Rectangle::new([(x - 0.4, 0.0), (x + 0.4, d)], c.filled())
@@ -335,15 +360,7 @@ fn paired_bars(area: &Area<'_>, method: &str, diffs: &[(f64, f64)], n: f64) -> D
             .label(label)
             .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], c.filled()));
     }
-    drawn(
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font((FAMILY, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(160, 160, 160))
-            .draw(),
-    )
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
 /// Contact persistence: the share of fingertips touching after each step, per method (top),
@@ -353,18 +370,8 @@ pub fn contacts_figure(trials: &[TrialRecord], methods: &[String], path: &Path) 
     if steps == 0 {
         return Ok(false);
     }
-    let lines = |value: PerStep| -> Vec<Line> {
-        methods
-            .iter()
-            .map(|m| Line {
-                label: m.clone(),
-                colour: colour(m),
-                points: value(trials, m, steps),
-                band: true,
-            })
-            .collect()
-    };
-    let (shares, turned) = (lines(contact_share), lines(cumulative_turn));
+    let shares = method_lines(trials, methods, steps, contact_share);
+    let turned = method_lines(trials, methods, steps, cumulative_turn);
     write_png(path, (WIDTH, 2 * PANEL_HEIGHT), |root| {
         let panels = root.split_evenly((2, 1));
         let axes = Axes {
@@ -414,15 +421,7 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
         return Ok(false);
     };
     let steps = longest.steps.len();
-    let lines: Vec<Line> = methods
-        .iter()
-        .map(|m| Line {
-            label: m.clone(),
-            colour: colour(m),
-            points: cumulative_turn(trials, m, steps),
-            band: true,
-        })
-        .collect();
+    let lines = method_lines(trials, methods, steps, cumulative_turn);
     let shaded: Vec<f64> = longest
         .steps
         .iter()

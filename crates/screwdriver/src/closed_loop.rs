@@ -229,12 +229,14 @@ impl<'a> ClosedLoop<'a> {
                     &self.config,
                 );
                 let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
-                observer.on_control_update(&ControlUpdate {
-                    step,
-                    world: &*world,
-                    estimate: observation.estimate.world_from_object,
-                    planned_tips: self.planned_tips(ctx.plan, t)?,
-                })?;
+                if observer.observes() {
+                    observer.on_control_update(&ControlUpdate {
+                        step,
+                        world: &*world,
+                        estimate: observation.estimate.world_from_object,
+                        planned_tips: self.planned_tips(ctx.plan, t)?,
+                    })?;
+                }
                 let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
                 let ms = StageMs {
                     render: observation.render_ms,

@@ -43,6 +43,12 @@ impl std::fmt::Debug for ControlUpdate<'_> {
 pub trait StepObserver {
     /// Sees one update; an `Err` ends the episode with it.
     fn on_control_update(&mut self, update: &ControlUpdate<'_>) -> Result<()>;
+
+    /// Whether the loop should build updates for it at all (default true; [`NoObserver`]
+    /// says false, so a plain episode computes no planned fingertips).
+    fn observes(&self) -> bool {
+        true
+    }
 }
 
 /// The observer that does nothing (the loop's default).
@@ -52,6 +58,10 @@ pub struct NoObserver;
 impl StepObserver for NoObserver {
     fn on_control_update(&mut self, _update: &ControlUpdate<'_>) -> Result<()> {
         Ok(())
+    }
+
+    fn observes(&self) -> bool {
+        false
     }
 }
 

@@ -67,7 +67,7 @@ pub use denoiser::{Denoiser, MlpConfig, MlpDenoiser};
 pub use error::{DiffusionError, Result};
 pub use model::DiffusionModel;
 pub use packed_linear::PackedLinear;
-pub use sampling::SampleRequest;
+pub use sampling::{SampleRequest, WarmStart};
 pub use schedule::{NoiseSchedule, ScheduleKind, MAX_DIFFUSION_STEPS};
 pub use training::TrainProgress;
 pub use unet::{UNetConfig, UNetDenoiser};

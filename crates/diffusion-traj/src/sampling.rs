@@ -27,6 +27,21 @@ pub struct SampleRequest<'a> {
     pub guidance: f64,
     /// Seed of the noise.
     pub seed: u64,
+    /// Start from a known trajectory partially noised instead of from pure noise (None, the
+    /// default: from noise): a receding-horizon planner's previous plan, shifted.
+    pub warm_start: Option<WarmStart<'a>>,
+}
+
+/// A warm start (SDEdit): `trajectory` noised to the sampler's step at `strength` of its
+/// schedule, then denoised over the sampler's remaining steps, so the samples stay near it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WarmStart<'a> {
+    /// One trajectory (horizon * dim values, data units), shared by every sample.
+    pub trajectory: &'a [f64],
+    /// The share of the sampler's steps that are re-run, in (0, 1] (0.5: DDIM-16 runs its
+    /// last 8 steps; 1: all of them, from the noisiest, where little of the trajectory is
+    /// left).
+    pub strength: f64,
 }
 
 impl<'a> SampleRequest<'a> {
@@ -39,6 +54,15 @@ impl<'a> SampleRequest<'a> {
             sampler,
             guidance: 1.0,
             seed,
+            warm_start: None,
+        }
+    }
+
+    /// The same request warm-started from `warm`.
+    pub fn with_warm_start(self, warm: WarmStart<'a>) -> Self {
+        Self {
+            warm_start: Some(warm),
+            ..self
         }
     }
 
@@ -84,6 +108,23 @@ impl<'a> SampleRequest<'a> {
                 value: self.guidance,
                 reason: "must be finite",
             });
+        }
+        if let Some(w) = &self.warm_start {
+            if w.trajectory.len() != m.horizon * m.dim {
+                return Err(DiffusionError::WrongLength {
+                    what: "warm-start trajectory",
+                    expected: m.horizon * m.dim,
+                    got: w.trajectory.len(),
+                });
+            }
+            check_finite("warm-start trajectory", w.trajectory)?;
+            if !(w.strength > 0.0 && w.strength <= 1.0) {
+                return Err(DiffusionError::InvalidParameter {
+                    name: "warm-start strength",
+                    value: w.strength,
+                    reason: "must be in (0, 1]",
+                });
+            }
         }
         Ok(())
     }
@@ -227,7 +268,10 @@ impl DiffusionModel {
         let clip = DataRange::of(self)?;
         let mut rng = ChaCha12Rng::seed_from_u64(request.seed);
         let mut x = normal_vec(&mut rng, request.count * w);
-        let steps = self.sampler_steps(request.sampler);
+        let mut steps = self.sampler_steps(request.sampler);
+        if let Some(warm) = &request.warm_start {
+            steps = self.noise_to_warm_start(&mut x, warm, steps);
+        }
         for (k, &t) in steps.iter().enumerate() {
             cond.inpaint(&mut x, w);
             let e = self.guided_noise(&x, t, &cond, request)?;
@@ -252,6 +296,29 @@ impl DiffusionModel {
                 r
             })
             .collect())
+    }
+
+    /// Replaces the pure noise `x` by `warm`'s trajectory noised to the first of the last
+    /// `strength` share of `steps` (SDEdit: x_t = sqrt(abar_t) x0 + sqrt(1 - abar_t) e, with
+    /// e the noise already drawn); the steps left to run.
+    fn noise_to_warm_start(
+        &self,
+        x: &mut [f32],
+        warm: &WarmStart<'_>,
+        steps: Vec<usize>,
+    ) -> Vec<usize> {
+        let keep = ((warm.strength * steps.len() as f64).ceil() as usize).clamp(1, steps.len());
+        let steps = steps[steps.len() - keep..].to_vec();
+        let ab = self.schedule.alpha_bars[steps[0]];
+        let mut x0 = warm.trajectory.to_vec();
+        self.meta.normalizer.normalize(&mut x0);
+        let (sa, se) = (ab.sqrt() as f32, (1.0 - ab).sqrt() as f32);
+        for row in x.chunks_exact_mut(x0.len()) {
+            for (x, x0) in row.iter_mut().zip(&x0) {
+                *x = sa * *x0 as f32 + se * *x;
+            }
+        }
+        steps
     }
 
     /// One DDPM step from diffusion step `t` on `x` with noise estimate `e`, x0 clipped to

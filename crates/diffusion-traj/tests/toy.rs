@@ -119,6 +119,46 @@ fn learns_both_modes_follows_the_context_and_inpaints_the_start() {
         (on_i - on).abs() <= 0.05 && (a_i - a).abs() <= 0.05,
         "DDIM {on_i} {a_i} vs DDPM {on} {a}"
     );
+    warm_starts_keep_the_mode_of_their_trajectory(&model, &ddim, tol);
+}
+
+/// A receding-horizon planner's warm start: from a sample that ends at one goal, DDIM-16 at
+/// strength 0.25 (its last 4 steps) keeps that goal and the line; at strength 1 the samples
+/// split between the goals again, the trajectory nearly forgotten.
+fn warm_starts_keep_the_mode_of_their_trajectory(
+    model: &DiffusionModel,
+    ddim: &[Vec<f64>],
+    tol: f64,
+) {
+    let sampler = Sampler::Ddim {
+        steps: 16,
+        eta: 0.0,
+    };
+    for goal in [0usize, 1] {
+        let warm = ddim
+            .iter()
+            .find(|t| judge(t, tol) == (true, goal))
+            .expect("a sample on a line to this goal");
+        // A shifted start, as a replanning step samples from where the system now is.
+        let start = [warm[2], warm[3]];
+        let request = |strength| {
+            SampleRequest::new(&start, 200, sampler, 11).with_warm_start(WarmStart {
+                trajectory: warm,
+                strength,
+            })
+        };
+        let near = model.sample(&request(0.25)).unwrap();
+        let kept = near.iter().filter(|t| judge(t, tol).1 == goal).count() as f64 / 200.0;
+        let (on, _) = stats(&near, tol);
+        println!("warm start to goal {goal}, strength 0.25: kept {kept:.3}, on a line {on:.3}");
+        assert!(kept >= 0.95, "strength 0.25 kept goal {goal} in {kept}");
+        assert!(on >= 0.9, "strength 0.25: {on} on a line");
+        assert!(near.iter().all(|t| t[..2] == start), "inpainting");
+        let far = model.sample(&request(1.0)).unwrap();
+        let kept = far.iter().filter(|t| judge(t, tol).1 == goal).count() as f64 / 200.0;
+        println!("warm start to goal {goal}, strength 1: kept {kept:.3}");
+        assert!(kept <= 0.8, "strength 1 kept goal {goal} in {kept}");
+    }
 }
 
 #[test]
@@ -278,6 +318,37 @@ fn bad_input_is_an_error() {
     assert!(model
         .sample(&SampleRequest::new(&[f64::NAN, 0.0], 1, Sampler::Ddpm, 0))
         .is_err());
+    let warm = |trajectory, strength| {
+        model.sample(
+            &SampleRequest::new(&[0.0, 0.0], 1, Sampler::Ddpm, 0).with_warm_start(WarmStart {
+                trajectory,
+                strength,
+            }),
+        )
+    };
+    let good = vec![0.0; 16];
+    assert!(warm(&good, 0.5).is_ok());
+    assert!(matches!(
+        warm(&good[..14], 0.5),
+        Err(DiffusionError::WrongLength {
+            what: "warm-start trajectory",
+            expected: 16,
+            got: 14
+        })
+    ));
+    let mut bad = good.clone();
+    bad[5] = f64::INFINITY;
+    assert!(matches!(
+        warm(&bad, 0.5),
+        Err(DiffusionError::NonFinite {
+            what: "warm-start trajectory",
+            index: 5
+        })
+    ));
+    for strength in [0.0, -0.1, 1.5, f64::NAN] {
+        let err = warm(&good, strength).unwrap_err().to_string();
+        assert!(err.contains("warm-start strength"), "{strength}: {err}");
+    }
 }
 
 #[test]

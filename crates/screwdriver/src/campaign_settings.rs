@@ -11,6 +11,7 @@ use crate::closed_loop::ClosedLoop;
 use crate::engine::Engine;
 use crate::error::{file_error, Result};
 use crate::execution::Execution;
+use crate::replan::Replan;
 use crate::task::Task;
 
 /// The version of `campaign.json` this crate writes and reads.
@@ -53,6 +54,14 @@ pub struct CampaignSettings {
     pub upright_press_depth_m: f64,
     /// What the plan's actions were added to.
     pub execution: Execution,
+    /// When the plan-following methods planned (files written before it was recorded
+    /// planned once).
+    #[serde(default)]
+    pub replan: Replan,
+    /// The replanning warm start's strength (files written before it was recorded: 0.5, the
+    /// default, unused when planning once).
+    #[serde(default = "default_warm_strength")]
+    pub warm_strength: f64,
     /// The planner's settings and model ([`crate::Planner::describe`]).
     pub planner: String,
     /// Every setting of the loop (its `Debug`: camera, projection, LP + DS, expert).
@@ -80,6 +89,8 @@ impl CampaignSettings {
             press_depth_m: l.press_depth_m,
             upright_press_depth_m: l.upright_depth(),
             execution: l.execution,
+            replan: l.replan,
+            warm_strength: l.warm_strength,
             planner: closed_loop.planner().describe(),
             loop_config: format!("{l:?}"),
         }
@@ -121,8 +132,15 @@ impl CampaignSettings {
     /// The settings a reader of the summary needs, in one line: seed, steps, execution and
     /// press depths.
     pub fn describe(&self) -> String {
+        let replan = match self.replan {
+            Replan::Once => String::new(),
+            Replan::EveryStep => format!(
+                ", replanned every step (warm start at {})",
+                self.warm_strength
+            ),
+        };
         format!(
-            "task {}, engine {}, seed {}, {} steps of {} s per turn, execution {}, press depth {} mm, upright press depth {} mm",
+            "task {}, engine {}, seed {}, {} steps of {} s per turn, execution {}{replan}, press depth {} mm, upright press depth {} mm",
             self.task,
             self.engine,
             self.seed,
@@ -195,6 +213,12 @@ impl CampaignSettings {
                 self.execution.to_string(),
             ),
             (
+                "--replan",
+                (self.replan, self.warm_strength) != (other.replan, other.warm_strength),
+                format!("{} (warm start {})", other.replan, other.warm_strength),
+                format!("{} (warm start {})", self.replan, self.warm_strength),
+            ),
+            (
                 "the planner",
                 self.planner != other.planner,
                 format!("{:?}", other.planner),
@@ -224,4 +248,9 @@ impl CampaignSettings {
             )),
         }
     }
+}
+
+/// The warm start's strength in files written before it was recorded (the default).
+fn default_warm_strength() -> f64 {
+    0.5
 }

@@ -19,13 +19,14 @@ use crate::layout::EPISODE_STEPS;
 use crate::lp_ds_correction::LpDsConfig;
 use crate::method::Method;
 use crate::methods::Command;
+use crate::observer::{ControlUpdate, NoObserver, StepObserver};
 use crate::planner::{Plan, Planner};
 use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
 use crate::record::{EpisodeRecord, StageMs, StepRecord};
 use crate::regrasp::FingertipHomes;
+use crate::replan::Replan;
 use crate::task::{Stage, Task};
 use crate::task_world::TaskAssets;
-use crate::video::{ControlUpdate, NoObserver, StepObserver};
 
 /// Settings of an episode.
 #[derive(Debug, Clone, PartialEq)]
@@ -56,6 +57,11 @@ pub struct LoopConfig {
     /// What the plan's actions are added to (default: the plan's own joints, the paper's
     /// open-loop execution).
     pub execution: Execution,
+    /// When plan-following methods plan (default: once per stage, the paper's).
+    pub replan: Replan,
+    /// Replanning: the share of the sampler's steps re-run from the previous plan, in
+    /// (0, 1] (default 0.5: DDIM-16 runs its last 8 steps).
+    pub warm_strength: f64,
 }
 
 impl Default for LoopConfig {
@@ -71,6 +77,8 @@ impl Default for LoopConfig {
             lp_ds: LpDsConfig::default(),
             expert: ExpertConfig::default(),
             execution: Execution::default(),
+            replan: Replan::default(),
+            warm_strength: 0.5,
         }
     }
 }
@@ -219,6 +227,12 @@ impl<'a> ClosedLoop<'a> {
                         self.planner,
                         correction.follows_plan(),
                     )?,
+                    _ if self.config.replan == Replan::EveryStep => episode.replan(
+                        (s, stage, t),
+                        &q,
+                        self.planner,
+                        self.config.warm_strength,
+                    )?,
                     _ => 0.0,
                 };
                 let ctx = episode.context(
@@ -235,6 +249,9 @@ impl<'a> ClosedLoop<'a> {
                         world: &*world,
                         estimate: observation.estimate.world_from_object,
                         planned_tips: self.planned_tips(ctx.plan, t)?,
+                        cloud: &observation.cloud,
+                        plan: ctx.plan,
+                        lp_forces: corrected.lp_forces,
                     })?;
                 }
                 let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
@@ -257,6 +274,9 @@ impl<'a> ClosedLoop<'a> {
                     landing_error_m: landed,
                     ..record
                 };
+                if observer.observes() {
+                    observer.on_step_recorded(&record)?;
+                }
                 if episode.record(record) {
                     return Ok(episode.finish(&world.state())); // dropped
                 }

@@ -44,12 +44,16 @@ mod lp_ds_correction;
 mod method;
 pub mod methods;
 mod object_geometry;
+mod observer;
 mod planner;
 mod pose_tracker;
 mod projection_correction;
 mod record;
 mod regrasp;
+mod replan;
 mod report;
+#[cfg(feature = "rerun")]
+mod rerun_recording;
 mod slip;
 mod stage_report;
 mod staged_demos;
@@ -87,6 +91,7 @@ pub use method::Method;
 pub use object_geometry::{
     axis_sweep, model_cloud, screwdriver_composite, BODY_LINK, CAP_LINK, MODEL_CLOUD_POINTS,
 };
+pub use observer::{ControlUpdate, NoObserver, ObserverList, StepObserver};
 pub use planner::{DiffusionPlanner, Plan, Planner, PlannerConfig};
 pub use pose_tracker::{
     nearest_branch, roll_pitch_yaw, rotation_from_rpy, tilt, Observation, PoseTracker,
@@ -95,7 +100,10 @@ pub use pose_tracker::{
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};
 pub use regrasp::{FingertipHomes, RegraspPhase, INDEX_LIFT_M, LIFT_M};
+pub use replan::{stitch, Replan, ReplanRequest, STEP_NOISE_STRIDE};
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
+#[cfg(feature = "rerun")]
+pub use rerun_recording::RerunRecording;
 pub use slip::{fingertip_slip, FingertipSlip};
 pub use stage_report::{stage_metrics, StageMetrics, StageSummary, SUCCESS_TOLERANCE};
 pub use staged_demos::{collect_staged_demos, staged_expert_episode_in, StagedDemo};
@@ -104,7 +112,7 @@ pub use task::{stage_context, Stage, Task, QUARTER_TURN, REGRASP_STEPS, STAGE_CO
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 pub use trial_log::read_trials;
-pub use video::{ControlUpdate, EpisodeVideo, NoObserver, StepObserver};
+pub use video::EpisodeVideo;
 
 /// The shipped model's directory: `assets/model` of the workspace.
 pub fn default_model_dir() -> std::path::PathBuf {

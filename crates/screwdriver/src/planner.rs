@@ -3,12 +3,13 @@
 
 use std::path::Path;
 
-use diffusion_traj::{DiffusionModel, SampleRequest, Sampler};
+use diffusion_traj::{DiffusionModel, SampleRequest, Sampler, WarmStart};
 use hand_sim::TaskLayout;
 use sha2::{Digest, Sha256};
 
 use crate::error::{file_error, Result, TaskError};
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
+use crate::replan::ReplanRequest;
 use crate::task::{stage_context, Stage, Task};
 
 /// A planned trajectory.
@@ -52,6 +53,21 @@ pub trait Planner: Sync {
     fn plan_stage(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
         let _ = stage;
         self.plan(q0, seed)
+    }
+
+    /// A fresh plan at a replanning step ([`crate::Replan::EveryStep`]): for `stage` from
+    /// `q0`, warm-started from `request`'s previous plan where the planner can, its
+    /// candidates chosen by how near their turn after `request.steps_left` rows comes to
+    /// `request.turn_left`. The default ignores the request ([`Planner::plan_stage`]).
+    fn replan_stage(
+        &self,
+        q0: &[f64; STATE_DIM],
+        stage: &Stage,
+        seed: u64,
+        request: &ReplanRequest<'_>,
+    ) -> Result<Plan> {
+        let _ = request;
+        self.plan_stage(q0, stage, seed)
     }
 
     /// The context width of the planner's model (0: none).
@@ -183,13 +199,22 @@ impl DiffusionPlanner {
         })
     }
 
+    /// The stage's context for the model (empty for a model without one).
+    fn context(&self, stage: &Stage) -> Vec<f64> {
+        match self.model.metadata().context_dim {
+            0 => Vec::new(),
+            _ => stage_context(stage),
+        }
+    }
+
     /// The model.
     pub fn model(&self) -> &DiffusionModel {
         &self.model
     }
 
-    fn cost(&self, rows: &[TrajectoryRow], goal_yaw: f64) -> f64 {
-        let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
+    /// The cost of `rows` with row `end` taken as the end (the last row if beyond).
+    fn cost_at(&self, rows: &[TrajectoryRow], end: usize, goal_yaw: f64) -> f64 {
+        let (first, last) = (&rows[0].state, &rows[end.min(rows.len() - 1)].state);
         let turned = last[TaskLayout::YAW] - first[TaskLayout::YAW];
         (turned - goal_yaw).abs()
             + self.config.tilt_weight
@@ -210,10 +235,22 @@ impl DiffusionPlanner {
         context: &[f64],
         seed: u64,
     ) -> Result<Vec<Vec<TrajectoryRow>>> {
+        self.candidates_warm(q0, context, seed, None)
+    }
+
+    /// [`DiffusionPlanner::candidates_in`] warm-started from `warm` where given.
+    pub fn candidates_warm(
+        &self,
+        q0: &[f64; STATE_DIM],
+        context: &[f64],
+        seed: u64,
+        warm: Option<WarmStart<'_>>,
+    ) -> Result<Vec<Vec<TrajectoryRow>>> {
         let c = &self.config;
         let samples = self.model.sample(&SampleRequest {
             guidance: c.guidance,
             context: (!context.is_empty()).then_some(context),
+            warm_start: warm,
             ..SampleRequest::new(q0, c.candidates, c.sampler, seed)
         })?;
         Ok(samples
@@ -230,12 +267,23 @@ impl DiffusionPlanner {
 
     /// [`DiffusionPlanner::choose`] for a turn of `goal_yaw` (rad).
     pub fn choose_for(&self, candidates: &[Vec<TrajectoryRow>], goal_yaw: f64) -> Result<Plan> {
+        self.choose_at(candidates, HORIZON - 1, goal_yaw)
+    }
+
+    /// [`DiffusionPlanner::choose_for`] with row `end` as the end of the turn: a replanning
+    /// step's candidates are judged at the stage's end.
+    pub fn choose_at(
+        &self,
+        candidates: &[Vec<TrajectoryRow>],
+        end: usize,
+        goal_yaw: f64,
+    ) -> Result<Plan> {
         let mut best: Option<(usize, f64)> = None;
         for (i, rows) in candidates.iter().enumerate() {
             if rows.len() != HORIZON {
                 continue;
             }
-            let cost = self.cost(rows, goal_yaw);
+            let cost = self.cost_at(rows, end, goal_yaw);
             if best.is_none_or(|(_, b)| cost < b) {
                 best = Some((i, cost));
             }
@@ -258,11 +306,26 @@ impl Planner for DiffusionPlanner {
     }
 
     fn plan_stage(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
-        let context = match self.model.metadata().context_dim {
-            0 => Vec::new(),
-            _ => stage_context(stage),
-        };
-        self.choose_for(&self.candidates_in(q0, &context, seed)?, stage.turn)
+        self.choose_for(
+            &self.candidates_in(q0, &self.context(stage), seed)?,
+            stage.turn,
+        )
+    }
+
+    fn replan_stage(
+        &self,
+        q0: &[f64; STATE_DIM],
+        stage: &Stage,
+        seed: u64,
+        request: &ReplanRequest<'_>,
+    ) -> Result<Plan> {
+        let shifted = request.shifted_previous();
+        let warm = shifted.as_deref().map(|trajectory| WarmStart {
+            trajectory,
+            strength: request.warm_strength,
+        });
+        let candidates = self.candidates_warm(q0, &self.context(stage), seed, warm)?;
+        self.choose_at(&candidates, request.steps_left, request.turn_left)
     }
 
     fn context_dim(&self) -> usize {

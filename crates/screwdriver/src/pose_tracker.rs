@@ -52,6 +52,8 @@ pub struct Observation {
     pub cloud_centroid: Point3<f64>,
     /// Points in the segmented cloud.
     pub cloud_points: usize,
+    /// The segmented cloud itself (world frame, m): the screwdriver's back-projected pixels.
+    pub cloud: PointCloud,
     /// Rendering time (ms).
     pub render_ms: f64,
     /// Back-projection and registration time (ms).
@@ -183,6 +185,7 @@ impl PoseTracker {
             cloud_points: cloud.len(),
             render_ms,
             perception_ms: t.elapsed().as_secs_f64() * 1e3,
+            cloud,
         })
     }
 

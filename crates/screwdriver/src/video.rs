@@ -2,68 +2,17 @@
 //! surface normal, the screwdriver, the table and the hand's links in distinct colours, with
 //! the estimated pose's axis and the planned fingertip targets drawn over it; written as a GIF.
 //!
-//! [`StepObserver`] is the loop's hook ([`crate::ClosedLoop::run_observed`]); [`EpisodeVideo`]
-//! is the observer that records frames.
+//! [`EpisodeVideo`] is the [`crate::StepObserver`] that records frames
+//! ([`crate::ClosedLoop::run_observed`]).
 
 use std::path::Path;
 
-use hand_sim::{
-    segment, CameraConfig, DepthCamera, DepthImage, Intrinsics, SegmentationImage, Simulator,
-};
-use nalgebra::{Isometry3, Point3};
+use hand_sim::{segment, CameraConfig, DepthCamera, DepthImage, Intrinsics, SegmentationImage};
+use nalgebra::Point3;
 
 use crate::atomic_file::write_atomically;
 use crate::error::{Result, TaskError};
-
-/// What the loop shows an observer at each control update, before the command is executed.
-pub struct ControlUpdate<'a> {
-    /// The update's index in the episode (0-based).
-    pub step: usize,
-    /// The world, as the camera saw it for this update.
-    pub world: &'a dyn Simulator,
-    /// The estimated pose of the screwdriver (world from object; its axis is the object's z).
-    pub estimate: Isometry3<f64>,
-    /// The fingertip positions of the plan's next state (world frame, m), for methods that
-    /// follow a plan.
-    pub planned_tips: Option<[Point3<f64>; 3]>,
-}
-
-impl std::fmt::Debug for ControlUpdate<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("ControlUpdate")
-            .field("step", &self.step)
-            .field("engine", &self.world.engine())
-            .field("estimate", &self.estimate)
-            .field("planned_tips", &self.planned_tips)
-            .finish()
-    }
-}
-
-/// Called by the loop at each control update.
-pub trait StepObserver {
-    /// Sees one update; an `Err` ends the episode with it.
-    fn on_control_update(&mut self, update: &ControlUpdate<'_>) -> Result<()>;
-
-    /// Whether the loop should build updates for it at all (default true; [`NoObserver`]
-    /// says false, so a plain episode computes no planned fingertips).
-    fn observes(&self) -> bool {
-        true
-    }
-}
-
-/// The observer that does nothing (the loop's default).
-#[derive(Debug, Default, Clone, Copy)]
-pub struct NoObserver;
-
-impl StepObserver for NoObserver {
-    fn on_control_update(&mut self, _update: &ControlUpdate<'_>) -> Result<()> {
-        Ok(())
-    }
-
-    fn observes(&self) -> bool {
-        false
-    }
-}
+use crate::observer::{ControlUpdate, StepObserver};
 
 /// Shade levels per base colour in the palette.
 const LEVELS: usize = 32;

@@ -47,6 +47,7 @@ impl Correction for LpDs<'_> {
             command: Command::Stream(cmd.targets),
             lp_eta: cmd.eta,
             projection,
+            lp_forces: Some(cmd.forces),
         })
     }
 }

@@ -9,6 +9,7 @@ pub(crate) mod projection;
 pub(crate) mod tracking;
 
 use hand_sim::{SimState, Simulator, HAND_TASK_DOF, TASK_DOF};
+use nalgebra::Vector3;
 
 use crate::error::Result;
 use crate::planner::Plan;
@@ -75,6 +76,9 @@ pub struct Corrected {
     pub lp_eta: Option<f64>,
     /// The projection's iterations and final max |SDF|, where the method projects.
     pub projection: Option<(usize, f64)>,
+    /// The grasp LP's force on each fingertip (index, middle, thumb; N, world frame; zero out
+    /// of contact), where the method turns them into attractors (LP + DS).
+    pub lp_forces: Option<[Vector3<f64>; 3]>,
 }
 
 impl Corrected {
@@ -84,6 +88,7 @@ impl Corrected {
             command,
             lp_eta: None,
             projection: None,
+            lp_forces: None,
         }
     }
 }

@@ -2,7 +2,8 @@
 
 use hand_sim::CameraConfig;
 use screwdriver::{
-    write_atomically, EpisodeRecord, EpisodeVideo, LoopConfig, PlannerConfig, Task, QUARTER_TURN,
+    write_atomically, EpisodeRecord, EpisodeVideo, LoopConfig, ObserverList, PlannerConfig, Task,
+    QUARTER_TURN,
 };
 
 use crate::setup::Setup;
@@ -26,28 +27,56 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         args.engine.engine,
     )?;
     let closed_loop = setup.closed_loop();
+    let single = |flag: &str| {
+        anyhow::ensure!(
+            methods.len() == 1,
+            "{flag} records one episode: give a single --method, not {}",
+            args.method
+        );
+        Ok(())
+    };
     let mut video = match &args.video {
-        Some(_) if methods.len() != 1 => {
-            anyhow::bail!(
-                "--video records one episode: give a single --method, not {}",
-                args.method
-            )
+        Some(_) => {
+            single("--video")?;
+            Some(EpisodeVideo::new(CameraConfig {
+                width: 320,
+                height: 320,
+                fov_y_deg: 40.0,
+                ..camera
+            })?)
         }
-        Some(_) => Some(EpisodeVideo::new(CameraConfig {
-            width: 320,
-            height: 320,
-            fov_y_deg: 40.0,
-            ..camera
-        })?),
         None => None,
     };
-    let mut records = Vec::new();
-    for m in methods {
-        let record = match video.as_mut() {
-            Some(video) => closed_loop.run_observed(m, seed, noise_seed, video),
-            None => closed_loop.run(m, seed, noise_seed),
+    #[cfg(feature = "rerun")]
+    let mut recording = match &args.rerun {
+        Some(path) => {
+            single("--rerun")?;
+            Some(screwdriver::RerunRecording::create(
+                path,
+                &setup.assets.model,
+            )?)
         }
-        .with_context(|| format!("method {m}, seed {seed}"))?;
+        None => None,
+    };
+    #[cfg(not(feature = "rerun"))]
+    anyhow::ensure!(
+        args.rerun.is_none(),
+        "--rerun needs a build with the rerun feature: \
+         cargo run --release -p screwdriver --features rerun -- run ..."
+    );
+    let mut records = Vec::new();
+    for m in &methods {
+        let mut observers = ObserverList::default();
+        if let Some(video) = video.as_mut() {
+            observers.0.push(video);
+        }
+        #[cfg(feature = "rerun")]
+        if let Some(recording) = recording.as_mut() {
+            observers.0.push(recording);
+        }
+        let record = closed_loop
+            .run_observed(*m, seed, noise_seed, &mut observers)
+            .with_context(|| format!("method {m}, seed {seed}"))?;
         if !args.quiet && args.task.task == Task::Turn {
             print_steps(&record);
         } else if !args.quiet {
@@ -59,6 +88,12 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     if let (Some(path), Some(video)) = (&args.video, &video) {
         video.write_gif(path)?;
         println!("wrote {} ({} frames)", path.display(), video.frames());
+    }
+    #[cfg(feature = "rerun")]
+    if let (Some(path), Some(recording)) = (&args.rerun, recording) {
+        let updates = recording.updates();
+        recording.finish()?;
+        println!("wrote {} ({updates} control updates)", path.display());
     }
     if let Some(path) = &args.json {
         write_atomically(path, serde_json::to_string_pretty(&records)?.as_bytes())?;

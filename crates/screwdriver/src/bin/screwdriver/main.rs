@@ -83,6 +83,13 @@ pub struct RunArgs {
     /// estimated axis (cyan) and the planned fingertip targets (red). Needs a single --method.
     #[arg(long)]
     pub video: Option<PathBuf>,
+    /// Write a rerun recording of the episode to this file (a build with the `rerun` feature;
+    /// open it with `pip install rerun-sdk; rerun PATH`): per control update the links, the
+    /// screwdriver and the table, the observed cloud, the estimated and true poses, the plan's
+    /// fingertip paths and the LP forces; per step the record's scalars. Needs a single
+    /// --method.
+    #[arg(long)]
+    pub rerun: Option<PathBuf>,
     #[command(flatten)]
     pub task: TaskFlag,
     #[command(flatten)]

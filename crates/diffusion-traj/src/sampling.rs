@@ -27,8 +27,13 @@ pub struct SampleRequest<'a> {
     pub guidance: f64,
     /// Seed of the noise.
     pub seed: u64,
+    /// More of the trajectory than the start, known and written in at every step like it:
+    /// its first `prefix.len()` values (data units, from step 0; between `condition_dim` and
+    /// horizon * dim values, beginning with `start`'s). None (the default): the start alone.
+    /// A receding-horizon planner gives the steps already executed and the state now.
+    pub prefix: Option<&'a [f64]>,
     /// Start from a known trajectory partially noised instead of from pure noise (None, the
-    /// default: from noise): a receding-horizon planner's previous plan, shifted.
+    /// default: from noise): a receding-horizon planner's previous plan.
     pub warm_start: Option<WarmStart<'a>>,
 }
 
@@ -54,6 +59,7 @@ impl<'a> SampleRequest<'a> {
             sampler,
             guidance: 1.0,
             seed,
+            prefix: None,
             warm_start: None,
         }
     }
@@ -71,6 +77,19 @@ impl<'a> SampleRequest<'a> {
         Self {
             context: Some(context),
             guidance,
+            ..self
+        }
+    }
+
+    /// The values written in at every step: the prefix, or the start.
+    fn known(&self) -> &'a [f64] {
+        self.prefix.unwrap_or(self.start)
+    }
+
+    /// The same request with the trajectory's first `prefix.len()` values known.
+    pub fn with_prefix(self, prefix: &'a [f64]) -> Self {
+        Self {
+            prefix: Some(prefix),
             ..self
         }
     }
@@ -109,6 +128,23 @@ impl<'a> SampleRequest<'a> {
                 reason: "must be finite",
             });
         }
+        if let Some(p) = self.prefix {
+            if p.len() < m.condition_dim || p.len() > m.horizon * m.dim {
+                return Err(DiffusionError::InvalidParameter {
+                    name: "known prefix length",
+                    value: p.len() as f64,
+                    reason: "must be between the start's length and the trajectory's",
+                });
+            }
+            check_finite("known prefix", p)?;
+            if p[..m.condition_dim] != *self.start {
+                return Err(DiffusionError::InvalidParameter {
+                    name: "known prefix",
+                    value: 0.0,
+                    reason: "must begin with the start state",
+                });
+            }
+        }
         if let Some(w) = &self.warm_start {
             if w.trajectory.len() != m.horizon * m.dim {
                 return Err(DiffusionError::WrongLength {
@@ -132,7 +168,8 @@ impl<'a> SampleRequest<'a> {
 
 /// The normalised, f32 inputs of one sampling run.
 struct Conditioning {
-    /// The normalised start values written into every trajectory (inpainting).
+    /// The normalised known values (start or prefix) written into every trajectory
+    /// (inpainting).
     given: Vec<f32>,
     /// The context rows (with the flag 1), one per trajectory.
     context: Vec<f32>,
@@ -144,10 +181,11 @@ struct Conditioning {
 
 impl Conditioning {
     fn new(m: &Metadata, request: &SampleRequest<'_>) -> Self {
+        let known = request.known();
         let mut given = vec![0.0; m.horizon * m.dim];
-        given[..m.condition_dim].copy_from_slice(request.start);
+        given[..known.len()].copy_from_slice(known);
         m.normalizer.normalize(&mut given);
-        let given: Vec<f32> = given[..m.condition_dim].iter().map(|v| *v as f32).collect();
+        let given: Vec<f32> = given[..known.len()].iter().map(|v| *v as f32).collect();
         let context = request.context;
         let row = |with: bool| -> Vec<f32> {
             let mut row: Vec<f32> = match (context, with) {
@@ -165,7 +203,8 @@ impl Conditioning {
         }
     }
 
-    /// Writes the start state into every trajectory of `x` (rows of `w` values).
+    /// Writes the known values (the start, or the prefix) into every trajectory of `x` (rows
+    /// of `w` values).
     fn inpaint(&self, x: &mut [f32], w: usize) {
         for row in x.chunks_exact_mut(w) {
             row[..self.given.len()].copy_from_slice(&self.given);
@@ -292,7 +331,8 @@ impl DiffusionModel {
             .map(|r| {
                 let mut r: Vec<f64> = r.iter().map(|v| f64::from(*v)).collect();
                 m.normalizer.denormalize(&mut r);
-                r[..m.condition_dim].copy_from_slice(request.start);
+                let known = request.known();
+                r[..known.len()].copy_from_slice(known);
                 r
             })
             .collect())

@@ -154,6 +154,15 @@ fn warm_starts_keep_the_mode_of_their_trajectory(
         assert!(kept >= 0.95, "strength 0.25 kept goal {goal} in {kept}");
         assert!(on >= 0.9, "strength 0.25: {on} on a line");
         assert!(near.iter().all(|t| t[..2] == start), "inpainting");
+        // The first three steps known (a receding horizon's executed steps): the same goal.
+        let prefix = &warm[..6];
+        let known = model
+            .sample(&SampleRequest::new(&warm[..2], 200, sampler, 12).with_prefix(prefix))
+            .unwrap();
+        let kept = known.iter().filter(|t| judge(t, tol).1 == goal).count() as f64 / 200.0;
+        println!("first three steps known, to goal {goal}: kept {kept:.3}");
+        assert!(kept >= 0.95, "a known prefix kept goal {goal} in {kept}");
+        assert!(known.iter().all(|t| t[..6] == *prefix), "prefix inpainting");
         let far = model.sample(&request(1.0)).unwrap();
         let kept = far.iter().filter(|t| judge(t, tol).1 == goal).count() as f64 / 200.0;
         println!("warm start to goal {goal}, strength 1: kept {kept:.3}");
@@ -345,6 +354,19 @@ fn bad_input_is_an_error() {
             index: 5
         })
     ));
+    let with_prefix = |prefix| {
+        model.sample(&SampleRequest::new(&[0.0, 0.0], 1, Sampler::Ddpm, 0).with_prefix(prefix))
+    };
+    assert!(with_prefix(&good[..6]).is_ok());
+    for (prefix, what) in [
+        (&good[..1], "known prefix length"),
+        (&[0.0; 17][..], "known prefix length"),
+        (&[1.0, 0.0, 0.0][..], "begin with the start"),
+        (&[0.0, 0.0, f64::NAN][..], "known prefix"),
+    ] {
+        let err = with_prefix(prefix).unwrap_err().to_string();
+        assert!(err.contains(what), "{prefix:?}: {err}");
+    }
     for strength in [0.0, -0.1, 1.5, f64::NAN] {
         let err = warm(&good, strength).unwrap_err().to_string();
         assert!(err.contains("warm-start strength"), "{strength}: {err}");

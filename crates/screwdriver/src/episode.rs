@@ -11,7 +11,7 @@ use crate::methods::StepContext;
 use crate::planner::{Plan, Planner};
 use crate::pose_tracker::Observation;
 use crate::record::{EpisodeRecord, StepRecord};
-use crate::replan::{stitch, ReplanRequest, STEP_NOISE_STRIDE};
+use crate::replan::{ReplanRequest, STEP_NOISE_STRIDE};
 use crate::task::Stage;
 
 /// The noise seed of stage s is the episode's plus s times this (a prime, so stages of
@@ -30,10 +30,8 @@ pub(crate) struct Episode {
     stage_yaw0: f64,
     /// The true yaw at the current stage's step 0 (rad).
     true_stage_yaw0: f64,
-    /// The current stage's plan (replanning: the rows executed, then the fresh plan).
+    /// The current stage's plan (replanning: the latest, anchored at the stage's start).
     plan: Option<Plan>,
-    /// Replanning: the last fresh plan, whose row 0 was the state it was sampled from.
-    fresh: Option<Plan>,
     /// The first stage's plan (the one the record names).
     first_plan: Option<(usize, f64)>,
     steps: Vec<StepRecord>,
@@ -56,7 +54,6 @@ impl Episode {
             stage_yaw0: 0.0,
             true_stage_yaw0: start.q[TaskLayout::YAW],
             plan: None,
-            fresh: None,
             first_plan: None,
             steps: Vec::with_capacity(steps),
             dropped: false,
@@ -78,20 +75,18 @@ impl Episode {
         self.stage_yaw0 = q[TaskLayout::YAW];
         self.true_stage_yaw0 = truth.q[TaskLayout::YAW];
         self.plan = None;
-        self.fresh = None;
         if follows {
             let plan = planner.plan_stage(q, stage, self.stage_seed(s))?;
             self.first_plan.get_or_insert((plan.candidate, plan.cost));
-            self.fresh = Some(plan.clone());
             self.plan = Some(plan);
         }
         Ok(start.elapsed().as_secs_f64() * 1e3)
     }
 
-    /// At step `t` > 0 of a stage under [`crate::Replan::EveryStep`]: a fresh plan from `q`,
-    /// warm-started from the previous one at `warm_strength`, its noise from the stage's seed
-    /// plus [`STEP_NOISE_STRIDE`] times t; the methods then see it at row t. Nothing for a
-    /// method that follows no plan. The time it took (ms).
+    /// At step `t` > 0 of a stage under [`crate::Replan::EveryStep`]: a fresh plan with the
+    /// stage's executed rows and `q`, the state now, known, warm-started from the plan in
+    /// force at `warm_strength`, its noise from the stage's seed plus [`STEP_NOISE_STRIDE`]
+    /// times t. Nothing for a method that follows no plan. The time it took (ms).
     pub(crate) fn replan(
         &mut self,
         (s, stage, t): (usize, &Stage, usize),
@@ -99,22 +94,19 @@ impl Episode {
         planner: &dyn Planner,
         warm_strength: f64,
     ) -> Result<f64> {
-        if self.plan.is_none() {
+        let Some(previous) = &self.plan else {
             return Ok(0.0);
-        }
+        };
         let start = Instant::now();
         let request = ReplanRequest {
-            previous: self.fresh.as_ref(),
+            previous,
+            t,
             warm_strength,
-            steps_left: stage.steps.saturating_sub(t).max(1),
-            turn_left: stage.turn - (q[TaskLayout::YAW] - self.stage_yaw0),
         };
         let seed = self
             .stage_seed(s)
             .wrapping_add(STEP_NOISE_STRIDE.wrapping_mul(t as u64));
-        let fresh = planner.replan_stage(q, stage, seed, &request)?;
-        self.plan = Some(stitch(self.plan.as_ref(), t, &fresh));
-        self.fresh = Some(fresh);
+        self.plan = Some(planner.replan_stage(q, stage, seed, &request)?);
         Ok(start.elapsed().as_secs_f64() * 1e3)
     }
 

@@ -9,7 +9,7 @@ use sha2::{Digest, Sha256};
 
 use crate::error::{file_error, Result, TaskError};
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
-use crate::replan::ReplanRequest;
+use crate::replan::{stitch, ReplanRequest};
 use crate::task::{stage_context, Stage, Task};
 
 /// A planned trajectory.
@@ -55,19 +55,21 @@ pub trait Planner: Sync {
         self.plan(q0, seed)
     }
 
-    /// A fresh plan at a replanning step ([`crate::Replan::EveryStep`]): for `stage` from
-    /// `q0`, warm-started from `request`'s previous plan where the planner can, its
-    /// candidates chosen by how near their turn after `request.steps_left` rows comes to
-    /// `request.turn_left`. The default ignores the request ([`Planner::plan_stage`]).
+    /// A fresh plan at step `request.t` of `stage` ([`crate::Replan::EveryStep`]), `now`
+    /// being the state at that step: a plan anchored at the stage's start whose row t is
+    /// `now`, so the methods read row t as when planning once. The default samples a plan
+    /// from `now` ([`Planner::plan_stage`]) and puts it after the rows executed
+    /// ([`crate::stitch`]); [`DiffusionPlanner`] samples the remaining rows with the executed
+    /// ones known, warm-started from the plan in force.
     fn replan_stage(
         &self,
-        q0: &[f64; STATE_DIM],
+        now: &[f64; STATE_DIM],
         stage: &Stage,
         seed: u64,
         request: &ReplanRequest<'_>,
     ) -> Result<Plan> {
-        let _ = request;
-        self.plan_stage(q0, stage, seed)
+        let fresh = self.plan_stage(now, stage, seed)?;
+        Ok(stitch(request.previous, request.t, &fresh))
     }
 
     /// The context width of the planner's model (0: none).
@@ -212,9 +214,8 @@ impl DiffusionPlanner {
         &self.model
     }
 
-    /// The cost of `rows` with row `end` taken as the end (the last row if beyond).
-    fn cost_at(&self, rows: &[TrajectoryRow], end: usize, goal_yaw: f64) -> f64 {
-        let (first, last) = (&rows[0].state, &rows[end.min(rows.len() - 1)].state);
+    fn cost(&self, rows: &[TrajectoryRow], goal_yaw: f64) -> f64 {
+        let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
         let turned = last[TaskLayout::YAW] - first[TaskLayout::YAW];
         (turned - goal_yaw).abs()
             + self.config.tilt_weight
@@ -235,21 +236,23 @@ impl DiffusionPlanner {
         context: &[f64],
         seed: u64,
     ) -> Result<Vec<Vec<TrajectoryRow>>> {
-        self.candidates_warm(q0, context, seed, None)
+        self.candidates_warm(q0, context, seed, (None, None))
     }
 
-    /// [`DiffusionPlanner::candidates_in`] warm-started from `warm` where given.
+    /// [`DiffusionPlanner::candidates_in`] with the trajectory's first values `prefix` known
+    /// (None: `q0` alone) and warm-started from `warm` where given.
     pub fn candidates_warm(
         &self,
         q0: &[f64; STATE_DIM],
         context: &[f64],
         seed: u64,
-        warm: Option<WarmStart<'_>>,
+        (prefix, warm): (Option<&[f64]>, Option<WarmStart<'_>>),
     ) -> Result<Vec<Vec<TrajectoryRow>>> {
         let c = &self.config;
         let samples = self.model.sample(&SampleRequest {
             guidance: c.guidance,
             context: (!context.is_empty()).then_some(context),
+            prefix,
             warm_start: warm,
             ..SampleRequest::new(q0, c.candidates, c.sampler, seed)
         })?;
@@ -267,23 +270,12 @@ impl DiffusionPlanner {
 
     /// [`DiffusionPlanner::choose`] for a turn of `goal_yaw` (rad).
     pub fn choose_for(&self, candidates: &[Vec<TrajectoryRow>], goal_yaw: f64) -> Result<Plan> {
-        self.choose_at(candidates, HORIZON - 1, goal_yaw)
-    }
-
-    /// [`DiffusionPlanner::choose_for`] with row `end` as the end of the turn: a replanning
-    /// step's candidates are judged at the stage's end.
-    pub fn choose_at(
-        &self,
-        candidates: &[Vec<TrajectoryRow>],
-        end: usize,
-        goal_yaw: f64,
-    ) -> Result<Plan> {
         let mut best: Option<(usize, f64)> = None;
         for (i, rows) in candidates.iter().enumerate() {
             if rows.len() != HORIZON {
                 continue;
             }
-            let cost = self.cost_at(rows, end, goal_yaw);
+            let cost = self.cost(rows, goal_yaw);
             if best.is_none_or(|(_, b)| cost < b) {
                 best = Some((i, cost));
             }
@@ -314,18 +306,33 @@ impl Planner for DiffusionPlanner {
 
     fn replan_stage(
         &self,
-        q0: &[f64; STATE_DIM],
+        now: &[f64; STATE_DIM],
         stage: &Stage,
         seed: u64,
         request: &ReplanRequest<'_>,
     ) -> Result<Plan> {
-        let shifted = request.shifted_previous();
-        let warm = shifted.as_deref().map(|trajectory| WarmStart {
-            trajectory,
+        let start = request
+            .previous
+            .rows
+            .first()
+            .map(|r| r.state)
+            .ok_or(TaskError::Invalid {
+                name: "plan in force",
+                reason: "it has no rows".into(),
+            })?;
+        let prefix = request.known_prefix(now);
+        let trajectory = request.warm_trajectory();
+        let warm = WarmStart {
+            trajectory: &trajectory,
             strength: request.warm_strength,
-        });
-        let candidates = self.candidates_warm(q0, &self.context(stage), seed, warm)?;
-        self.choose_at(&candidates, request.steps_left, request.turn_left)
+        };
+        let candidates = self.candidates_warm(
+            &start,
+            &self.context(stage),
+            seed,
+            (Some(&prefix), Some(warm)),
+        )?;
+        self.choose_for(&candidates, stage.turn)
     }
 
     fn context_dim(&self) -> usize {

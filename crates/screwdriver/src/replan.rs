@@ -1,10 +1,10 @@
-//! When the loop plans: once per stage (the paper's), or at every step from the estimated
-//! state (a receding horizon), each plan warm-started from the previous one.
+//! When the loop plans: once per stage (the paper's), or at every step from the state now
+//! over the stage's remaining horizon, each plan warm-started from the one in force.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::TaskError;
-use crate::layout::{TrajectoryRow, HORIZON, STEP_DIM};
+use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
 use crate::planner::Plan;
 
 /// The noise seed of the plan at step t of a stage is the stage's plus t times this (a
@@ -18,12 +18,13 @@ pub enum Replan {
     /// stage's steps.
     #[default]
     Once,
-    /// At every step, from the measured-and-estimated state, over the planner's horizon
-    /// (which slides), the candidates chosen by how near their turn at the stage's end comes
-    /// to the stage's remaining turn. From step 1 on, the samples are warm-started from the
-    /// previous plan shifted by one row ([`ReplanRequest`]). Row 0 of a fresh plan is the
-    /// measured state, so the step's targets are the action added to the encoders whatever
-    /// the execution says.
+    /// At every step, over the stage's remaining horizon: the plan stays anchored at the
+    /// stage's start, its rows 0..t (the steps executed, at the states measured) and row t's
+    /// state (the state now, measured and estimated) are known and written in, and the rest
+    /// is sampled, warm-started from the plan in force ([`ReplanRequest`]); the candidates
+    /// are chosen by their turn at the stage's end, as at step 0. Row t's state is the
+    /// measured one, so the step's targets are the action added to the encoders whatever the
+    /// execution says.
     EveryStep,
 }
 
@@ -60,43 +61,48 @@ impl std::fmt::Display for Replan {
     }
 }
 
-/// What a replanning step asks of the planner besides the state and the seed.
+/// What a replanning step gives the planner besides the state now and the seed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReplanRequest<'a> {
-    /// The previous step's fresh plan (its row 0 was the previous state), or None at a
-    /// stage's step 0.
-    pub previous: Option<&'a Plan>,
-    /// The share of the sampler's steps re-run from the warm start, in (0, 1].
+    /// The plan in force, anchored at the stage's start: its rows 0..t were executed.
+    pub previous: &'a Plan,
+    /// The step (of the stage) being planned, at least 1.
+    pub t: usize,
+    /// The share of the sampler's steps re-run from the plan in force, in (0, 1].
     pub warm_strength: f64,
-    /// Steps left in the stage, this one included (at least 1).
-    pub steps_left: usize,
-    /// The turn still to make by the stage's end (rad, estimated yaw; the stage's turn minus
-    /// the turn so far).
-    pub turn_left: f64,
 }
 
 impl ReplanRequest<'_> {
-    /// The previous plan shifted one row earlier, its last row repeated (HORIZON x STEP_DIM
-    /// values, data units): the warm start. None without a previous plan.
-    pub fn shifted_previous(&self) -> Option<Vec<f64>> {
-        let rows = &self.previous?.rows;
-        let last = rows.last()?;
-        let mut flat = Vec::with_capacity(HORIZON * STEP_DIM);
-        for k in 1..=HORIZON {
-            rows.get(k).unwrap_or(last).write(&mut flat);
+    /// The known start of the fresh plan (data units): rows 0..t of the plan in force, then
+    /// `now`, the state at step t.
+    pub fn known_prefix(&self, now: &[f64; STATE_DIM]) -> Vec<f64> {
+        let mut flat = Vec::with_capacity(self.t * STEP_DIM + STATE_DIM);
+        for row in self.previous.rows.iter().take(self.t) {
+            row.write(&mut flat);
         }
-        Some(flat)
+        flat.extend_from_slice(now);
+        flat
+    }
+
+    /// The warm start: the plan in force's first HORIZON rows (HORIZON x STEP_DIM values,
+    /// data units; its last row repeated if it is shorter).
+    pub fn warm_trajectory(&self) -> Vec<f64> {
+        let rows = &self.previous.rows;
+        let mut flat = Vec::with_capacity(HORIZON * STEP_DIM);
+        if let Some(last) = rows.last() {
+            for k in 0..HORIZON {
+                rows.get(k).unwrap_or(last).write(&mut flat);
+            }
+        }
+        flat
     }
 }
 
-/// The plan the methods see at step `t` of a replanned stage: the rows already executed
-/// (`executed`, rows 0..t of the stitched plan so far) followed by the fresh plan, so row t
-/// is the fresh plan's row 0 and every method reads its step's row by t as when planning
-/// once.
-pub fn stitch(executed: Option<&Plan>, t: usize, fresh: &Plan) -> Plan {
-    let mut rows: Vec<TrajectoryRow> = executed
-        .map(|p| p.rows.iter().take(t).cloned().collect())
-        .unwrap_or_default();
+/// For a planner that cannot take a known prefix: the plan in force's rows 0..t followed by
+/// `fresh`, a plan sampled from the state now, so that row t is the fresh plan's row 0 and
+/// every method reads its step's row by t as when planning once.
+pub fn stitch(previous: &Plan, t: usize, fresh: &Plan) -> Plan {
+    let mut rows: Vec<TrajectoryRow> = previous.rows.iter().take(t).cloned().collect();
     rows.extend(fresh.rows.iter().cloned());
     Plan {
         rows,
@@ -108,7 +114,7 @@ pub fn stitch(executed: Option<&Plan>, t: usize, fresh: &Plan) -> Plan {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::layout::{ACTION_DIM, FORCE_DIM, STATE_DIM};
+    use crate::layout::{ACTION_DIM, FORCE_DIM};
 
     fn plan(first: f64, len: usize) -> Plan {
         Plan {
@@ -134,34 +140,38 @@ mod tests {
     }
 
     #[test]
-    fn the_warm_start_is_the_previous_plan_one_row_on() {
+    fn the_known_prefix_is_the_executed_rows_then_the_state_now() {
         let previous = plan(0.0, HORIZON);
         let request = ReplanRequest {
-            previous: Some(&previous),
+            previous: &previous,
+            t: 3,
             warm_strength: 0.5,
-            steps_left: 5,
-            turn_left: -1.0,
         };
-        let flat = request.shifted_previous().unwrap_or_default();
-        assert_eq!(flat.len(), HORIZON * STEP_DIM);
-        assert_eq!(flat[0], 1.0); // row 0 is the previous row 1
-        assert_eq!(flat[(HORIZON - 2) * STEP_DIM], (HORIZON - 1) as f64);
-        assert_eq!(flat[(HORIZON - 1) * STEP_DIM], (HORIZON - 1) as f64); // repeated
-        let none = ReplanRequest {
-            previous: None,
+        let prefix = request.known_prefix(&[9.0; STATE_DIM]);
+        assert_eq!(prefix.len(), 3 * STEP_DIM + STATE_DIM);
+        assert_eq!(prefix[2 * STEP_DIM], 2.0); // row 2's state
+        assert_eq!(prefix[3 * STEP_DIM], 9.0); // the state now
+        let warm = request.warm_trajectory();
+        assert_eq!(warm.len(), HORIZON * STEP_DIM);
+        assert_eq!(warm[(HORIZON - 1) * STEP_DIM], (HORIZON - 1) as f64);
+        let short = plan(0.0, 2);
+        let warm = ReplanRequest {
+            previous: &short,
             ..request
-        };
-        assert!(none.shifted_previous().is_none());
+        }
+        .warm_trajectory();
+        assert_eq!(warm.len(), HORIZON * STEP_DIM);
+        assert_eq!(warm[(HORIZON - 1) * STEP_DIM], 1.0); // the last row repeated
     }
 
     #[test]
     fn a_stitched_plan_keeps_the_executed_rows_and_puts_the_fresh_plan_at_t() {
         let executed = plan(0.0, HORIZON);
         let fresh = plan(100.0, HORIZON);
-        let stitched = stitch(Some(&executed), 3, &fresh);
+        let stitched = stitch(&executed, 3, &fresh);
         assert_eq!(stitched.rows.len(), 3 + HORIZON);
         assert_eq!(stitched.rows[2].state[0], 2.0);
         assert_eq!(stitched.rows[3].state[0], 100.0);
-        assert_eq!(stitch(None, 0, &fresh), fresh);
+        assert_eq!(stitch(&executed, 0, &fresh), fresh);
     }
 }

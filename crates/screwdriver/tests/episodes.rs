@@ -1,8 +1,9 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
+use screwdriver::layout::{HORIZON, STATE_DIM};
 use screwdriver::{
     default_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, Execution, LoopConfig, Method,
-    PlannerConfig, StageMs, TaskAssets,
+    Plan, Planner, PlannerConfig, Replan, ReplanRequest, Stage, StageMs, TaskAssets,
 };
 
 /// The record without its wall-clock times.
@@ -114,4 +115,88 @@ fn episodes_run_in_the_worlds_of_another_engine() {
         assert_eq!(a, b, "{method}");
     }
     assert_eq!(made.load(Ordering::Relaxed), 2);
+}
+
+/// A planner that notes every replanning step (its t, and whether the fresh plan kept the
+/// executed rows and put the state now at row t), then plans as the shipped one.
+struct Noting<'a> {
+    inner: &'a DiffusionPlanner,
+    requests: std::sync::Mutex<Vec<(usize, bool)>>,
+}
+
+impl Planner for Noting<'_> {
+    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> screwdriver::Result<Plan> {
+        self.inner.plan(q0, seed)
+    }
+
+    fn plan_stage(
+        &self,
+        q0: &[f64; STATE_DIM],
+        stage: &Stage,
+        seed: u64,
+    ) -> screwdriver::Result<Plan> {
+        self.inner.plan_stage(q0, stage, seed)
+    }
+
+    fn replan_stage(
+        &self,
+        now: &[f64; STATE_DIM],
+        stage: &Stage,
+        seed: u64,
+        request: &ReplanRequest<'_>,
+    ) -> screwdriver::Result<Plan> {
+        let fresh = self.inner.replan_stage(now, stage, seed, request)?;
+        let t = request.t;
+        let anchored = fresh.rows.len() == HORIZON
+            && fresh.rows[..t] == request.previous.rows[..t]
+            && fresh.rows[t].state == *now;
+        self.requests.lock().unwrap().push((t, anchored));
+        Ok(fresh)
+    }
+
+    fn describe(&self) -> String {
+        self.inner.describe()
+    }
+}
+
+#[test]
+fn replanning_every_step_starts_as_planning_once_then_plans_from_each_state() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let inner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let planner = Noting {
+        inner: &inner,
+        requests: Default::default(),
+    };
+    let run = |replan: Replan, method: Method| {
+        let config = LoopConfig {
+            steps: 3,
+            replan,
+            ..LoopConfig::default()
+        };
+        ClosedLoop::new(&assets, &planner, config)
+            .run(method, 7, 7)
+            .unwrap()
+    };
+    for method in [Method::Baseline, Method::LpDs, Method::Tracking] {
+        planner.requests.lock().unwrap().clear();
+        let once = run(Replan::Once, method);
+        assert!(planner.requests.lock().unwrap().is_empty(), "{method}");
+        let every = run(Replan::EveryStep, method);
+        // Step 0's plan is the same sample, judged the same way; its step is the same.
+        assert_eq!(once.plan, every.plan, "{method}");
+        assert!(every.steps[1..].iter().all(|s| s.ms.plan > 0.0), "{method}");
+        let (once, every) = (without_times(once), without_times(every));
+        assert_eq!(once.steps[0], every.steps[0], "{method}");
+        assert_ne!(once.steps[2].hand_q, every.steps[2].hand_q, "{method}");
+        // Steps 1 and 2 replanned, each fresh plan anchored at the stage's start.
+        let requests = planner.requests.lock().unwrap().clone();
+        assert_eq!(requests, [(1, true), (2, true)], "{method}");
+    }
+    // The expert follows no plan: nothing to replan, the same episode.
+    planner.requests.lock().unwrap().clear();
+    assert_eq!(
+        without_times(run(Replan::Once, Method::Expert)),
+        without_times(run(Replan::EveryStep, Method::Expert))
+    );
+    assert!(planner.requests.lock().unwrap().is_empty());
 }

@@ -36,11 +36,10 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<()> {
         clip_denoised: (args.ddim_steps == 0).then_some(true),
         ..PlannerConfig::default()
     };
-    let mut loop_config = LoopConfig {
-        execution: args.execution.execution,
+    let mut loop_config = args.execution.apply(LoopConfig {
         task: args.task.task,
         ..LoopConfig::default()
-    };
+    });
     if args.lp_gravity {
         loop_config.lp_ds.gravity = Some(GravityModel::default());
     }
@@ -79,13 +78,12 @@ fn experiment_loop(args: &ExperimentArgs) -> anyhow::Result<LoopConfig> {
             bail!("{flag} must be finite and >= 0, got {d}");
         }
     }
-    Ok(LoopConfig {
+    Ok(args.execution.apply(LoopConfig {
         press_depth_m: 1e-3 * args.press_depth_mm,
         upright_press_depth_m: args.upright_press_depth_mm.map(|d| 1e-3 * d),
-        execution: args.execution.execution,
         task: args.task.task,
         ..LoopConfig::default()
-    })
+    }))
 }
 
 /// Runs the campaign of `args` with progress on stderr, then its report.

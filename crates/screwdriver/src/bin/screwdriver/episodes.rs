@@ -14,11 +14,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     use anyhow::Context;
     let methods = parse_methods(&args.method)?;
     let (seed, noise_seed) = (args.seed, args.noise_seed.unwrap_or(args.seed));
-    let loop_config = LoopConfig {
-        execution: args.execution.execution,
+    let loop_config = args.execution.apply(LoopConfig {
         task: args.task.task,
         ..LoopConfig::default()
-    };
+    });
     let camera = loop_config.camera;
     let setup = Setup::load(
         args.model.as_deref(),

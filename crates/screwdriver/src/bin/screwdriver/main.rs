@@ -18,7 +18,7 @@ mod training;
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
-use screwdriver::{Engine, Execution, Method, Shard, Task};
+use screwdriver::{Engine, Execution, LoopConfig, Method, Replan, Shard, Task};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -30,13 +30,44 @@ struct Cli {
     command: Command,
 }
 
-/// `--execution`, shared by the commands that run episodes.
+/// `--execution`, `--replan` and `--warm-strength`, shared by the commands that run episodes.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct ExecutionFlag {
     /// What the plan's actions are added to: planned (the plan's own joints, the paper's
     /// open-loop execution) or encoders (the measured joints).
     #[arg(long, default_value = "planned")]
     pub execution: Execution,
+    /// When plan-following methods plan: once (at each stage's start, the paper's) or
+    /// every-step (from the estimated state at every step, warm-started from the previous
+    /// plan; row 0 is then the measured state, whatever --execution says).
+    #[arg(long, default_value = "once")]
+    pub replan: Replan,
+    /// With --replan every-step: the share of the sampler's steps re-run from the previous
+    /// plan, in (0, 1] (0.5: DDIM-16 runs its last 8 steps).
+    #[arg(long, default_value_t = 0.5, value_parser = warm_strength)]
+    pub warm_strength: f64,
+}
+
+impl ExecutionFlag {
+    /// `config` with these flags' settings.
+    pub fn apply(&self, config: LoopConfig) -> LoopConfig {
+        LoopConfig {
+            execution: self.execution,
+            replan: self.replan,
+            warm_strength: self.warm_strength,
+            ..config
+        }
+    }
+}
+
+/// `--warm-strength`: a number in (0, 1].
+fn warm_strength(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("`{s}`: {e}"))?;
+    if v > 0.0 && v <= 1.0 {
+        Ok(v)
+    } else {
+        Err(format!("must be in (0, 1], got {v}"))
+    }
 }
 
 /// `--task`, shared by the commands that run or learn episodes.

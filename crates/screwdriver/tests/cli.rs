@@ -129,3 +129,53 @@ fn an_unknown_task_is_refused_naming_the_tasks() {
         );
     }
 }
+
+#[test]
+fn bad_replanning_flags_are_refused_naming_them() {
+    for command in ["run", "compare", "experiment"] {
+        let (code, err) = screwdriver(&[command, "--replan", "always"]);
+        assert_ne!(code, Some(0), "{command}");
+        assert!(err.contains("once, every-step"), "{command}: {err}");
+        for strength in ["0", "1.5", "nan", "half"] {
+            let (code, err) = screwdriver(&[command, "--warm-strength", strength]);
+            assert_ne!(code, Some(0), "{command} {strength}");
+            assert!(
+                err.contains("--warm-strength"),
+                "{command} {strength}: {err}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_replanned_campaign_records_it_and_refuses_a_resume_planning_once() {
+    let dir = temp_dir("replan");
+    let out = dir.to_str().unwrap();
+    let args = [
+        "experiment",
+        "--methods",
+        "baseline",
+        "--trials",
+        "1",
+        "--jobs",
+        "1",
+    ];
+    let replan = ["--replan", "every-step", "--warm-strength", "0.25"];
+    let (code, err) = screwdriver(&[&args[..], &replan[..], &["--out", out]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    let settings = std::fs::read_to_string(dir.join("campaign.json")).unwrap();
+    assert!(
+        settings.contains("\"replan\": \"EveryStep\"")
+            && settings.contains("\"warm_strength\": 0.25"),
+        "{settings}"
+    );
+    let summary = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert!(
+        summary.contains("replanned every step (warm start at 0.25)"),
+        "{summary}"
+    );
+    let (code, err) = screwdriver(&[&args[..], &["--resume", "--out", out]].concat());
+    assert_ne!(code, Some(0));
+    assert!(err.contains("--replan"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

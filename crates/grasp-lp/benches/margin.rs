@@ -1,5 +1,6 @@
 //! Margin solves on 3-contact grasps: new solver per instance, reused structure, k = 4 and 8,
-//! the exact-cone SOCP, and the 12 solves of a 12-step trajectory.
+//! a new normal-force limit in place or rebuilt, the exact-cone SOCP, and the 12 solves of a
+//! 12-step trajectory.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 #[path = "../tests/common/mod.rs"]
@@ -46,6 +47,49 @@ fn bench(c: &mut Criterion) {
                 solver.solve(&grasps[k]).unwrap()
             })
         });
+    }
+    // The task's LP + DS sets n_f to the measured grip every step: in place, against the
+    // rebuild a changed limit needed before `set_max_normal_force`.
+    for facets in [4, 8] {
+        let mut solver = MarginSolver::new(MarginConfig {
+            facets,
+            ..Default::default()
+        })
+        .unwrap();
+        solver.solve(&grasps[0]).unwrap();
+        k = 0;
+        let mut limit = 0u32;
+        c.bench_function(
+            &format!("LP k={facets}, reused structure, a new n_f each solve"),
+            |b| {
+                b.iter(|| {
+                    k = (k + 1) % grasps.len();
+                    limit = (limit + 1) % 20;
+                    solver
+                        .set_max_normal_force(1.0 + 0.5 * f64::from(limit))
+                        .unwrap();
+                    solver.solve(&grasps[k]).unwrap()
+                })
+            },
+        );
+        k = 0;
+        c.bench_function(
+            &format!("LP k={facets}, rebuilt for a new n_f each solve"),
+            |b| {
+                b.iter(|| {
+                    k = (k + 1) % grasps.len();
+                    limit = (limit + 1) % 20;
+                    MarginSolver::new(MarginConfig {
+                        facets,
+                        max_normal_force: 1.0 + 0.5 * f64::from(limit),
+                        ..Default::default()
+                    })
+                    .unwrap()
+                    .solve(&grasps[k])
+                    .unwrap()
+                })
+            },
+        );
     }
     let mut solver = MarginSolver::new(MarginConfig::default()).unwrap();
     solver.solve(&grasps[0]).unwrap();

@@ -9,7 +9,8 @@
 //! - [`MarginSolver`]: maximise eta subject to G lambda = 0 (+ w), F lambda >= eta 1,
 //!   0 <= n_i . lambda_i <= n_f, eta >= 0; polyhedral cones (LP) or exact cones (SOCP); the
 //!   standard cone |f_t| <= mu f_n or the paper's literal rows ([`ConeModel`]). Clarabel is
-//!   called directly with a sparsity pattern built once per contact count and updated in place.
+//!   called directly with a sparsity pattern built once per contact count and updated in place,
+//!   a new normal-force limit included ([`MarginSolver::set_max_normal_force`]).
 //! - [`GraspQuality`]: implemented by [`MarginSolver`] (eta) and [`FerrariCanny`] (epsilon).
 //!
 //! ```

@@ -55,6 +55,16 @@ impl MarginSolver {
         &self.config
     }
 
+    /// Sets n_f, the normal-force limit of Eq. 18 (N), keeping the solver's structure: the
+    /// limit is a right-hand side only, so the next solve updates b in place instead of
+    /// rebuilding (a caller whose limit follows the measured grip changes it every step).
+    /// `Err`, the limit unchanged, unless it is in (0, [`crate::MAX_NORMAL_FORCE`]] N.
+    pub fn set_max_normal_force(&mut self, max_normal_force: f64) -> Result<()> {
+        crate::config::check_force_bound("max_normal_force", max_normal_force)?;
+        self.config.max_normal_force = max_normal_force;
+        Ok(())
+    }
+
     /// Solves the margin problem for `grasp`. `Err` only on bad input.
     pub fn solve(&mut self, grasp: &Grasp) -> Result<GraspSolution> {
         grasp.validate()?;

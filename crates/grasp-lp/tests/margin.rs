@@ -201,6 +201,31 @@ fn reusing_the_solver_gives_the_same_answer_as_a_new_one() {
     assert!((reused.solve(&two).unwrap().eta - 3.0).abs() < 1e-6);
 }
 
+#[test]
+fn a_new_normal_force_limit_is_solved_in_place_as_a_new_solver_would() {
+    let mut reused = MarginSolver::new(MarginConfig::default()).unwrap();
+    for (i, grasp) in random_grasps(40, 5).iter().enumerate() {
+        // A limit that changes every solve, as the task's measured grip does.
+        let limit = 0.5 + 0.37 * i as f64;
+        reused.set_max_normal_force(limit).unwrap();
+        let config = MarginConfig {
+            max_normal_force: limit,
+            ..MarginConfig::default()
+        };
+        let a = reused.solve(grasp).unwrap();
+        let b = solve(grasp, config.clone());
+        assert!(a.status.is_solved(), "{i}: {:?}", a.status);
+        assert!((a.eta - b.eta).abs() < 1e-7, "{i}: {} vs {}", a.eta, b.eta);
+        // Balance, the cones and Eq. 18's new limit hold.
+        assert!(worst_violation(grasp, &config, &a) < 1e-7, "{i}");
+    }
+    for bad in [0.0, -1.0, f64::NAN, 2e6] {
+        let err = reused.set_max_normal_force(bad).unwrap_err().to_string();
+        assert!(err.contains("max_normal_force"), "{bad}: {err}");
+    }
+    assert_eq!(reused.config().max_normal_force, 0.5 + 0.37 * 39.0);
+}
+
 /// The screwdriver held by three fingers on its handle, gravity at its centre of mass, and its
 /// tip on the table.
 fn held_screwdriver(with_table: bool, weight_n: f64) -> Grasp {

@@ -1,16 +1,10 @@
 //! The perception-planning-correction-control loop of one episode.
 
-use std::time::Instant;
-
-use hand_sim::{
-    CameraConfig, HandScrewdriverModel, InitialState, SimState, Simulator, TaskLayout, WorldStatus,
-    HAND_TASK_DOF, TASK_DOF,
-};
+use hand_sim::{CameraConfig, Simulator, WorldStatus, TASK_DOF};
 use nalgebra::Point3;
 use sdf_contact::ProjectorConfig;
 
-use crate::contact_mode::ContactMode;
-use crate::episode::Episode;
+use crate::episode_run::{EpisodeRun, Landing};
 use crate::error::Result;
 use crate::execution::Execution;
 use crate::expert::ExpertConfig;
@@ -19,10 +13,10 @@ use crate::layout::EPISODE_STEPS;
 use crate::lp_ds_correction::LpDsConfig;
 use crate::method::Method;
 use crate::methods::Command;
-use crate::observer::{ControlUpdate, NoObserver, StepObserver};
+use crate::observer::{NoObserver, StepObserver};
 use crate::planner::{Plan, Planner};
-use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
-use crate::record::{EpisodeRecord, StageMs, StepRecord};
+use crate::pose_tracker::PoseTracker;
+use crate::record::EpisodeRecord;
 use crate::regrasp::FingertipHomes;
 use crate::replan::Replan;
 use crate::task::{Stage, Task};
@@ -204,90 +198,24 @@ impl<'a> ClosedLoop<'a> {
         &self,
         world: &mut dyn Simulator,
         method: Method,
-        (seed, noise_seed): (u64, u64),
+        seeds: (u64, u64),
         observer: &mut dyn StepObserver,
     ) -> Result<EpisodeRecord> {
-        let mut tracker = self.tracker(seed)?;
-        let mut correction = method.correction(self.assets, &self.config)?;
-        let start = world.reset(&InitialState::random(seed, &self.assets.grasp))?;
-        let stages = self.config.stages(seed);
-        let steps = stages.iter().map(|s| s.steps).sum();
-        let mut episode = Episode::start(method, (seed, noise_seed), &start, steps);
-        let landing = self.landing(&start.q)?;
-        let mut step = 0;
-        for (s, stage) in stages.iter().enumerate() {
-            for t in 0..stage.steps {
-                let truth = world.state();
-                let observation = tracker.observe(&*world)?; // depth + segmentation, estimate
-                let q = measured_state(&truth, &observation); // joint encoders + estimate
-                let plan_ms = match t {
-                    0 => episode.plan(
-                        (s, stage),
-                        (&q, &truth),
-                        self.planner,
-                        correction.follows_plan(),
-                    )?,
-                    _ if self.config.replan == Replan::EveryStep => episode.replan(
-                        (s, stage, t),
-                        &q,
-                        self.planner,
-                        self.config.warm_strength,
-                    )?,
-                    _ => 0.0,
-                };
-                let ctx = episode.context(
-                    (stage, t),
-                    &q,
-                    (&truth, &observation),
-                    &*world,
-                    &self.config,
-                );
-                let (corrected, correction_ms) = timed(|| correction.correct(&ctx))?;
-                if observer.observes() {
-                    observer.on_control_update(&ControlUpdate {
-                        step,
-                        world: &*world,
-                        estimate: observation.estimate.world_from_object,
-                        planned_tips: self.planned_tips(ctx.plan, t)?,
-                        cloud: &observation.cloud,
-                        plan: ctx.plan,
-                        lp_forces: corrected.lp_forces,
-                    })?;
-                }
-                let (status, simulation_ms) = timed(|| self.execute(world, corrected.command))?;
-                let ms = StageMs {
-                    render: observation.render_ms,
-                    perception: observation.perception_ms,
-                    plan: plan_ms,
-                    correction: correction_ms,
-                    simulation: simulation_ms,
-                };
-                let diagnostics = (corrected.lp_eta, corrected.projection);
-                let record =
-                    step_record(step, (&truth, &observation), &*world, status, diagnostics);
-                let landed = landing.error(stage, t, &world.state())?;
-                step += 1;
-                let record = StepRecord {
-                    ms,
-                    stage: s,
-                    mode: stage.mode,
-                    landing_error_m: landed,
-                    ..record
-                };
-                if observer.observes() {
-                    observer.on_step_recorded(&record)?;
-                }
-                if episode.record(record) {
-                    return Ok(episode.finish(&world.state())); // dropped
-                }
-            }
+        let mut run = EpisodeRun::start(self, world, method, seeds)?;
+        while !run.is_done() {
+            let cycle = run.control(&*world)?;
+            run.execute(world, cycle, observer)?;
         }
-        Ok(episode.finish(&world.state()))
+        Ok(run.finish(&*world))
     }
 
     /// The fingertips at the plan's state after step `t` of its stage (the last row's at the
     /// end), for an observer; `None` without a plan.
-    fn planned_tips(&self, plan: Option<&Plan>, t: usize) -> Result<Option<[Point3<f64>; 3]>> {
+    pub(crate) fn planned_tips(
+        &self,
+        plan: Option<&Plan>,
+        t: usize,
+    ) -> Result<Option<[Point3<f64>; 3]>> {
         let Some(row) = plan.and_then(|p| p.rows.get(t + 1).or(p.rows.last())) else {
             return Ok(None);
         };
@@ -296,16 +224,16 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// The true fingertip contacts at the start, for the regrasps' landing errors.
-    fn landing(&self, q: &[f64; TASK_DOF]) -> Result<Landing<'_>> {
+    pub(crate) fn landing(&self, q: &[f64; TASK_DOF]) -> Result<Landing<'_>> {
         let contacts = HandContactModel::new(&self.assets.model, &self.assets.composite);
-        Ok(Landing {
-            model: &self.assets.model,
-            homes: FingertipHomes::record(&self.assets.model, &contacts, q)?,
-        })
+        Ok(Landing::new(
+            &self.assets.model,
+            FingertipHomes::record(&self.assets.model, &contacts, q)?,
+        ))
     }
 
     /// The pose tracker of an episode, its camera noise drawn from `seed`.
-    fn tracker(&self, seed: u64) -> Result<PoseTracker> {
+    pub(crate) fn tracker(&self, seed: u64) -> Result<PoseTracker> {
         let camera = CameraConfig {
             noise_seed: seed,
             ..self.config.camera
@@ -318,7 +246,11 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// Sends `command` to `world` and steps it for the step's length; the world's health.
-    fn execute(&self, world: &mut dyn Simulator, command: Command) -> Result<WorldStatus> {
+    pub(crate) fn execute(
+        &self,
+        world: &mut dyn Simulator,
+        command: Command,
+    ) -> Result<WorldStatus> {
         let mut status = WorldStatus::Ok;
         match command {
             Command::Hold(targets) => {
@@ -341,86 +273,5 @@ impl<'a> ClosedLoop<'a> {
             }
         }
         Ok(status)
-    }
-}
-
-/// The true start-of-episode contacts the regrasps aim the lifted fingertips at.
-struct Landing<'a> {
-    model: &'a HandScrewdriverModel,
-    homes: FingertipHomes,
-}
-
-impl Landing<'_> {
-    /// After the last step of a regrasp, the largest distance of a lifted fingertip's centre
-    /// from its home at the state `after` (m, ground truth); None after any other step.
-    fn error(&self, stage: &Stage, t: usize, after: &SimState) -> Result<Option<f64>> {
-        if !stage.mode.lifts_any() || t + 1 != stage.steps {
-            return Ok(None);
-        }
-        let tips = self
-            .model
-            .fingertip_positions(&self.model.kinematics(&after.q)?);
-        let mut worst: f64 = 0.0;
-        for f in (0..3).filter(|&f| !stage.mode.in_contact[f]) {
-            let home = self.homes.home_in_world(self.model, &after.q, f)?;
-            worst = worst.max((tips[f] - home).norm());
-        }
-        Ok(Some(worst))
-    }
-}
-
-/// `f`'s value and its wall-clock time (ms).
-fn timed<T>(f: impl FnOnce() -> Result<T>) -> Result<(T, f64)> {
-    let start = Instant::now();
-    let value = f()?;
-    Ok((value, start.elapsed().as_secs_f64() * 1e3))
-}
-
-/// q from the joint encoders and the estimated pose (cap unobservable: 0).
-fn measured_state(state: &SimState, obs: &Observation) -> [f64; TASK_DOF] {
-    let mut q = state.q;
-    q[TaskLayout::ROLL] = obs.rpy[0];
-    q[TaskLayout::PITCH] = obs.rpy[1];
-    q[TaskLayout::YAW] = obs.rpy[2];
-    q[TaskLayout::CAP] = 0.0;
-    q
-}
-
-/// The step's record from the truth and observation before it and the world after it
-/// (stage times zero; the loop fills them in).
-fn step_record(
-    step: usize,
-    (before, obs): (&SimState, &Observation),
-    world: &dyn Simulator,
-    status: WorldStatus,
-    (lp_eta, projection): (Option<f64>, Option<(usize, f64)>),
-) -> StepRecord {
-    let after = world.state();
-    let truth = [
-        before.q[TaskLayout::ROLL],
-        before.q[TaskLayout::PITCH],
-        before.q[TaskLayout::YAW],
-    ];
-    let half = std::f64::consts::FRAC_PI_2;
-    let yaw_error = obs.rpy[2] - nearest_branch(truth[2], obs.rpy[2], 2);
-    StepRecord {
-        step,
-        truth_rpy: truth,
-        estimate_rpy: obs.rpy,
-        yaw_error: yaw_error.clamp(-half, half),
-        yaw_change: after.q[TaskLayout::YAW] - before.q[TaskLayout::YAW],
-        contacts_held: world.contacts().map(|c| c.in_contact),
-        normal_forces: world.contacts().map(|c| c.normal_force),
-        dropped: status.ends_episode(),
-        world_status: (status != WorldStatus::Ok).then(|| status.name().to_string()),
-        handle_top_offset: world.handle_top_offset(),
-        hand_q: after.q[..HAND_TASK_DOF].to_vec(),
-        lp_eta,
-        projection,
-        fitness: obs.estimate.fitness,
-        ms: StageMs::default(),
-        stage: 0,
-        mode: ContactMode::TURN,
-        landing_error_m: None,
     }
 }

@@ -143,6 +143,11 @@ impl Episode {
         }
     }
 
+    /// The current stage's plan, if its method follows one.
+    pub(crate) fn plan_in_force(&self) -> Option<&Plan> {
+        self.plan.as_ref()
+    }
+
     /// Records a step; whether it dropped the screwdriver (which ends the episode).
     pub(crate) fn record(&mut self, step: StepRecord) -> bool {
         self.dropped = step.dropped;

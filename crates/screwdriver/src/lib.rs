@@ -33,6 +33,7 @@ mod contact_mode;
 mod demos;
 mod engine;
 mod episode;
+mod episode_run;
 mod error;
 mod execution;
 mod expert;
@@ -78,6 +79,7 @@ pub use demos::{
     collect_demos, expert_episode, expert_episode_in, DemoEpisode, DemoFile, DEMO_FORMAT_VERSION,
 };
 pub use engine::{Engine, MUJOCO_BUILD_HINT};
+pub use episode_run::{ControlCycle, EpisodeRun};
 pub use error::{Result, TaskError};
 pub use execution::Execution;
 pub use expert::{expert_step, expert_step_to, ExpertConfig, ExpertGoal, ExpertStep, FingerGoal};

@@ -62,6 +62,10 @@ pub struct CampaignSettings {
     /// default, unused when planning once).
     #[serde(default = "default_warm_strength")]
     pub warm_strength: f64,
+    /// LP + DS's joint-target rate inside a step (Hz; files written before it was recorded:
+    /// 50, the default).
+    #[serde(default = "default_ds_rate_hz")]
+    pub ds_rate_hz: f64,
     /// The planner's settings and model ([`crate::Planner::describe`]).
     pub planner: String,
     /// Every setting of the loop (its `Debug`: camera, projection, LP + DS, expert).
@@ -91,6 +95,7 @@ impl CampaignSettings {
             execution: l.execution,
             replan: l.replan,
             warm_strength: l.warm_strength,
+            ds_rate_hz: l.lp_ds.rate_hz,
             planner: closed_loop.planner().describe(),
             loop_config: format!("{l:?}"),
         }
@@ -139,8 +144,12 @@ impl CampaignSettings {
                 self.warm_strength
             ),
         };
+        let ds_rate = match self.ds_rate_hz {
+            r if r == default_ds_rate_hz() => String::new(),
+            r => format!(", LP + DS targets at {r} Hz"),
+        };
         format!(
-            "task {}, engine {}, seed {}, {} steps of {} s per turn, execution {}{replan}, press depth {} mm, upright press depth {} mm",
+            "task {}, engine {}, seed {}, {} steps of {} s per turn, execution {}{replan}{ds_rate}, press depth {} mm, upright press depth {} mm",
             self.task,
             self.engine,
             self.seed,
@@ -219,6 +228,12 @@ impl CampaignSettings {
                 format!("{} (warm start {})", self.replan, self.warm_strength),
             ),
             (
+                "--ds-rate-hz",
+                self.ds_rate_hz != other.ds_rate_hz,
+                format!("{} Hz", other.ds_rate_hz),
+                format!("{} Hz", self.ds_rate_hz),
+            ),
+            (
                 "the planner",
                 self.planner != other.planner,
                 format!("{:?}", other.planner),
@@ -248,6 +263,11 @@ impl CampaignSettings {
             )),
         }
     }
+}
+
+/// LP + DS's target rate in files written before it was recorded (the default, Hz).
+fn default_ds_rate_hz() -> f64 {
+    50.0
 }
 
 /// The warm start's strength in files written before it was recorded (the default).

@@ -179,3 +179,14 @@ fn a_replanned_campaign_records_it_and_refuses_a_resume_planning_once() {
     assert!(err.contains("--replan"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_ds_rate_outside_1_to_500_hz_is_refused() {
+    for command in ["run", "compare", "experiment"] {
+        for rate in ["0", "501", "nan", "fast"] {
+            let (code, err) = screwdriver(&[command, "--ds-rate-hz", rate]);
+            assert_ne!(code, Some(0), "{command} {rate}");
+            assert!(err.contains("--ds-rate-hz"), "{command} {rate}: {err}");
+        }
+    }
+}

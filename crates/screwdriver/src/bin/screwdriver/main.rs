@@ -46,17 +46,39 @@ pub struct ExecutionFlag {
     /// plan, in (0, 1] (0.5: DDIM-16 runs its last 8 steps).
     #[arg(long, default_value_t = 0.5, value_parser = warm_strength)]
     pub warm_strength: f64,
+    /// LP + DS's joint-target rate inside a step, in 1..=500 Hz (default 50; 500: the DS and
+    /// its joint step at the physics rate, one target per physics step). The DS is integrated
+    /// at least 200 times a second whatever the rate.
+    #[arg(long, default_value_t = 50.0, value_parser = ds_rate_hz)]
+    pub ds_rate_hz: f64,
 }
 
 impl ExecutionFlag {
     /// `config` with these flags' settings.
     pub fn apply(&self, config: LoopConfig) -> LoopConfig {
+        let mut lp_ds = config.lp_ds.clone();
+        lp_ds.rate_hz = self.ds_rate_hz;
+        lp_ds.ds_substeps = (DS_INTEGRATION_HZ / self.ds_rate_hz).ceil().max(1.0) as usize;
         LoopConfig {
             execution: self.execution,
             replan: self.replan,
             warm_strength: self.warm_strength,
+            lp_ds,
             ..config
         }
+    }
+}
+
+/// The least rate the DS is integrated at (Hz): 50 targets a second take 4 sub-steps each.
+const DS_INTEGRATION_HZ: f64 = 200.0;
+
+/// `--ds-rate-hz`: a rate in [1, 500] Hz (500: the physics rate).
+fn ds_rate_hz(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("`{s}`: {e}"))?;
+    if (1.0..=500.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be in [1, 500] Hz, got {v}"))
     }
 }
 

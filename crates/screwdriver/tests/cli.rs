@@ -14,6 +14,17 @@ fn screwdriver(args: &[&str]) -> (Option<i32>, String) {
     )
 }
 
+/// A one-trial baseline campaign, on one thread.
+const ONE_TRIAL: [&str; 7] = [
+    "experiment",
+    "--methods",
+    "baseline",
+    "--trials",
+    "1",
+    "--jobs",
+    "1",
+];
+
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("screwdriver-cli-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -97,15 +108,7 @@ fn mujoco_in_a_build_without_it_says_how_to_build_with_it() {
 fn a_campaign_on_mujoco_records_its_engine() {
     let dir = temp_dir("mujoco");
     let out = dir.to_str().unwrap();
-    let args = [
-        "experiment",
-        "--methods",
-        "baseline",
-        "--trials",
-        "1",
-        "--jobs",
-        "1",
-    ];
+    let args = ONE_TRIAL;
     let (code, err) = screwdriver(&[&args[..], &["--engine", "mujoco", "--out", out]].concat());
     assert_eq!(code, Some(0), "{err}");
     let settings = std::fs::read_to_string(dir.join("campaign.json")).unwrap();
@@ -151,15 +154,7 @@ fn bad_replanning_flags_are_refused_naming_them() {
 fn a_replanned_campaign_records_it_and_refuses_a_resume_planning_once() {
     let dir = temp_dir("replan");
     let out = dir.to_str().unwrap();
-    let args = [
-        "experiment",
-        "--methods",
-        "baseline",
-        "--trials",
-        "1",
-        "--jobs",
-        "1",
-    ];
+    let args = ONE_TRIAL;
     let replan = ["--replan", "every-step", "--warm-strength", "0.25"];
     let (code, err) = screwdriver(&[&args[..], &replan[..], &["--out", out]].concat());
     assert_eq!(code, Some(0), "{err}");

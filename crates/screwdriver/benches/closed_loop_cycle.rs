@@ -23,7 +23,7 @@ fn bench(c: &mut Criterion) {
     let planner =
         DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).expect("model");
     let mut g = c.benchmark_group("closed_loop_cycle");
-    g.sample_size(10)
+    g.sample_size(20)
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(4));
     let cases = [

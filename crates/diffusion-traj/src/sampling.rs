@@ -35,6 +35,10 @@ pub struct SampleRequest<'a> {
     /// Start from a known trajectory partially noised instead of from pure noise (None, the
     /// default: from noise): a receding-horizon planner's previous plan.
     pub warm_start: Option<WarmStart<'a>>,
+    /// Threads the packed MLP's noise predictions are split over, by whole trajectories (1,
+    /// the default: the calling thread alone). Each trajectory's arithmetic is the same on
+    /// any thread, so the samples are the same for any count. The U-Net ignores it.
+    pub threads: usize,
 }
 
 /// A warm start (SDEdit): `trajectory` noised to the sampler's step at `strength` of its
@@ -61,6 +65,7 @@ impl<'a> SampleRequest<'a> {
             seed,
             prefix: None,
             warm_start: None,
+            threads: 1,
         }
     }
 
@@ -117,6 +122,13 @@ impl<'a> SampleRequest<'a> {
         if self.count == 0 {
             return Err(DiffusionError::InvalidParameter {
                 name: "candidates",
+                value: 0.0,
+                reason: "must be >= 1",
+            });
+        }
+        if self.threads == 0 {
+            return Err(DiffusionError::InvalidParameter {
+                name: "threads",
                 value: 0.0,
                 reason: "must be >= 1",
             });
@@ -245,9 +257,17 @@ impl DiffusionModel {
 
     /// The denoiser's noise prediction for `rows` trajectories at step `t` with context rows
     /// `context`: the packed copy of an MLP, candle for the U-Net.
-    fn predict_noise(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Result<Vec<f32>> {
+    fn predict_noise(
+        &self,
+        x: &[f32],
+        t: usize,
+        context: &[f32],
+        (rows, threads): (usize, usize),
+    ) -> Result<Vec<f32>> {
         if let Some(mlp) = self.packed_mlp()? {
-            return Ok(mlp.predict(x, t, context, rows));
+            return Ok(split_rows(threads, rows, x, context, |x, c, n| {
+                mlp.predict(x, t, c, n)
+            }));
         }
         let device = Device::Cpu;
         let w = x.len() / rows;
@@ -270,10 +290,11 @@ impl DiffusionModel {
         cond: &Conditioning,
         request: &SampleRequest<'_>,
     ) -> Result<Vec<f32>> {
-        let mut e = self.predict_noise(x, t, &cond.context, request.count)?;
+        let rows = (request.count, request.threads);
+        let mut e = self.predict_noise(x, t, &cond.context, rows)?;
         if cond.guided {
             // Classifier-free guidance: u + g (e - u).
-            let u = self.predict_noise(x, t, &cond.null, request.count)?;
+            let u = self.predict_noise(x, t, &cond.null, rows)?;
             let g = request.guidance as f32;
             e.iter_mut()
                 .zip(&u)
@@ -485,4 +506,43 @@ impl DataRange {
         let d = i % self.low.len();
         v.clamp(self.low[d], self.high[d])
     }
+}
+
+/// `predict` over `rows` trajectories of `x` (and their `context` rows), split by whole
+/// trajectories over up to `threads` scoped threads (the calling thread takes the first
+/// share); the outputs in row order.
+fn split_rows(
+    threads: usize,
+    rows: usize,
+    x: &[f32],
+    context: &[f32],
+    predict: impl Fn(&[f32], &[f32], usize) -> Vec<f32> + Sync,
+) -> Vec<f32> {
+    let threads = threads.clamp(1, rows.max(1));
+    if threads == 1 {
+        return predict(x, context, rows);
+    }
+    let (w, c) = (x.len() / rows, context.len() / rows);
+    let per = rows.div_ceil(threads);
+    let shares: Vec<(usize, usize)> = (0..rows)
+        .step_by(per)
+        .map(|r| (r, per.min(rows - r)))
+        .collect();
+    let run =
+        |&(r, n): &(usize, usize)| predict(&x[r * w..(r + n) * w], &context[r * c..(r + n) * c], n);
+    std::thread::scope(|scope| {
+        let others: Vec<_> = shares[1..]
+            .iter()
+            .map(|share| scope.spawn(|| run(share)))
+            .collect();
+        let mut out = run(&shares[0]);
+        for handle in others {
+            // A panic in a share is the predictor's bug: re-raise it on this thread.
+            match handle.join() {
+                Ok(y) => out.extend(y),
+                Err(panic) => std::panic::resume_unwind(panic),
+            }
+        }
+        out
+    })
 }

@@ -355,6 +355,30 @@ fn bad_input_is_an_error() {
             }),
         )
     };
+    // The MLP's predictions split over threads give the same samples, to the bit, for any
+    // count, even and uneven shares, DDPM's noise included.
+    for sampler in [Sampler::Ddim { steps: 4, eta: 0.0 }, Sampler::Ddpm] {
+        let on = |threads| {
+            model
+                .sample(&SampleRequest {
+                    threads,
+                    ..SampleRequest::new(&[0.1, -0.2], 16, sampler, 7)
+                })
+                .unwrap()
+        };
+        let one = on(1);
+        for threads in [2, 3, 5, 16, 40] {
+            assert_eq!(on(threads), one, "{threads} threads, {sampler:?}");
+        }
+    }
+    let err = model
+        .sample(&SampleRequest {
+            threads: 0,
+            ..SampleRequest::new(&[0.0, 0.0], 1, Sampler::Ddpm, 0)
+        })
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("threads"), "{err}");
     let good = vec![0.0; 16];
     assert!(warm(&good, 0.5).is_ok());
     assert!(matches!(

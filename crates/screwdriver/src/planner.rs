@@ -101,6 +101,10 @@ pub struct PlannerConfig {
     /// it: the cosine schedule's last alpha_bar is 3.7e-8, and the shipped model's unclipped
     /// DDPM samples diverge (actions of 1e17 rad); DDIM-16 starts at alpha_bar 0.0083.
     pub clip_denoised: Option<bool>,
+    /// Threads the candidates' noise predictions are split over (default 1; the plans are
+    /// the same for any count). A campaign already runs an episode per core; a lone loop
+    /// (`run`, the `closed_loop_cycle` bench) can give the plan both.
+    pub threads: usize,
 }
 
 impl Default for PlannerConfig {
@@ -115,6 +119,7 @@ impl Default for PlannerConfig {
             goal_yaw: -std::f64::consts::FRAC_PI_2,
             tilt_weight: 1.0,
             clip_denoised: None,
+            threads: 1,
         }
     }
 }
@@ -254,6 +259,7 @@ impl DiffusionPlanner {
             context: (!context.is_empty()).then_some(context),
             prefix,
             warm_start: warm,
+            threads: c.threads,
             ..SampleRequest::new(q0, c.candidates, c.sampler, seed)
         })?;
         Ok(samples

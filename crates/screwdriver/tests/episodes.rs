@@ -200,3 +200,29 @@ fn replanning_every_step_starts_as_planning_once_then_plans_from_each_state() {
     );
     assert!(planner.requests.lock().unwrap().is_empty());
 }
+
+#[test]
+fn a_plan_on_two_threads_is_the_plan_on_one() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let load = |threads| {
+        let config = PlannerConfig {
+            threads,
+            ..PlannerConfig::default()
+        };
+        DiffusionPlanner::load(&default_model_dir(), config).unwrap()
+    };
+    let (one, two) = (load(1), load(2));
+    let config = LoopConfig {
+        steps: 2,
+        replan: Replan::EveryStep,
+        ..LoopConfig::default()
+    };
+    let run = |planner: &DiffusionPlanner| {
+        without_times(
+            ClosedLoop::new(&assets, planner, config.clone())
+                .run(Method::Both, 11, 11)
+                .unwrap(),
+        )
+    };
+    assert_eq!(run(&one), run(&two));
+}

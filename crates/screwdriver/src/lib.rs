@@ -88,6 +88,7 @@ pub use grasp_contacts::{grasp_from_gaps, grasp_from_report};
 pub use hand_contact_model::{FingertipGap, HandContactModel};
 pub use lp_ds_correction::{
     AttractorBase, Compliance, GravityModel, LpDsCommand, LpDsConfig, LpDsCorrector, LpDsInput,
+    DS_INTEGRATION_HZ,
 };
 pub use method::Method;
 pub use object_geometry::{

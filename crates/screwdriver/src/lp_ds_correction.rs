@@ -126,6 +126,23 @@ impl Default for LpDsConfig {
     }
 }
 
+/// The least rate the DS is integrated at (Hz): the default 50 targets a second take 4
+/// sub-steps each.
+pub const DS_INTEGRATION_HZ: f64 = 200.0;
+
+impl LpDsConfig {
+    /// The same settings with `rate_hz` joint-target updates per second, each integrated in
+    /// as many DS sub-steps as keep the integration at [`DS_INTEGRATION_HZ`] or above (500 Hz,
+    /// the physics rate: one sub-step per update).
+    pub fn at_rate(self, rate_hz: f64) -> Self {
+        Self {
+            rate_hz,
+            ds_substeps: (DS_INTEGRATION_HZ / rate_hz).ceil().max(1.0) as usize,
+            ..self
+        }
+    }
+}
+
 /// The joint targets of one step, one per update, and what the LP said.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LpDsCommand {
@@ -378,4 +395,19 @@ fn with_gravity(
         weight.x, weight.y, weight.z, torque.x, torque.y, torque.z,
     ));
     Ok(grasp)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rate_keeps_the_integration_at_200_hz_or_above() {
+        let default = LpDsConfig::default();
+        assert_eq!(default.clone().at_rate(50.0), default);
+        let fast = LpDsConfig::default().at_rate(500.0);
+        assert_eq!((fast.rate_hz, fast.ds_substeps), (500.0, 1));
+        let slow = LpDsConfig::default().at_rate(30.0);
+        assert_eq!((slow.rate_hz, slow.ds_substeps), (30.0, 7));
+    }
 }

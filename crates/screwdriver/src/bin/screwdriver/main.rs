@@ -56,9 +56,7 @@ pub struct ExecutionFlag {
 impl ExecutionFlag {
     /// `config` with these flags' settings.
     pub fn apply(&self, config: LoopConfig) -> LoopConfig {
-        let mut lp_ds = config.lp_ds.clone();
-        lp_ds.rate_hz = self.ds_rate_hz;
-        lp_ds.ds_substeps = (DS_INTEGRATION_HZ / self.ds_rate_hz).ceil().max(1.0) as usize;
+        let lp_ds = config.lp_ds.clone().at_rate(self.ds_rate_hz);
         LoopConfig {
             execution: self.execution,
             replan: self.replan,
@@ -68,9 +66,6 @@ impl ExecutionFlag {
         }
     }
 }
-
-/// The least rate the DS is integrated at (Hz): 50 targets a second take 4 sub-steps each.
-const DS_INTEGRATION_HZ: f64 = 200.0;
 
 /// `--ds-rate-hz`: a rate in [1, 500] Hz (500: the physics rate).
 fn ds_rate_hz(s: &str) -> Result<f64, String> {

@@ -265,12 +265,12 @@ impl CampaignSettings {
     }
 }
 
-/// LP + DS's target rate in files written before it was recorded (the default, Hz).
+/// LP + DS's target rate in files written before it was recorded: the default (Hz).
 fn default_ds_rate_hz() -> f64 {
-    50.0
+    crate::lp_ds_correction::LpDsConfig::default().rate_hz
 }
 
-/// The warm start's strength in files written before it was recorded (the default).
+/// The warm start's strength in files written before it was recorded: the default.
 fn default_warm_strength() -> f64 {
-    0.5
+    crate::closed_loop::LoopConfig::default().warm_strength
 }

@@ -44,12 +44,12 @@ pub struct ExecutionFlag {
     pub replan: Replan,
     /// With --replan every-step: the share of the sampler's steps re-run from the previous
     /// plan, in (0, 1] (0.5: DDIM-16 runs its last 8 steps).
-    #[arg(long, default_value_t = 0.5, value_parser = warm_strength)]
+    #[arg(long, default_value_t = LoopConfig::default().warm_strength, value_parser = warm_strength)]
     pub warm_strength: f64,
     /// LP + DS's joint-target rate inside a step, in 1..=500 Hz (default 50; 500: the DS and
     /// its joint step at the physics rate, one target per physics step). The DS is integrated
     /// at least 200 times a second whatever the rate.
-    #[arg(long, default_value_t = 50.0, value_parser = ds_rate_hz)]
+    #[arg(long, default_value_t = LoopConfig::default().lp_ds.rate_hz, value_parser = ds_rate_hz)]
     pub ds_rate_hz: f64,
 }
 

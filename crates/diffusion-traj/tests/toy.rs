@@ -156,8 +156,9 @@ fn warm_starts_keep_the_mode_of_their_trajectory(
         assert!(near.iter().all(|t| t[..2] == start), "inpainting");
         // The first three steps known (a receding horizon's executed steps) are reproduced
         // exactly. Written in alone (replacement inpainting, DDIM-16), they do not carry the
-        // goal into the rest (it kept goal 0 in 51.5% of 200 samples when measured); with the
-        // warm start at 0.5, as the task's replanning uses them, the goal is kept.
+        // goal into the rest (the test prints how often it is kept; docs/RESULTS.md,
+        // "Replanning", has the figure); with the warm start at 0.5, as the task's replanning
+        // uses them, the goal is kept.
         let prefix = &warm[..6];
         let known = model
             .sample(&SampleRequest::new(&warm[..2], 200, sampler, 12).with_prefix(prefix))

@@ -55,6 +55,7 @@ mod error;
 mod model;
 mod packed_linear;
 mod packed_mlp;
+mod packed_unet;
 mod sampling;
 mod schedule;
 mod time_conv;

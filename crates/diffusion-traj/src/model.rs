@@ -14,6 +14,7 @@ use crate::dataset::{Normalizer, TrajectoryDataset};
 use crate::denoiser::{Denoiser, MlpDenoiser};
 use crate::error::{DiffusionError, Result};
 use crate::packed_mlp::PackedMlp;
+use crate::packed_unet::PackedUNet;
 use crate::schedule::NoiseSchedule;
 use crate::unet::UNetDenoiser;
 
@@ -25,8 +26,28 @@ pub struct DiffusionModel {
     pub(crate) ema: VarMap,
     pub(crate) net: Network,
     pub(crate) ema_net: Network,
-    /// The EMA MLP packed for sampling, made at the first sample after a change of weights.
-    pub(crate) packed: OnceLock<PackedMlp>,
+    /// The EMA network packed for sampling, made at the first sample after a change of
+    /// weights.
+    pub(crate) packed: OnceLock<PackedNet>,
+}
+
+/// A model's EMA network copied out of candle for sampling (`packed_mlp.rs`,
+/// `packed_unet.rs`).
+#[derive(Debug)]
+pub(crate) enum PackedNet {
+    Mlp(Box<PackedMlp>),
+    UNet(Box<PackedUNet>),
+}
+
+impl PackedNet {
+    /// The predicted noise for `rows` trajectories `x` at step `t` with context rows
+    /// `context`, as the network's `Denoiser::predict` computes it.
+    pub(crate) fn predict(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Vec<f32> {
+        match self {
+            PackedNet::Mlp(net) => net.predict(x, t, context, rows),
+            PackedNet::UNet(net) => net.predict(x, t, context, rows),
+        }
+    }
 }
 
 /// The denoiser a model was configured with.
@@ -132,16 +153,25 @@ impl DiffusionModel {
         })
     }
 
-    /// The packed copy of the EMA MLP (None for a U-Net), made on first use.
-    pub(crate) fn packed_mlp(&self) -> Result<Option<&PackedMlp>> {
-        let Network::Mlp(net) = &self.ema_net else {
-            return Ok(None);
-        };
-        if self.packed.get().is_none() {
-            // Another thread may have set it meanwhile: the copies are equal.
-            let _ = self.packed.set(PackedMlp::new(net)?);
+    /// The packed copy of the EMA network, made on first use.
+    pub(crate) fn packed_net(&self) -> Result<&PackedNet> {
+        if let Some(packed) = self.packed.get() {
+            return Ok(packed);
         }
-        Ok(self.packed.get())
+        let packed = match &self.ema_net {
+            Network::Mlp(net) => PackedNet::Mlp(Box::new(PackedMlp::new(net)?)),
+            Network::UNet(_) => {
+                let m = &self.meta;
+                let config = m.config.unet.ok_or_else(|| {
+                    DiffusionError::Config("a U-Net network without a U-Net config".into())
+                })?;
+                PackedNet::UNet(Box::new(PackedUNet::new(
+                    &config, m.horizon, m.dim, &self.ema,
+                )?))
+            }
+        };
+        // Another thread may have set it meanwhile: the copies are equal.
+        Ok(self.packed.get_or_init(|| packed))
     }
 
     /// The metadata.

@@ -74,7 +74,7 @@ impl PackedMlp {
 /// Mish, x tanh(softplus(x)), with one exponential: with n = e^x,
 /// tanh(ln(1 + n)) = n (n + 2) / (n (n + 2) + 2).
 #[inline]
-fn mish(x: f32) -> f32 {
+pub(crate) fn mish(x: f32) -> f32 {
     if x > 20.0 {
         // tanh(softplus(20)) is 1 to f32 precision (and n^2 would overflow past 44).
         return x;

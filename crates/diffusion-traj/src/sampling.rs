@@ -1,13 +1,11 @@
 //! Sampling: DDPM or DDIM with inpainting of the start state and classifier-free guidance.
 
-use candle_core::{Device, Tensor};
 use rand::SeedableRng;
 use rand_chacha::ChaCha12Rng;
 
 use crate::config::{Metadata, Sampler};
-use crate::denoiser::Denoiser;
 use crate::error::{check_finite, DiffusionError, Result};
-use crate::model::{normal_vec, DiffusionModel, Network};
+use crate::model::{normal_vec, DiffusionModel};
 
 /// What to sample: `count` trajectories from `start` (the condition, exactly reproduced), with
 /// `context` if the model has one, by `sampler` with guidance weight `guidance` (1: plain
@@ -35,9 +33,9 @@ pub struct SampleRequest<'a> {
     /// Start from a known trajectory partially noised instead of from pure noise (None, the
     /// default: from noise): a receding-horizon planner's previous plan.
     pub warm_start: Option<WarmStart<'a>>,
-    /// Threads the packed MLP's noise predictions are split over, by whole trajectories (1,
-    /// the default: the calling thread alone). Each trajectory's arithmetic is the same on
-    /// any thread, so the samples are the same for any count. The U-Net ignores it.
+    /// Threads the noise predictions are split over, by whole trajectories (1, the default:
+    /// the calling thread alone). Each trajectory's arithmetic is the same on any thread, so
+    /// the samples are the same for any count.
     pub threads: usize,
 }
 
@@ -227,36 +225,15 @@ impl Conditioning {
 impl DiffusionModel {
     /// The trajectories of `request` (data units, horizon * dim values each).
     ///
-    /// Runs on the calling thread. The MLP runs from a packed copy of its EMA weights outside
-    /// candle (`packed_mlp.rs`). The U-Net runs in candle on a one-thread pool: candle's
-    /// multithreaded matrix products cost more than they gain on a network this small, and a
-    /// caller running samplers in parallel keeps its cores. The pool is entered from a plain
-    /// scoped thread: a rayon worker of another pool entering it directly would run its own
-    /// pool's jobs while it waits (rayon's cross-pool `install`), so a campaign's plan timings
-    /// included whole other episodes.
+    /// Runs on the calling thread, from a copy of the EMA weights packed outside candle
+    /// (`packed_mlp.rs`, `packed_unet.rs`), with [`SampleRequest::threads`] scoped threads
+    /// for the noise predictions.
     pub fn sample(&self, request: &SampleRequest<'_>) -> Result<Vec<Vec<f64>>> {
-        if matches!(self.ema_net, Network::Mlp(_)) {
-            // The packed MLP runs on this thread without candle.
-            return self.sample_on_this_thread(request);
-        }
-        std::thread::scope(|scope| {
-            scope
-                .spawn(|| {
-                    let pool = rayon::ThreadPoolBuilder::new()
-                        .num_threads(1)
-                        .build()
-                        .map_err(|e| {
-                            DiffusionError::Candle(format!("sampling thread pool: {e}"))
-                        })?;
-                    pool.install(|| self.sample_on_this_thread(request))
-                })
-                .join()
-                .map_err(|_| DiffusionError::Candle("the sampling thread panicked".into()))?
-        })
+        self.sample_on_this_thread(request)
     }
 
     /// The denoiser's noise prediction for `rows` trajectories at step `t` with context rows
-    /// `context`: the packed copy of an MLP, candle for the U-Net.
+    /// `context`, from the packed copy of the EMA network.
     fn predict_noise(
         &self,
         x: &[f32],
@@ -264,21 +241,10 @@ impl DiffusionModel {
         context: &[f32],
         (rows, threads): (usize, usize),
     ) -> Result<Vec<f32>> {
-        if let Some(mlp) = self.packed_mlp()? {
-            return Ok(split_rows(threads, rows, x, context, |x, c, n| {
-                mlp.predict(x, t, c, n)
-            }));
-        }
-        let device = Device::Cpu;
-        let w = x.len() / rows;
-        let xt = Tensor::from_slice(x, (rows, w), &device)?;
-        let ts = Tensor::from_vec(vec![t as f32; rows], rows, &device)?;
-        let ctx = Tensor::from_slice(context, (rows, context.len() / rows), &device)?;
-        Ok(self
-            .ema_net
-            .predict(&xt, &ts, &ctx)?
-            .flatten_all()?
-            .to_vec1::<f32>()?)
+        let net = self.packed_net()?;
+        Ok(split_rows(threads, rows, x, context, |x, c, n| {
+            net.predict(x, t, c, n)
+        }))
     }
 
     /// The noise estimate at step `t`: guided (u + g (e - u)) if asked, plus the Gaussian

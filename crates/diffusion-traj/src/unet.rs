@@ -38,7 +38,7 @@ impl Default for UNetConfig {
 }
 
 /// Levels of the U-Net (widths d, 2d, 4d), so the padded horizon is a multiple of 4.
-const LEVELS: usize = 3;
+pub(crate) const LEVELS: usize = 3;
 
 /// TimeConv (kernel 3, same length) -> group norm -> Mish.
 #[derive(Debug)]

@@ -58,6 +58,7 @@ mod packed_mlp;
 mod packed_unet;
 mod sampling;
 mod schedule;
+mod simd_mish;
 mod time_conv;
 mod training;
 mod unet;

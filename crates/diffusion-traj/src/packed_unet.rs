@@ -20,6 +20,7 @@ use pulp::{Arch, Simd, WithSimd};
 use crate::denoiser::sinusoidal_frequencies;
 use crate::error::{DiffusionError, Result};
 use crate::packed_mlp::mish;
+use crate::simd_mish;
 use crate::unet::{UNetConfig, LEVELS};
 
 /// Group norm's epsilon, as `UNetDenoiser` builds its norms.
@@ -152,6 +153,7 @@ impl Conv {
 /// Group norm over (channels of a group x time) per trajectory, then a per-channel affine.
 #[derive(Debug)]
 struct Norm {
+    arch: Arch,
     groups: usize,
     weight: Vec<f32>,
     bias: Vec<f32>,
@@ -185,10 +187,37 @@ impl Norm {
                     shift[c] = self.bias[c] - mean[c] * scale[c];
                 }
             }
-            for row in block.chunks_exact_mut(ch) {
-                for ((v, s), o) in row.iter_mut().zip(&scale).zip(&shift) {
-                    *v = mish(*v * s + o);
-                }
+            self.arch.dispatch(AffineMish {
+                block,
+                scale: &scale,
+                shift: &shift,
+            });
+        }
+    }
+}
+
+/// Each row of `block` (rows of `scale.len()` channels) becomes Mish(v scale + shift),
+/// channel by channel.
+struct AffineMish<'a> {
+    block: &'a mut [f32],
+    scale: &'a [f32],
+    shift: &'a [f32],
+}
+
+impl WithSimd for AffineMish<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let (scale_head, scale_tail) = S::as_simd_f32s(self.scale);
+        let (shift_head, shift_tail) = S::as_simd_f32s(self.shift);
+        for row in self.block.chunks_exact_mut(self.scale.len()) {
+            let (head, tail) = S::as_mut_simd_f32s(row);
+            for ((v, s), o) in head.iter_mut().zip(scale_head).zip(shift_head) {
+                *v = simd_mish::mish(simd, simd.mul_add_e_f32s(*v, *s, *o));
+            }
+            for ((v, s), o) in tail.iter_mut().zip(scale_tail).zip(shift_tail) {
+                *v = mish(*v * s + o);
             }
         }
     }
@@ -330,6 +359,7 @@ impl Weights {
 
     fn norm(&self, prefix: &str, groups: usize) -> Result<Norm> {
         Ok(Norm {
+            arch: Arch::new(),
             groups,
             weight: self.get(&format!("{prefix}.weight"))?.0,
             bias: self.get(&format!("{prefix}.bias"))?.0,

@@ -1,0 +1,107 @@
+//! Mish, x tanh(softplus(x)), over SIMD vectors (pulp), for the packed U-Net's conv blocks.
+//!
+//! libm's `expf` is one call per value; the U-Net's sampler applies Mish to about 3 M values
+//! per DDIM-16 call at d = 32, and those calls were a third of its time. Here e^x is computed
+//! in the vectors: x log2(e) is split into an integer n (rounded by adding and subtracting
+//! 1.5 * 2^23) and a remainder r in [-ln2 / 2, ln2 / 2], e^r by its Taylor polynomial of
+//! degree 7 (relative error under 2e-8 on that range), and 2^n by writing n + 127 into the
+//! exponent bits. Then, with m = e^x (e^x + 2), tanh(softplus(x)) = m / (m + 2).
+
+use pulp::Simd;
+
+/// The argument range of the exponential: past 20, m / (m + 2) is 1 in f32 and Mish is x;
+/// below -30, Mish is under 3e-12 in size.
+const EXP_LOW: f32 = -30.0;
+const EXP_HIGH: f32 = 20.0;
+/// 1.5 * 2^23: adding it rounds a float under 2^22 in size to an integer in the low
+/// mantissa bits.
+const ROUND: f32 = 12_582_912.0;
+/// ln 2 split in two, so that n ln 2 is subtracted without rounding its large part.
+const LN2_HI: f32 = 0.693_145_75;
+const LN2_LO: f32 = 1.428_606_8e-6;
+/// 1 / k!, k = 7 down to 2.
+const TAYLOR: [f32; 6] = [
+    1.0 / 5040.0,
+    1.0 / 720.0,
+    1.0 / 120.0,
+    1.0 / 24.0,
+    1.0 / 6.0,
+    0.5,
+];
+
+/// e^x for x in [EXP_LOW, EXP_HIGH].
+#[inline(always)]
+fn exp<S: Simd>(simd: S, x: S::f32s) -> S::f32s {
+    let y = simd.mul_f32s(x, simd.splat_f32s(std::f32::consts::LOG2_E));
+    let shifted = simd.add_f32s(y, simd.splat_f32s(ROUND));
+    let n = simd.sub_f32s(shifted, simd.splat_f32s(ROUND));
+    // r = x - n ln2, in two steps.
+    let r = simd.negate_mul_add_e_f32s(n, simd.splat_f32s(LN2_HI), x);
+    let r = simd.negate_mul_add_e_f32s(n, simd.splat_f32s(LN2_LO), r);
+    let mut p = simd.splat_f32s(TAYLOR[0]);
+    for c in &TAYLOR[1..] {
+        p = simd.mul_add_e_f32s(p, r, simd.splat_f32s(*c));
+    }
+    p = simd.mul_add_e_f32s(p, r, simd.splat_f32s(1.0));
+    p = simd.mul_add_e_f32s(p, r, simd.splat_f32s(1.0));
+    // 2^n: the shifted value's low bits hold n (two's complement); (n + 127) << 23 is 2^n's
+    // bit pattern, the rest of the shifted value's bits being shifted out.
+    let bits = simd.add_u32s(simd.transmute_u32s_f32s(shifted), simd.splat_u32s(127));
+    let two_n = simd.transmute_f32s_u32s(simd.wrapping_dyn_shl_u32s(bits, simd.splat_u32s(23)));
+    simd.mul_f32s(p, two_n)
+}
+
+/// Mish of each lane.
+#[inline(always)]
+pub(crate) fn mish<S: Simd>(simd: S, x: S::f32s) -> S::f32s {
+    let clamped = simd.max_f32s(
+        simd.min_f32s(x, simd.splat_f32s(EXP_HIGH)),
+        simd.splat_f32s(EXP_LOW),
+    );
+    let n = exp(simd, clamped);
+    let m = simd.mul_f32s(n, simd.add_f32s(n, simd.splat_f32s(2.0)));
+    simd.mul_f32s(x, simd.div_f32s(m, simd.add_f32s(m, simd.splat_f32s(2.0))))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pulp::{Arch, WithSimd};
+
+    struct Apply<'a>(&'a mut [f32]);
+
+    impl WithSimd for Apply<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: Simd>(self, simd: S) {
+            let (head, tail) = S::as_mut_simd_f32s(self.0);
+            for v in head {
+                *v = mish(simd, *v);
+            }
+            // 8016 values: a whole number of vectors of 1, 4, 8 or 16 lanes.
+            assert!(
+                tail.is_empty(),
+                "the test's length is a whole number of vectors"
+            );
+        }
+    }
+
+    #[test]
+    fn mish_matches_its_definition() {
+        let xs: Vec<f32> = (-4000..4000)
+            .map(|i| i as f32 * 0.01)
+            .chain([-1e6, -45.0, 25.0, 1e6])
+            .chain([0.0; 12])
+            .collect();
+        let mut got = xs.clone();
+        Arch::new().dispatch(Apply(&mut got));
+        for (x, got) in xs.iter().zip(&got) {
+            let x64 = f64::from(*x);
+            let want = x64 * x64.exp().ln_1p().tanh();
+            assert!(
+                (f64::from(*got) - want).abs() <= 1e-6 * (1.0 + want.abs()),
+                "mish({x}) = {got}, expected {want}"
+            );
+        }
+    }
+}

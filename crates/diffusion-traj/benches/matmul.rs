@@ -5,6 +5,12 @@
 //! 16 and of 32 candidates. Each variant runs the five products with their biases, and no
 //! activations; faer writes into buffers allocated once, the kernel allocates its outputs.
 //! The decision this bench backs is in docs/ARCHITECTURE.md ("faer, and the MLP kernel").
+//!
+//! A second group times one faer product followed by a scalar Mish over its output (the
+//! U-Net's first convolution at 16 candidates: 256 rows, 3 x 37 -> 32), with the bias added by
+//! a scalar loop, and by a pulp-dispatched SIMD function as `DenseLayer` adds it. faer's
+//! kernels return with the vector registers' upper halves in use, and scalar float code after
+//! them is slowed until a function compiled for AVX clears them on return.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -109,5 +115,79 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+/// x tanh(softplus(x)) with one exponential (libm's), as the samplers' scalar Mish.
+fn mish(x: f32) -> f32 {
+    let n = x.clamp(-30.0, 20.0).exp();
+    let m = n * (n + 2.0);
+    x * m / (m + 2.0)
+}
+
+/// Adds `bias` to every row of `out` in SIMD vectors.
+struct AddBias<'a> {
+    out: &'a mut [f32],
+    bias: &'a [f32],
+}
+
+impl pulp::WithSimd for AddBias<'_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, simd: S) {
+        let (bias_head, bias_tail) = S::as_simd_f32s(self.bias);
+        for row in self.out.chunks_exact_mut(self.bias.len()) {
+            let (head, tail) = S::as_mut_simd_f32s(row);
+            for (v, b) in head.iter_mut().zip(bias_head) {
+                *v = simd.add_f32s(*v, *b);
+            }
+            for (v, b) in tail.iter_mut().zip(bias_tail) {
+                *v += b;
+            }
+        }
+    }
+}
+
+fn bench_then_mish(c: &mut Criterion) {
+    let (rows, inputs, outputs) = (256, 111, 32);
+    let w = Mat::from_fn(inputs, outputs, |k, o| {
+        ((k * 7 + o) as f32 * 0.01).sin() * 0.1
+    });
+    let bias: Vec<f32> = (0..outputs).map(|o| o as f32 * 0.01).collect();
+    let x: Vec<f32> = (0..rows * inputs)
+        .map(|i| (i as f32 * 0.37).sin())
+        .collect();
+    let arch = pulp::Arch::new();
+    let run = |simd_bias: bool| {
+        let mut out = vec![0.0f32; rows * outputs];
+        matmul(
+            faer::MatMut::from_row_major_slice_mut(&mut out, rows, outputs),
+            Accum::Replace,
+            faer::MatRef::from_row_major_slice(&x, rows, inputs),
+            w.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        if simd_bias {
+            arch.dispatch(AddBias {
+                out: &mut out,
+                bias: &bias,
+            });
+        } else {
+            for row in out.chunks_exact_mut(outputs) {
+                row.iter_mut().zip(&bias).for_each(|(y, b)| *y += b);
+            }
+        }
+        out.iter_mut().for_each(|v| *v = mish(*v));
+        out
+    };
+    assert_eq!(
+        run(true),
+        run(false),
+        "the two ways compute the same values"
+    );
+    let mut group = c.benchmark_group("faer product 256 x 111 -> 32, then Mish");
+    group.bench_function("bias added by a scalar loop", |b| b.iter(|| run(false)));
+    group.bench_function("bias added in SIMD (pulp)", |b| b.iter(|| run(true)));
+    group.finish();
+}
+
+criterion_group!(benches, bench, bench_then_mish);
 criterion_main!(benches);

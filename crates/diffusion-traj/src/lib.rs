@@ -51,6 +51,7 @@
 mod config;
 mod dataset;
 mod denoiser;
+mod dense_layer;
 mod error;
 mod model;
 mod packed_linear;

@@ -13,11 +13,10 @@ use std::collections::HashMap;
 
 use candle_core::Var;
 use candle_nn::VarMap;
-use faer::linalg::matmul::matmul;
-use faer::{Accum, Mat, MatMut, MatRef, Par};
 use pulp::{Arch, Simd, WithSimd};
 
 use crate::denoiser::sinusoidal_frequencies;
+use crate::dense_layer::DenseLayer as Dense;
 use crate::error::{DiffusionError, Result};
 use crate::packed_mlp::mish;
 use crate::simd_mish;
@@ -33,76 +32,6 @@ struct Act {
     batch: usize,
     len: usize,
     ch: usize,
-}
-
-/// y = x W^T + b, with W^T (inputs x outputs) held for faer.
-#[derive(Debug)]
-struct Dense {
-    wt: Mat<f32>,
-    bias: Vec<f32>,
-    arch: Arch,
-}
-
-impl Dense {
-    /// From a weight of `outputs` x `inputs` values (row-major, candle's layout) and a bias.
-    fn new(w: &[f32], outputs: usize, inputs: usize, bias: Vec<f32>) -> Self {
-        Self {
-            wt: Mat::from_fn(inputs, outputs, |k, o| w[o * inputs + k]),
-            bias,
-            arch: Arch::new(),
-        }
-    }
-
-    fn outputs(&self) -> usize {
-        self.wt.ncols()
-    }
-
-    /// x W^T + b for `rows` rows of `x`.
-    fn forward(&self, x: &[f32], rows: usize) -> Vec<f32> {
-        let (inputs, outputs) = (self.wt.nrows(), self.wt.ncols());
-        let mut out = vec![0.0; rows * outputs];
-        matmul(
-            MatMut::from_row_major_slice_mut(&mut out, rows, outputs),
-            Accum::Replace,
-            MatRef::from_row_major_slice(x, rows, inputs),
-            self.wt.as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        // The bias is added by a function compiled for the CPU's SIMD (pulp), which also
-        // leaves the vector registers' upper halves clean on return: faer's kernels leave them
-        // in use, and then every scalar float instruction after them (the Mish and norm loops
-        // here) ran about 12 times slower on this project's machine.
-        self.arch.dispatch(AddBias {
-            out: &mut out,
-            bias: &self.bias,
-        });
-        out
-    }
-}
-
-/// Adds `bias` to every row of `out`.
-struct AddBias<'a> {
-    out: &'a mut [f32],
-    bias: &'a [f32],
-}
-
-impl WithSimd for AddBias<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) {
-        let (bias_head, bias_tail) = S::as_simd_f32s(self.bias);
-        for row in self.out.chunks_exact_mut(self.bias.len()) {
-            let (head, tail) = S::as_mut_simd_f32s(row);
-            for (v, b) in head.iter_mut().zip(bias_head) {
-                *v = simd.add_f32s(*v, *b);
-            }
-            for (v, b) in tail.iter_mut().zip(bias_tail) {
-                *v += b;
-            }
-        }
-    }
 }
 
 /// A convolution over time: odd kernel `k`, zero padding k / 2, stride 1 or 2.
@@ -343,7 +272,7 @@ impl Weights {
 
     fn conv(&self, prefix: &str, k: usize, stride: usize) -> Result<Conv> {
         let dense = self.dense(prefix)?;
-        let taps = dense.wt.nrows();
+        let taps = dense.inputs();
         if !taps.is_multiple_of(k) {
             return Err(DiffusionError::Config(format!(
                 "U-Net convolution {prefix} has {taps} inputs, not a multiple of its kernel {k}"

@@ -1,0 +1,119 @@
+//! [`DenseLayer`]: one f32 linear layer, y = x W^T + b, on faer's matmul, for the packed
+//! samplers (`packed_unet.rs`).
+//!
+//! The product runs on one thread: sampling is already spread over the cores by a campaign's
+//! trials, and at these sizes a second thread gains little (the `matmul` bench).
+
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
+use pulp::{Arch, Simd, WithSimd};
+
+/// One linear layer, y = x W^T + b, with W^T (inputs x outputs) held for faer.
+#[derive(Debug)]
+pub(crate) struct DenseLayer {
+    wt: Mat<f32>,
+    bias: Vec<f32>,
+    arch: Arch,
+}
+
+impl DenseLayer {
+    /// From a weight of `outputs` x `inputs` values (row-major, candle's layout) and a bias.
+    pub(crate) fn new(w: &[f32], outputs: usize, inputs: usize, bias: Vec<f32>) -> Self {
+        Self {
+            wt: Mat::from_fn(inputs, outputs, |k, o| w[o * inputs + k]),
+            bias,
+            arch: Arch::new(),
+        }
+    }
+
+    /// Inputs per row.
+    pub(crate) fn inputs(&self) -> usize {
+        self.wt.nrows()
+    }
+
+    /// Outputs per row.
+    pub(crate) fn outputs(&self) -> usize {
+        self.wt.ncols()
+    }
+
+    /// x W^T + b for `rows` rows of `x` (row-major, rows x inputs, as the caller builds it),
+    /// as rows x outputs, row-major.
+    pub(crate) fn forward(&self, x: &[f32], rows: usize) -> Vec<f32> {
+        let (inputs, outputs) = (self.wt.nrows(), self.wt.ncols());
+        let mut out = vec![0.0; rows * outputs];
+        matmul(
+            MatMut::from_row_major_slice_mut(&mut out, rows, outputs),
+            Accum::Replace,
+            MatRef::from_row_major_slice(x, rows, inputs),
+            self.wt.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        // The bias is added by a function compiled for the CPU's SIMD (pulp), which also
+        // leaves the vector registers' upper halves clean on return: faer's kernels leave them
+        // in use, and then every scalar float instruction after them (the Mish and norm loops
+        // of a sampler) ran about 12 times slower on this project's machine.
+        self.arch.dispatch(AddBias {
+            out: &mut out,
+            bias: &self.bias,
+        });
+        out
+    }
+}
+
+/// Adds `bias` to every row of `out`.
+struct AddBias<'a> {
+    out: &'a mut [f32],
+    bias: &'a [f32],
+}
+
+impl WithSimd for AddBias<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) {
+        let (bias_head, bias_tail) = S::as_simd_f32s(self.bias);
+        for row in self.out.chunks_exact_mut(self.bias.len()) {
+            let (head, tail) = S::as_mut_simd_f32s(row);
+            for (v, b) in head.iter_mut().zip(bias_head) {
+                *v = simd.add_f32s(*v, *b);
+            }
+            for (v, b) in tail.iter_mut().zip(bias_tail) {
+                *v += b;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forward_is_x_w_transposed_plus_b() {
+        // Outputs not a whole SIMD vector, one row and many.
+        for (outputs, inputs, rows) in [(37, 11, 1), (5, 3, 6), (32, 96, 256)] {
+            let w: Vec<f32> = (0..outputs * inputs)
+                .map(|i| (i as f32 * 0.7).sin())
+                .collect();
+            let b: Vec<f32> = (0..outputs).map(|o| o as f32 * 0.01).collect();
+            let layer = DenseLayer::new(&w, outputs, inputs, b.clone());
+            assert_eq!((layer.inputs(), layer.outputs()), (inputs, outputs));
+            let x: Vec<f32> = (0..rows * inputs).map(|i| (i as f32 * 0.3).cos()).collect();
+            let y = layer.forward(&x, rows);
+            for r in 0..rows {
+                for o in 0..outputs {
+                    let want: f32 = b[o]
+                        + (0..inputs)
+                            .map(|k| x[r * inputs + k] * w[o * inputs + k])
+                            .sum::<f32>();
+                    let got = y[r * outputs + o];
+                    assert!(
+                        (got - want).abs() < 1e-4,
+                        "row {r}, output {o}: {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -7,7 +7,9 @@
 //! convolution; candle 0.11 has no gradient for it, so here it is nearest-neighbour doubling
 //! then a kernel-3 convolution (the "resize-convolution", which also avoids checkerboard
 //! artefacts). The convolutions are `TimeConv`s, not candle's `conv1d`, whose kernel
-//! gradient is wrong for batches (see `time_conv.rs`).
+//! gradient is wrong for batches (see `time_conv.rs`). Training runs this candle network;
+//! sampling runs a packed copy of its EMA weights outside candle (`packed_unet.rs`), which
+//! computes the same forward to float rounding.
 
 use candle_core::{DType, Module, Tensor, D};
 use candle_nn::{group_norm, linear, GroupNorm, Linear, VarBuilder};

@@ -138,3 +138,41 @@ impl Denoiser for MlpDenoiser {
         }
     }
 }
+
+/// Helpers for the tests that check a packed sampler against candle's forward.
+#[cfg(test)]
+pub(crate) mod test_support {
+    #![allow(clippy::unwrap_used)]
+    use super::Denoiser;
+    use candle_core::{Device, Tensor};
+
+    /// `net`'s candle forward on `rows` rows of `x` and `context` at step `t`, flattened.
+    pub(crate) fn candle_predict(
+        net: &impl Denoiser,
+        x: &[f32],
+        t: usize,
+        context: &[f32],
+        rows: usize,
+    ) -> Vec<f32> {
+        let dev = Device::Cpu;
+        net.predict(
+            &Tensor::from_slice(x, (rows, x.len() / rows), &dev).unwrap(),
+            &Tensor::from_vec(vec![t as f32; rows], rows, &dev).unwrap(),
+            &Tensor::from_slice(context, (rows, context.len() / rows), &dev).unwrap(),
+        )
+        .unwrap()
+        .flatten_all()
+        .unwrap()
+        .to_vec1::<f32>()
+        .unwrap()
+    }
+
+    /// The largest |got - want| / (1 + |want|); the two must have the same length.
+    pub(crate) fn worst_relative(got: &[f32], want: &[f32]) -> f32 {
+        assert_eq!(got.len(), want.len());
+        got.iter()
+            .zip(want)
+            .map(|(a, b)| (a - b).abs() / (1.0 + b.abs()))
+            .fold(0.0f32, f32::max)
+    }
+}

@@ -92,7 +92,8 @@ pub(crate) fn mish(x: f32) -> f32 {
 mod tests {
     #![allow(clippy::expect_used, clippy::unwrap_used)]
     use super::*;
-    use crate::denoiser::{Denoiser, MlpConfig};
+    use crate::denoiser::test_support::{candle_predict, worst_relative};
+    use crate::denoiser::MlpConfig;
     use candle_core::{DType, Device, Tensor};
     use candle_nn::{VarBuilder, VarMap};
 
@@ -135,23 +136,8 @@ mod tests {
                 .collect();
             for t in [0, 17, 255] {
                 let got = packed.predict(&x, t, &ctx, rows);
-                let want = net
-                    .predict(
-                        &Tensor::from_slice(&x, (rows, width), &Device::Cpu).unwrap(),
-                        &Tensor::from_vec(vec![t as f32; rows], rows, &Device::Cpu).unwrap(),
-                        &Tensor::from_slice(&ctx, (rows, context_dim + 1), &Device::Cpu).unwrap(),
-                    )
-                    .unwrap()
-                    .flatten_all()
-                    .unwrap()
-                    .to_vec1::<f32>()
-                    .unwrap();
-                assert_eq!(got.len(), want.len());
-                let worst = got
-                    .iter()
-                    .zip(&want)
-                    .map(|(a, b)| (a - b).abs() / (1.0 + b.abs()))
-                    .fold(0.0f32, f32::max);
+                let want = candle_predict(&net, &x, t, &ctx, rows);
+                let worst = worst_relative(&got, &want);
                 assert!(
                     worst < 1e-5,
                     "linear skip {linear_skip}, rows {rows}, t {t}: relative difference {worst}"

@@ -477,7 +477,7 @@ fn double_in_time(h: &Act) -> Act {
 mod tests {
     #![allow(clippy::expect_used, clippy::unwrap_used)]
     use super::*;
-    use crate::denoiser::Denoiser;
+    use crate::denoiser::test_support::{candle_predict, worst_relative};
     use crate::unet::UNetDenoiser;
     use candle_core::{DType, Device, Tensor};
     use candle_nn::VarBuilder;
@@ -538,24 +538,8 @@ mod tests {
                     .collect();
                 for t in [0, 17, 255] {
                     let got = packed.predict(&x, t, &c, rows);
-                    let dev = Device::Cpu;
-                    let want = net
-                        .predict(
-                            &Tensor::from_slice(&x, (rows, w), &dev).unwrap(),
-                            &Tensor::from_vec(vec![t as f32; rows], rows, &dev).unwrap(),
-                            &Tensor::from_slice(&c, (rows, ctx + 1), &dev).unwrap(),
-                        )
-                        .unwrap()
-                        .flatten_all()
-                        .unwrap()
-                        .to_vec1::<f32>()
-                        .unwrap();
-                    assert_eq!(got.len(), want.len());
-                    let worst = got
-                        .iter()
-                        .zip(&want)
-                        .map(|(a, b)| (a - b).abs() / (1.0 + b.abs()))
-                        .fold(0.0f32, f32::max);
+                    let want = candle_predict(&net, &x, t, &c, rows);
+                    let worst = worst_relative(&got, &want);
                     let scale = want.iter().map(|v| v.abs()).fold(0.0f32, f32::max);
                     assert!(
                         scale > 0.1,

@@ -20,7 +20,7 @@ use crate::dense_layer::DenseLayer as Dense;
 use crate::error::{DiffusionError, Result};
 use crate::packed_mlp::mish;
 use crate::simd_mish;
-use crate::unet::{UNetConfig, LEVELS};
+use crate::unet::{padded_horizon, UNetConfig, LEVELS};
 
 /// Group norm's epsilon, as `UNetDenoiser` builds its norms.
 const NORM_EPS: f32 = 1e-5;
@@ -378,8 +378,7 @@ impl PackedUNet {
     pub(crate) fn predict(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Vec<f32> {
         let mish_cond = self.conditioning(t, context, rows);
         // (rows, horizon, dim) is already (batch x time) rows of channels; zero-pad in time.
-        let m = 1 << (LEVELS - 1);
-        let len = self.horizon.div_ceil(m) * m;
+        let len = padded_horizon(self.horizon);
         let w = self.horizon * self.dim;
         let mut data = vec![0.0; rows * len * self.dim];
         for b in 0..rows {

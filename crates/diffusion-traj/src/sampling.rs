@@ -223,15 +223,6 @@ impl Conditioning {
 }
 
 impl DiffusionModel {
-    /// The trajectories of `request` (data units, horizon * dim values each).
-    ///
-    /// Runs on the calling thread, from a copy of the EMA weights packed outside candle
-    /// (`packed_mlp.rs`, `packed_unet.rs`), with [`SampleRequest::threads`] scoped threads
-    /// for the noise predictions.
-    pub fn sample(&self, request: &SampleRequest<'_>) -> Result<Vec<Vec<f64>>> {
-        self.sample_on_this_thread(request)
-    }
-
     /// The denoiser's noise prediction for `rows` trajectories at step `t` with context rows
     /// `context`, from the packed copy of the EMA network.
     fn predict_noise(
@@ -286,7 +277,12 @@ impl DiffusionModel {
         }
     }
 
-    fn sample_on_this_thread(&self, request: &SampleRequest<'_>) -> Result<Vec<Vec<f64>>> {
+    /// The trajectories of `request` (data units, horizon * dim values each).
+    ///
+    /// Runs on the calling thread, from a copy of the EMA weights packed outside candle
+    /// (`packed_mlp.rs`, `packed_unet.rs`), with [`SampleRequest::threads`] scoped threads
+    /// for the noise predictions.
+    pub fn sample(&self, request: &SampleRequest<'_>) -> Result<Vec<Vec<f64>>> {
         let m = &self.meta;
         request.check(m)?;
         let w = m.horizon * m.dim;

@@ -128,6 +128,12 @@ struct UpLevel {
     up: TimeConv,
 }
 
+/// `horizon` padded to a multiple of 2^(levels - 1), the length the U-Net runs at.
+pub(crate) fn padded_horizon(horizon: usize) -> usize {
+    let m = 1 << (LEVELS - 1);
+    horizon.div_ceil(m) * m
+}
+
 /// (batch, channels, length) -> (batch, channels, 2 length), each step repeated.
 fn double_in_time(h: &Tensor) -> candle_core::Result<Tensor> {
     let (b, c, l) = h.dims3()?;
@@ -222,12 +228,6 @@ impl UNetDenoiser {
             time_embedding: t_dim,
         })
     }
-
-    /// The horizon padded to a multiple of 2^(levels - 1).
-    fn padded(&self) -> usize {
-        let m = 1 << (LEVELS - 1);
-        self.horizon.div_ceil(m) * m
-    }
 }
 
 impl Denoiser for UNetDenoiser {
@@ -243,7 +243,7 @@ impl Denoiser for UNetDenoiser {
             .to_dtype(DType::F32)?
             .reshape((b, self.horizon, self.dim))?
             .transpose(1, 2)?;
-        let pad = self.padded() - self.horizon;
+        let pad = padded_horizon(self.horizon) - self.horizon;
         if pad > 0 {
             h = h.pad_with_zeros(2, 0, pad)?;
         }

@@ -52,7 +52,7 @@ impl DenseLayer {
         // The bias is added by a function compiled for the CPU's SIMD (pulp), which also
         // leaves the vector registers' upper halves clean on return: faer's kernels leave them
         // in use, and then every scalar float instruction after them (the Mish and norm loops
-        // of a sampler) ran about 12 times slower on this project's machine.
+        // of a sampler) ran many times slower (measured in the `matmul` bench; docs/RESULTS.md).
         self.arch.dispatch(AddBias {
             out: &mut out,
             bias: &self.bias,

@@ -1,7 +1,7 @@
 //! Mish, x tanh(softplus(x)), over SIMD vectors (pulp), for the packed U-Net's conv blocks.
 //!
-//! libm's `expf` is one call per value; the U-Net's sampler applies Mish to about 3 M values
-//! per DDIM-16 call at d = 32, and those calls were a third of its time. Here e^x is computed
+//! libm's `expf` is one call per value, and the U-Net's sampler applies Mish to every
+//! activation of every conv block (its cost is in docs/RESULTS.md, "Compute"). Here e^x is computed
 //! in the vectors: x log2(e) is split into an integer n (rounded by adding and subtracting
 //! 1.5 * 2^23) and a remainder r in [-ln2 / 2, ln2 / 2], e^r by its Taylor polynomial of
 //! degree 7 (relative error under 2e-8 on that range), and 2^n by writing n + 127 into the

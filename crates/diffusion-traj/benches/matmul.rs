@@ -1,10 +1,10 @@
-//! The MLP sampler's matrix products: the hand-written [`PackedLinear`] kernel against faer's
-//! matmul (one thread, and two) on the same weights, in one run. The layers are those of the
-//! default MLP (hidden 256, 3 residual layers, time embedding 64) at the reference shape
-//! (13 x 37 = 481 values, context 1): 547 -> 256, 3 x 256 -> 256, 256 -> 481, for a batch of
-//! 16 and of 32 candidates. Each variant runs the five products with their biases, and no
-//! activations; faer writes into buffers allocated once, the kernel allocates its outputs.
-//! The decision this bench backs is in docs/ARCHITECTURE.md ("faer, and the MLP kernel").
+//! The MLP sampler's matrix products on faer's matmul, on one thread and on two. The layers
+//! are those of the default MLP (hidden 256, 3 residual layers, time embedding 64) at the
+//! reference shape (13 x 37 = 481 values, context 1): 547 -> 256, 3 x 256 -> 256, 256 -> 481,
+//! for a batch of 16 and of 32 candidates. Each variant runs the five products with their
+//! biases (added in SIMD, as `DenseLayer` adds them), and no activations, into buffers
+//! allocated once. The hand-written kernel this replaced, and the run that chose faer, are in
+//! docs/ARCHITECTURE.md ("faer, and the MLP kernel").
 //!
 //! A second group times one faer product followed by a scalar Mish over its output (the
 //! U-Net's first convolution at 16 candidates: 256 rows, 3 x 37 -> 32), with the bias added by
@@ -14,7 +14,6 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use diffusion_traj::PackedLinear;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, Par};
 
@@ -22,7 +21,6 @@ use faer::{Accum, Mat, Par};
 const LAYERS: [(usize, usize); 5] = [(547, 256), (256, 256), (256, 256), (256, 256), (256, 481)];
 
 struct Layer {
-    packed: PackedLinear,
     /// W^T, inputs x outputs, for faer.
     wt: Mat<f32>,
     bias: Vec<f32>,
@@ -39,44 +37,59 @@ fn layers() -> Vec<Layer> {
             let bias: Vec<f32> = (0..outputs)
                 .map(|o| (o as f32 * 0.1).cos() * 0.01)
                 .collect();
-            let packed = PackedLinear::from_row_major(&weights, outputs, inputs, &bias).unwrap();
             let wt = Mat::from_fn(inputs, outputs, |k, o| weights[o * inputs + k]);
-            Layer { packed, wt, bias }
+            Layer { wt, bias }
         })
         .collect()
 }
 
-fn packed_forward(layers: &[Layer], x: &[f32], rows: usize) -> Vec<f32> {
-    let mut h = x.to_vec();
+/// The five products by a plain triple loop in f64, as a reference.
+fn reference_forward(layers: &[Layer], x: &[f32], rows: usize) -> Vec<f64> {
+    let mut h: Vec<f64> = x.iter().map(|v| f64::from(*v)).collect();
     for layer in layers {
-        h = layer.packed.forward(&h, rows).unwrap();
+        let (inputs, outputs) = (layer.wt.nrows(), layer.wt.ncols());
+        let mut y = vec![0.0; rows * outputs];
+        for r in 0..rows {
+            for o in 0..outputs {
+                y[r * outputs + o] = f64::from(layer.bias[o])
+                    + (0..inputs)
+                        .map(|k| h[r * inputs + k] * f64::from(layer.wt[(k, o)]))
+                        .sum::<f64>();
+            }
+        }
+        h = y;
     }
     h
 }
 
-fn faer_forward(layers: &[Layer], x: &Mat<f32>, buffers: &mut [Mat<f32>], par: Par) {
+fn faer_forward(
+    layers: &[Layer],
+    x: &Mat<f32>,
+    buffers: &mut [Vec<f32>],
+    rows: usize,
+    par: Par,
+    arch: pulp::Arch,
+) {
     for (l, layer) in layers.iter().enumerate() {
         let (done, rest) = buffers.split_at_mut(l);
         let out = &mut rest[0];
         let input = if l == 0 {
             x.as_ref()
         } else {
-            done[l - 1].as_ref()
+            faer::MatRef::from_row_major_slice(&done[l - 1], rows, layer.wt.nrows())
         };
         matmul(
-            out.as_mut(),
+            faer::MatMut::from_row_major_slice_mut(out, rows, layer.wt.ncols()),
             Accum::Replace,
             input,
             layer.wt.as_ref(),
             1.0,
             par,
         );
-        for j in 0..out.ncols() {
-            let b = layer.bias[j];
-            for i in 0..out.nrows() {
-                out[(i, j)] += b;
-            }
-        }
+        arch.dispatch(AddBias {
+            out,
+            bias: &layer.bias,
+        });
     }
 }
 
@@ -88,29 +101,32 @@ fn bench(c: &mut Criterion) {
             .map(|i| (i as f32 * 0.37).sin())
             .collect();
         let xm = Mat::from_fn(rows, LAYERS[0].0, |i, k| x[i * LAYERS[0].0 + k]);
-        let mut buffers: Vec<Mat<f32>> = LAYERS.iter().map(|&(_, o)| Mat::zeros(rows, o)).collect();
-        // The two compute the same thing.
-        let want = packed_forward(&layers, &x, rows);
-        faer_forward(&layers, &xm, &mut buffers, Par::Seq);
+        let mut buffers: Vec<Vec<f32>> = LAYERS.iter().map(|&(_, o)| vec![0.0; rows * o]).collect();
+        let arch = pulp::Arch::new();
+        // faer computes the products (against an f64 reference).
+        let want = reference_forward(&layers, &x, rows);
+        faer_forward(&layers, &xm, &mut buffers, rows, Par::Seq, arch);
         let got = buffers.last().unwrap();
-        let worst = (0..rows)
-            .flat_map(|i| (0..got.ncols()).map(move |j| (i, j)))
-            .map(|(i, j)| (got[(i, j)] - want[i * got.ncols() + j]).abs())
-            .fold(0.0f32, f32::max);
-        println!("rows {rows}: faer and the kernel differ by at most {worst:e}");
-        assert!(worst < 1e-3, "faer and the kernel differ by {worst}");
+        let worst = got
+            .iter()
+            .zip(&want)
+            .map(|(g, w)| (f64::from(*g) - w).abs())
+            .fold(0.0f64, f64::max);
+        println!("rows {rows}: faer and the f64 reference differ by at most {worst:e}");
+        assert!(worst < 1e-3, "faer and the reference differ by {worst}");
 
         group.bench_with_input(
-            BenchmarkId::new("packed kernel", rows),
+            BenchmarkId::new("faer, 1 thread", rows),
             &rows,
-            |b, &rows| b.iter(|| packed_forward(&layers, &x, rows)),
+            |b, &rows| b.iter(|| faer_forward(&layers, &xm, &mut buffers, rows, Par::Seq, arch)),
         );
-        group.bench_with_input(BenchmarkId::new("faer, 1 thread", rows), &rows, |b, _| {
-            b.iter(|| faer_forward(&layers, &xm, &mut buffers, Par::Seq))
-        });
-        group.bench_with_input(BenchmarkId::new("faer, 2 threads", rows), &rows, |b, _| {
-            b.iter(|| faer_forward(&layers, &xm, &mut buffers, Par::rayon(2)))
-        });
+        group.bench_with_input(
+            BenchmarkId::new("faer, 2 threads", rows),
+            &rows,
+            |b, &rows| {
+                b.iter(|| faer_forward(&layers, &xm, &mut buffers, rows, Par::rayon(2), arch))
+            },
+        );
     }
     group.finish();
 }

@@ -1,12 +1,15 @@
 //! [`DenseLayer`]: one f32 linear layer, y = x W^T + b, on faer's matmul, for the packed
-//! samplers (`packed_unet.rs`).
+//! samplers (`packed_mlp.rs`, `packed_unet.rs`).
 //!
 //! The product runs on one thread: sampling is already spread over the cores by a campaign's
 //! trials, and at these sizes a second thread gains little (the `matmul` bench).
 
+use candle_nn::Linear;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use pulp::{Arch, Simd, WithSimd};
+
+use crate::error::Result;
 
 /// One linear layer, y = x W^T + b, with W^T (inputs x outputs) held for faer.
 #[derive(Debug)]
@@ -24,6 +27,18 @@ impl DenseLayer {
             bias,
             arch: Arch::new(),
         }
+    }
+
+    /// A copy of a candle layer's weight and bias (a zero bias if it has none).
+    pub(crate) fn from_candle(layer: &Linear) -> Result<Self> {
+        let w = layer.weight().to_vec2::<f32>()?;
+        let outputs = w.len();
+        let inputs = w.first().map_or(0, Vec::len);
+        let bias = match layer.bias() {
+            Some(b) => b.to_vec1::<f32>()?,
+            None => vec![0.0; outputs],
+        };
+        Ok(Self::new(&w.concat(), outputs, inputs, bias))
     }
 
     /// Inputs per row.

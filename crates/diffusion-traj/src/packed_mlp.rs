@@ -3,23 +3,28 @@
 //! Sampling runs the same small network 16 or more times on a batch of 16 to 32 rows. candle
 //! pays for it in ways that have nothing to do with the arithmetic: four elementwise passes,
 //! each with its own allocation, for every Mish (exp, +1, log, tanh), and a thread-count
-//! lookup per operation. Here the EMA weights are copied once into [`PackedLinear`] layers
-//! and Mish takes one exponential. The result matches candle's forward to float rounding (tested).
+//! lookup per operation. Here the EMA weights are copied once into [`DenseLayer`]s (faer's
+//! matmul, one thread) and Mish runs in SIMD vectors (`simd_mish.rs`). The result matches
+//! candle's forward to float rounding (tested).
+
+use pulp::Arch;
 
 use crate::denoiser::MlpDenoiser;
+use crate::dense_layer::DenseLayer;
 use crate::error::Result;
-use crate::packed_linear::PackedLinear;
+use crate::simd_mish;
 
-/// The MLP of [`MlpDenoiser`] with its weights packed for sampling.
+/// The MLP of [`MlpDenoiser`] with its weights copied for sampling.
 #[derive(Debug)]
 pub(crate) struct PackedMlp {
-    input: PackedLinear,
-    hidden: Vec<PackedLinear>,
-    output: PackedLinear,
+    input: DenseLayer,
+    hidden: Vec<DenseLayer>,
+    output: DenseLayer,
     /// The linear skip from the noisy trajectory to the output, if the MLP has one.
-    skip: Option<PackedLinear>,
+    skip: Option<DenseLayer>,
     /// The sinusoidal embedding's frequencies (its half size).
     freqs: Vec<f32>,
+    arch: Arch,
 }
 
 impl PackedMlp {
@@ -27,14 +32,15 @@ impl PackedMlp {
     pub(crate) fn new(net: &MlpDenoiser) -> Result<Self> {
         let (input, hidden, output, skip, time_embedding) = net.layers();
         Ok(Self {
-            input: PackedLinear::from_candle(input)?,
+            input: DenseLayer::from_candle(input)?,
             hidden: hidden
                 .iter()
-                .map(PackedLinear::from_candle)
+                .map(DenseLayer::from_candle)
                 .collect::<Result<_>>()?,
-            output: PackedLinear::from_candle(output)?,
-            skip: skip.map(PackedLinear::from_candle).transpose()?,
+            output: DenseLayer::from_candle(output)?,
+            skip: skip.map(DenseLayer::from_candle).transpose()?,
             freqs: crate::denoiser::sinusoidal_frequencies(time_embedding),
+            arch: Arch::new(),
         })
     }
 
@@ -52,40 +58,19 @@ impl PackedMlp {
             input.extend(args.iter().map(|a| a.cos()));
             input.extend_from_slice(&context[r * ctx..(r + 1) * ctx]);
         }
-        let mut h = self.linear(&self.input, &input, rows);
-        h.iter_mut().for_each(|v| *v = mish(*v));
+        let mut h = self.input.forward(&input, rows);
+        simd_mish::mish_in_place(self.arch, &mut h);
         for layer in &self.hidden {
-            let y = self.linear(layer, &h, rows);
-            h.iter_mut().zip(y).for_each(|(h, y)| *h += mish(y));
+            let y = layer.forward(&h, rows);
+            simd_mish::add_mish(self.arch, &mut h, &y);
         }
-        let mut out = self.linear(&self.output, &h, rows);
+        let mut out = self.output.forward(&h, rows);
         if let Some(skip) = &self.skip {
-            let y = self.linear(skip, &x[..rows * width], rows);
+            let y = skip.forward(&x[..rows * width], rows);
             out.iter_mut().zip(y).for_each(|(o, y)| *o += y);
         }
         out
     }
-
-    fn linear(&self, layer: &PackedLinear, x: &[f32], rows: usize) -> Vec<f32> {
-        layer.forward_unchecked(x, rows)
-    }
-}
-
-/// Mish, x tanh(softplus(x)), with one exponential: with n = e^x,
-/// tanh(ln(1 + n)) = n (n + 2) / (n (n + 2) + 2).
-#[inline]
-pub(crate) fn mish(x: f32) -> f32 {
-    if x > 20.0 {
-        // tanh(softplus(20)) is 1 to f32 precision (and n^2 would overflow past 44).
-        return x;
-    }
-    if x < -30.0 {
-        // |mish(-30)| < 3e-12, and e^x would underflow past -87 into libm's slow error path.
-        return 0.0;
-    }
-    let n = x.exp();
-    let m = n * (n + 2.0);
-    x * m / (m + 2.0)
 }
 
 #[cfg(test)]
@@ -143,19 +128,6 @@ mod tests {
                     "linear skip {linear_skip}, rows {rows}, t {t}: relative difference {worst}"
                 );
             }
-        }
-    }
-
-    #[test]
-    fn mish_matches_its_definition() {
-        for i in -400..=400 {
-            let x = i as f32 * 0.1;
-            let want = f64::from(x) * (f64::from(x).exp().ln_1p()).tanh();
-            let got = f64::from(mish(x));
-            assert!(
-                (got - want).abs() <= 1e-6 * (1.0 + want.abs()),
-                "mish({x}) = {got}, expected {want}"
-            );
         }
     }
 }

@@ -18,7 +18,6 @@ use pulp::{Arch, Simd, WithSimd};
 use crate::denoiser::sinusoidal_frequencies;
 use crate::dense_layer::DenseLayer as Dense;
 use crate::error::{DiffusionError, Result};
-use crate::packed_mlp::mish;
 use crate::simd_mish;
 use crate::unet::{padded_horizon, UNetConfig, LEVELS};
 
@@ -146,7 +145,7 @@ impl WithSimd for AffineMish<'_> {
                 *v = simd_mish::mish(simd, simd.mul_add_e_f32s(*v, *s, *o));
             }
             for ((v, s), o) in tail.iter_mut().zip(scale_tail).zip(shift_tail) {
-                *v = mish(*v * s + o);
+                *v = simd_mish::mish_scalar(*v * s + o);
             }
         }
     }
@@ -429,7 +428,9 @@ impl PackedUNet {
             .chain(args.iter().map(|a| a.cos()))
             .collect();
         let mut hidden = self.time_in.forward(&emb, 1);
-        hidden.iter_mut().for_each(|v| *v = mish(*v));
+        hidden
+            .iter_mut()
+            .for_each(|v| *v = simd_mish::mish_scalar(*v));
         let emb = self.time_out.forward(&hidden, 1);
         let ctx = context.len() / rows.max(1);
         let mut cond = Vec::with_capacity(rows * (emb.len() + ctx));
@@ -437,7 +438,8 @@ impl PackedUNet {
             cond.extend_from_slice(&emb);
             cond.extend_from_slice(&context[r * ctx..(r + 1) * ctx]);
         }
-        cond.iter_mut().for_each(|v| *v = mish(*v));
+        cond.iter_mut()
+            .for_each(|v| *v = simd_mish::mish_scalar(*v));
         cond
     }
 }

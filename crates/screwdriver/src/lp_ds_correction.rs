@@ -252,10 +252,12 @@ impl LpDsCorrector {
         if gravity.is_some() {
             lp_config.wrench_space = grasp_lp::WrenchSpace::Spatial;
         }
-        if lp_config.max_normal_force != self.lp.config().max_normal_force
-            || lp_config.wrench_space != self.lp.config().wrench_space
-        {
+        // A new wrench space is a new problem; a new force limit only moves the bound of
+        // LP's normal-force constraint (paper Eq. 18), updated in place.
+        if lp_config.wrench_space != self.lp.config().wrench_space {
             self.lp = MarginSolver::new(lp_config)?;
+        } else if lp_config.max_normal_force != self.lp.config().max_normal_force {
+            self.lp.set_max_normal_force(lp_config.max_normal_force)?;
         }
         let touching: Vec<usize> = (0..3)
             .filter(|&f| gaps[f].gap < self.config.contact_gap_m)

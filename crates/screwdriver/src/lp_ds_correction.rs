@@ -252,7 +252,7 @@ impl LpDsCorrector {
         if gravity.is_some() {
             lp_config.wrench_space = grasp_lp::WrenchSpace::Spatial;
         }
-        // A new wrench space is a new problem; a new force limit only moves the bound of
+        // A new wrench space is a new problem; a new force limit only moves the bound of the
         // LP's normal-force constraint (paper Eq. 18), updated in place.
         if lp_config.wrench_space != self.lp.config().wrench_space {
             self.lp = MarginSolver::new(lp_config)?;

@@ -7,8 +7,8 @@ Reads DIR/trials.jsonl of each (a campaign directory of `screwdriver experiment`
 a Markdown table: turned in A and in B (rad, minus the final yaw change), the mean of the
 per-trial differences B - A with its 95% paired bootstrap interval (the trials resampled
 4,000 times, seeded, so a re-run prints the same), the share of trials where B turned
-farther, the drop rates, the contacts held in B, and the jerk (mean |third difference| of
-the hand joints) in A and B, as `report` computes them. Only trials present in both are
+farther, the drop rates, the contacts held, the jerk (mean |third difference| of the hand
+joints) and the median correction time per step (ms) in A and B, as `report` computes them. Only trials present in both are
 paired; the count is printed.
 """
 import json
@@ -48,6 +48,18 @@ def contact_share(e):
     return sum(sum(s["contacts_held"]) for s in e["steps"]) / n if n else 0.0
 
 
+def median(v):
+    v = sorted(v)
+    n = len(v)
+    if n == 0:
+        return float("nan")
+    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+
+
+def correction_ms(es):
+    return median([s["ms"]["correction"] for e in es for s in e["steps"]])
+
+
 def mean(v):
     return sum(v) / len(v) if v else float("nan")
 
@@ -65,8 +77,8 @@ def main():
     a, b = episodes(sys.argv[1]), episodes(sys.argv[2])
     methods = sys.argv[3].split(",") if len(sys.argv) == 4 else [m for m in a if m in b]
     print(f"A = {sys.argv[1]}, B = {sys.argv[2]}\n")
-    print("| method | trials | turned: A / B | B - A (paired 95% CI) | B wins | drops: A / B | contacts held: B | jerk: A / B |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| method | trials | turned: A / B | B - A (paired 95% CI) | B wins | drops: A / B | contacts held: A / B | jerk: A / B | correction ms/step: A / B |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for m in methods:
         if m not in a or m not in b:
             sys.exit(f"method {m} is not in both campaigns")
@@ -79,8 +91,10 @@ def main():
         print(
             f"| {m} | {len(trials)} | {mean([turned(e) for e in ea]):.3f} / {mean([turned(e) for e in eb]):.3f} "
             f"| {mean(diffs):+.3f} ({lo:+.3f}, {hi:+.3f}) | {100 * wins:.1f}% "
-            f"| {drops(ea):.1f}% / {drops(eb):.1f}% | {100 * mean([contact_share(e) for e in eb]):.1f}% "
-            f"| {mean([jerk(e) for e in ea]):.4f} / {mean([jerk(e) for e in eb]):.4f} |"
+            f"| {drops(ea):.1f}% / {drops(eb):.1f}% "
+            f"| {100 * mean([contact_share(e) for e in ea]):.1f}% / {100 * mean([contact_share(e) for e in eb]):.1f}% "
+            f"| {mean([jerk(e) for e in ea]):.4f} / {mean([jerk(e) for e in eb]):.4f} "
+            f"| {correction_ms(ea):.2f} / {correction_ms(eb):.2f} |"
         )
 
 

@@ -11,6 +11,37 @@ use pulp::{Arch, Simd, WithSimd};
 
 use crate::error::Result;
 
+/// Trajectories the packed samplers compute together. A batch runs in blocks of this many,
+/// the last padded with zero trajectories, so that a trajectory's prediction does not depend
+/// on how many are computed with it: faer's product takes another path, with another
+/// rounding, for another row count, and a sampler's thread split (`SampleRequest::threads`)
+/// must give the same samples to the bit. 16 is the planner's candidate count, which then
+/// runs as one block.
+pub(crate) const ROW_BLOCK: usize = 16;
+
+/// `predict` over the `rows` trajectories of `x` (`width` values each) and `context` (the
+/// same number of values each), in blocks of exactly [`ROW_BLOCK`], the last padded with
+/// zeros; `predict` returns `width` values per trajectory of its block. The outputs in order.
+pub(crate) fn in_row_blocks(
+    x: &[f32],
+    context: &[f32],
+    rows: usize,
+    predict: impl Fn(&[f32], &[f32]) -> Vec<f32>,
+) -> Vec<f32> {
+    let rows_max = rows.max(1);
+    let (width, ctx) = (x.len() / rows_max, context.len() / rows_max);
+    let mut out = Vec::with_capacity(rows * width);
+    for start in (0..rows).step_by(ROW_BLOCK) {
+        let n = ROW_BLOCK.min(rows - start);
+        let mut xb = x[start * width..(start + n) * width].to_vec();
+        let mut cb = context[start * ctx..(start + n) * ctx].to_vec();
+        xb.resize(ROW_BLOCK * width, 0.0);
+        cb.resize(ROW_BLOCK * ctx, 0.0);
+        out.extend_from_slice(&predict(&xb, &cb)[..n * width]);
+    }
+    out
+}
+
 /// One linear layer, y = x W^T + b, with W^T (inputs x outputs) held for faer.
 #[derive(Debug)]
 pub(crate) struct DenseLayer {

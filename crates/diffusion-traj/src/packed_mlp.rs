@@ -10,7 +10,7 @@
 use pulp::Arch;
 
 use crate::denoiser::MlpDenoiser;
-use crate::dense_layer::DenseLayer;
+use crate::dense_layer::{in_row_blocks, DenseLayer, ROW_BLOCK};
 use crate::error::Result;
 use crate::simd_mish;
 
@@ -45,10 +45,17 @@ impl PackedMlp {
     }
 
     /// The predicted noise for `rows` trajectories `x` (rows x width, normalised) at step `t`
-    /// with context rows `context` (rows x (context_dim + 1)), as rows x width.
+    /// with context rows `context` (rows x (context_dim + 1)), as rows x width; computed in
+    /// blocks of [`ROW_BLOCK`] rows, so a row's prediction is the same whatever rows are
+    /// computed with it.
     pub(crate) fn predict(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Vec<f32> {
-        let width = self.output.outputs();
         let ctx = context.len() / rows.max(1);
+        in_row_blocks(x, context, rows, |x, c| self.predict_block(x, t, c, ctx))
+    }
+
+    /// [`Self::predict`] for exactly [`ROW_BLOCK`] rows with `ctx` context values each.
+    fn predict_block(&self, x: &[f32], t: usize, context: &[f32], ctx: usize) -> Vec<f32> {
+        let (width, rows) = (self.output.outputs(), ROW_BLOCK);
         // [x, sin(t f), cos(t f), context], as MlpDenoiser::predict concatenates them.
         let mut input = Vec::with_capacity(rows * self.input.inputs());
         let args: Vec<f32> = self.freqs.iter().map(|f| t as f32 * f).collect();
@@ -81,6 +88,42 @@ mod tests {
     use crate::denoiser::MlpConfig;
     use candle_core::{DType, Device, Tensor};
     use candle_nn::{VarBuilder, VarMap};
+
+    #[test]
+    fn a_rows_prediction_does_not_depend_on_the_rows_beside_it() {
+        let (width, context_dim) = (37, 3);
+        let config = MlpConfig {
+            hidden: 64,
+            layers: 2,
+            time_embedding: 16,
+            linear_skip: true,
+        };
+        let vars = VarMap::new();
+        let vb = VarBuilder::from_varmap(&vars, DType::F32, &Device::Cpu);
+        let net = MlpDenoiser::new(&config, width, context_dim, vb).unwrap();
+        let packed = PackedMlp::new(&net).unwrap();
+        let rows = 2 * ROW_BLOCK + 3;
+        let x: Vec<f32> = (0..rows * width).map(|i| (i as f32 * 0.37).sin()).collect();
+        let ctx: Vec<f32> = (0..rows * (context_dim + 1))
+            .map(|i| (i as f32 * 0.11).cos())
+            .collect();
+        let all = packed.predict(&x, 9, &ctx, rows);
+        // Shares of 1, 5, 6 and 16 rows, as a thread split cuts them: equal to the bit.
+        for share in [1, 5, 6, ROW_BLOCK] {
+            let mut parts = Vec::new();
+            for start in (0..rows).step_by(share) {
+                let n = share.min(rows - start);
+                let c = context_dim + 1;
+                parts.extend(packed.predict(
+                    &x[start * width..(start + n) * width],
+                    9,
+                    &ctx[start * c..(start + n) * c],
+                    n,
+                ));
+            }
+            assert_eq!(parts, all, "shares of {share} rows");
+        }
+    }
 
     #[test]
     fn packed_forward_matches_candles_forward() {

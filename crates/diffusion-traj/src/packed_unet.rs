@@ -16,7 +16,7 @@ use candle_nn::VarMap;
 use pulp::{Arch, Simd, WithSimd};
 
 use crate::denoiser::sinusoidal_frequencies;
-use crate::dense_layer::DenseLayer as Dense;
+use crate::dense_layer::{in_row_blocks, DenseLayer as Dense, ROW_BLOCK};
 use crate::error::{DiffusionError, Result};
 use crate::simd_mish;
 use crate::unet::{padded_horizon, UNetConfig, LEVELS};
@@ -373,8 +373,16 @@ impl PackedUNet {
 
     /// The predicted noise for `rows` trajectories `x` (rows x horizon * dim, normalised) at
     /// step `t` with context rows `context` (rows x (context_dim + 1)), as in
-    /// `UNetDenoiser::predict`.
+    /// `UNetDenoiser::predict`; computed in blocks of [`ROW_BLOCK`] trajectories, so a
+    /// trajectory's prediction is the same whatever trajectories are computed with it.
     pub(crate) fn predict(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Vec<f32> {
+        in_row_blocks(x, context, rows, |x, c| {
+            self.predict_block(x, t, c, ROW_BLOCK)
+        })
+    }
+
+    /// [`Self::predict`] for `rows` trajectories computed together.
+    fn predict_block(&self, x: &[f32], t: usize, context: &[f32], rows: usize) -> Vec<f32> {
         let mish_cond = self.conditioning(t, context, rows);
         // (rows, horizon, dim) is already (batch x time) rows of channels; zero-pad in time.
         let len = padded_horizon(self.horizon);

@@ -15,6 +15,8 @@ import json
 import random
 import sys
 
+from campaign_figures import mean, median, turned
+
 
 def episodes(directory):
     """{method: {trial: episode}} of a campaign directory."""
@@ -27,10 +29,6 @@ def episodes(directory):
             for e in t["episodes"]:
                 out.setdefault(e["method"], {})[t["trial"]] = e
     return out
-
-
-def turned(e):
-    return -e["final_yaw_change"]
 
 
 def jerk(e):
@@ -48,20 +46,8 @@ def contact_share(e):
     return sum(sum(s["contacts_held"]) for s in e["steps"]) / n if n else 0.0
 
 
-def median(v):
-    v = sorted(v)
-    n = len(v)
-    if n == 0:
-        return float("nan")
-    return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
-
-
 def correction_ms(es):
     return median([s["ms"]["correction"] for e in es for s in e["steps"]])
-
-
-def mean(v):
-    return sum(v) / len(v) if v else float("nan")
 
 
 def paired_ci95(diffs, seed=11, resamples=4000):

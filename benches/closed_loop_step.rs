@@ -1,21 +1,24 @@
 //! One closed-loop step's computation on a recorded step (simulation and rendering excluded):
 //! perception (back-projection + tracking registration), planning (16 candidates, DDIM 16),
-//! and each correction.
+//! and the projection and LP + DS corrections, each the built-in method's own correction
+//! ([`screwdriver::Method::correction`]) on the step's context.
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use hand_sim::{CameraConfig, DepthCamera, InitialState, Simulator, TaskLayout, HAND_TASK_DOF};
+use hand_sim::{CameraConfig, DepthCamera, InitialState, Simulator};
+use screwdriver::methods::built_in_named;
 use screwdriver::{
-    default_model_dir, DiffusionPlanner, HandContactModel, LoopConfig, LpDsCorrector, LpDsInput,
-    Planner, PlannerConfig, PoseTracker, ProjectionCorrector, TaskAssets,
+    measured_state, task_model_dir, DiffusionPlanner, LoopConfig, Planner, PlannerConfig,
+    PoseTracker, StepContext, Task, TaskAssets,
 };
 
 fn bench(c: &mut Criterion) {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).expect("assets");
-    let planner =
-        DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).expect("model");
+    let planner = DiffusionPlanner::load(&task_model_dir(Task::Turn), PlannerConfig::default())
+        .expect("model");
     let config = LoopConfig::default();
-    // Record a step: a settled random grasp, one second held, then the camera's images.
+    let stage = config.stages(3)[0];
+    // Record a step: a settled random grasp, then the camera's images and the first estimate.
     let mut world = assets.world().expect("world");
     world
         .reset(&InitialState::random(3, &assets.grasp))
@@ -28,38 +31,31 @@ fn bench(c: &mut Criterion) {
     .expect("tracker");
     let mut camera = DepthCamera::new(CameraConfig::default()).expect("camera");
     let (depth, seg) = camera.render(&world.render_primitives());
-    let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");
-    let (_, rpy0) = tracker.register(&cloud).expect("first estimate");
-    let mut q = world.state().q;
-    q[TaskLayout::ROLL] = rpy0[0];
-    q[TaskLayout::PITCH] = rpy0[1];
-    q[TaskLayout::YAW] = rpy0[2];
-    q[TaskLayout::CAP] = 0.0;
-    let plan = planner.plan(&q, 0).expect("plan");
-    let action = plan.rows[0].action;
-    let mut planned = [0.0; HAND_TASK_DOF];
-    for i in 0..HAND_TASK_DOF {
-        planned[i] = q[i] + action[i];
-    }
-    let contacts = world.contacts();
-    let centroid = cloud.centroid().expect("centroid");
-    let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-    let projection_model = HandContactModel::new(&assets.model, &assets.composite)
-        .one_sided()
-        .pressing(config.press_depth_m)
-        .expect("depth");
-    let projector = ProjectionCorrector::new(config.projector.clone()).expect("projector");
-    let mut lp_ds = LpDsCorrector::new(config.lp_ds.clone()).expect("lp-ds");
-
-    let input = LpDsInput {
+    let observation = tracker.observe(&world).expect("first estimate");
+    let truth = world.state();
+    let q = measured_state(&truth, &observation);
+    let plan = planner.plan(&q, &stage, 0).expect("plan");
+    let ctx = StepContext {
+        t: 0,
+        steps: stage.steps,
+        stage: &stage,
+        step_secs: config.step_secs,
         q: &q,
-        planned: &planned,
-        commanded: &world.commanded_targets(),
-        report: &contacts,
-        reference_point: centroid,
-        duration_secs: 1.0,
-        held: [true; 3],
+        origin: config.execution.origin(&q, plan.rows.first()),
+        action: plan.rows[0].action,
+        plan: Some(&plan),
+        observation: &observation,
+        stage_yaw0: q[hand_sim::TaskLayout::YAW],
+        truth: &truth,
+        true_stage_yaw0: truth.q[hand_sim::TaskLayout::YAW],
+        world: &world,
     };
+    let correction = |name: &str| {
+        built_in_named(name)
+            .and_then(|m| m.correction(&assets, &config))
+            .expect("correction")
+    };
+    let (mut projection, mut lp_ds) = (correction("projection"), correction("lp-ds"));
     let mut g = c.benchmark_group("closed_loop_step");
     g.sample_size(20);
     g.bench_function("perception (cloud + tracking registration)", |b| {
@@ -69,38 +65,26 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.bench_function("plan (16 candidates, DDIM 16)", |b| {
-        b.iter(|| planner.plan(&q, 0).expect("plan"))
+        b.iter(|| planner.plan(&q, &stage, 0).expect("plan"))
     });
     g.bench_function("projection correction (gradient descent)", |b| {
-        b.iter(|| {
-            projector
-                .correct_plan(&projection_model, &q, &action)
-                .expect("projection")
-        })
+        b.iter(|| projection.correct(&ctx).expect("projection"))
     });
     g.bench_function("lp-ds correction (LP + attractors + 50 Hz DS)", |b| {
-        b.iter(|| {
-            lp_ds
-                .correct(&assets.model, &contact_model, &input)
-                .expect("lp-ds")
-        })
+        b.iter(|| lp_ds.correct(&ctx).expect("lp-ds"))
     });
     g.bench_function("projection step (perception + projection)", |b| {
         b.iter(|| {
             let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");
             tracker.register(&cloud).expect("estimate");
-            projector
-                .correct_plan(&projection_model, &q, &action)
-                .expect("projection")
+            projection.correct(&ctx).expect("projection")
         })
     });
     g.bench_function("lp-ds step (perception + LP + DS)", |b| {
         b.iter(|| {
             let cloud = tracker.segmented_cloud(&depth, &seg).expect("cloud");
             tracker.register(&cloud).expect("estimate");
-            lp_ds
-                .correct(&assets.model, &contact_model, &input)
-                .expect("lp-ds")
+            lp_ds.correct(&ctx).expect("lp-ds")
         })
     });
     g.finish();

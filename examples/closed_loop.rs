@@ -6,21 +6,23 @@
 //! `cargo run --release --example closed_loop -- [METHOD] [SEED] [STEPS]` (default lp-ds, 0,
 //! 12; methods: baseline, projection, lp-ds, both, upright, tracking, expert).
 
-use dexterous::task::{default_model_dir, ClosedLoop, DiffusionPlanner, LoopConfig, Method};
-use dexterous::task::{PlannerConfig, TaskAssets};
+use dexterous::task::methods::built_in_named;
+use dexterous::task::{task_model_dir, ClosedLoop, DiffusionPlanner, LoopConfig, RunOptions};
+use dexterous::task::{PlannerConfig, Seeds, Task, TaskAssets};
 
 fn main() -> anyhow::Result<()> {
     let arg = |i: usize| std::env::args().nth(i);
-    let method: Method = arg(1).as_deref().unwrap_or("lp-ds").parse()?;
+    let method = built_in_named(arg(1).as_deref().unwrap_or("lp-ds"))?;
     let seed: u64 = arg(2).map_or(Ok(0), |s| s.parse())?;
     let steps: usize = arg(3).map_or(Ok(12), |s| s.parse())?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
-    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default())?;
+    let planner = DiffusionPlanner::load(&task_model_dir(Task::Turn), PlannerConfig::default())?;
     let config = LoopConfig {
         steps,
         ..LoopConfig::default()
     };
-    let episode = ClosedLoop::new(&assets, &planner, config).run(method, seed, seed)?;
+    let closed_loop = ClosedLoop::new(&assets, &planner, config);
+    let episode = closed_loop.run(&method, Seeds::same(seed), RunOptions::default())?;
     println!("{method}, seed {seed}: step, true yaw, estimated yaw, turned this step (rad), fingertips touching, ms of perception + plan + correction");
     for s in &episode.steps {
         let touching = s.contacts_held.iter().filter(|&&c| c).count();

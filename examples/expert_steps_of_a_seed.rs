@@ -2,9 +2,8 @@
 //!
 //! `cargo run --release --example expert_steps_of_a_seed -- SEED`
 
-use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout};
-use screwdriver::{expert_step, ExpertConfig, HandContactModel, TaskAssets};
+use screwdriver::{ExpertConfig, HandContactModel, StageStep, StagedExpert, Task, TaskAssets};
 
 fn main() -> anyhow::Result<()> {
     let seed: u64 = std::env::args()
@@ -14,23 +13,25 @@ fn main() -> anyhow::Result<()> {
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let mut world = assets.world()?;
     let cm = HandContactModel::new(&assets.model, &assets.composite);
-    let mut lp = MarginSolver::new(MarginConfig::default())?;
-    let config = ExpertConfig::default();
+    let mut expert = StagedExpert::new(
+        &assets.model,
+        HandContactModel::new(&assets.model, &assets.composite),
+        ExpertConfig::default(),
+        assets.sim.joint_stiffness,
+    )?;
+    let stage = Task::Turn.schedule(seed, 12)[0];
     let q0 = world.reset(&InitialState::random(seed, &assets.grasp))?.q;
     let yaw0 = q0[TaskLayout::YAW];
     println!("seed {seed}: start yaw {yaw0:.3}");
-    for k in 0..12 {
+    for k in 0..stage.steps {
         let q = world.state().q;
-        let target = yaw0 + config.goal_yaw * (k + 1) as f64 / 12.0;
-        let step = expert_step(
-            &assets.model,
-            &cm,
-            &q,
-            target,
-            &config,
-            assets.sim.joint_stiffness,
-            &mut lp,
-        )?;
+        let target = yaw0 + stage.turn * (k + 1) as f64 / stage.steps as f64;
+        let at = StageStep {
+            stage: &stage,
+            k,
+            yaw0,
+        };
+        let step = expert.step(&q, &at, None)?;
         let gaps = cm.gaps(&q)?;
         world.set_joint_targets(&step.targets)?;
         let report = world.step(1.0)?;

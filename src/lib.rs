@@ -13,6 +13,7 @@
 //! | `ds` | [`ds`] | `ds-attractor`: force-to-attractor maps, dynamical systems |
 //! | `diffusion` | [`diffusion`] | `diffusion-traj`: trajectory diffusion models |
 //! | `task` | [`task`] | `screwdriver`: the task crate that composes them all |
+//! | `lab` | [`lab`] | `screwdriver-lab`: the experiment harness on the task (campaigns, reports, figures, video) |
 //!
 //! The repository's top-level `examples/` show how the libraries fit together
 //! (`cargo run --release --example closed_loop`).
@@ -27,6 +28,8 @@ pub use grasp_lp as grasp;
 pub use hand_sim as sim;
 #[cfg(feature = "perception")]
 pub use perception_icp as perception;
+#[cfg(feature = "lab")]
+pub use screwdriver_lab as lab;
 #[cfg(feature = "task")]
 pub use screwdriver as task;
 #[cfg(feature = "sdf")]

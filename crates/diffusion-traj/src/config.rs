@@ -110,7 +110,7 @@ pub struct TrainSummary {
 }
 
 /// Sampling method.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Sampler {
     /// Ancestral DDPM over every step.
     Ddpm,

@@ -15,6 +15,7 @@ use crate::error::{check_finite, check_positive, DsError, Result};
 
 /// The contact stiffness of Eq. 21. `Default` is the paper's (300, 600) N/m.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContactStiffness {
     /// k_t along both tangents (N/m; default 300).
     pub tangential: f64,

@@ -8,6 +8,7 @@ use crate::error::{check_finite, check_positive, DsError, Result};
 /// Parameters of the fingertip DS. `Default` is the reference's (k 1, d_max 0.05 m,
 /// k_rbf 15, l0 5, l1 2.5).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PassiveDsConfig {
     /// Base gain k (1/s).
     pub k: f64,

@@ -4,6 +4,7 @@ use crate::error::{check_positive, GraspError, Result};
 
 /// Which wrench components must balance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum WrenchSpace {
     /// The paper's 3 x 3n grasp matrix: fx, fy and the torque about z.
     #[default]
@@ -14,6 +15,7 @@ pub enum WrenchSpace {
 
 /// How the friction cone is modelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Formulation {
     /// Polyhedral cone of `facets` facets plus the normal row (Eq. 15-18): a linear program.
     #[default]
@@ -24,6 +26,7 @@ pub enum Formulation {
 
 /// Which friction coefficient the cone rows carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ConeModel {
     /// |f_t| <= mu f_n: facet rows mu f_n - d_j . f_t >= eta. The default, and what the
     /// experiments use.
@@ -36,6 +39,7 @@ pub enum ConeModel {
 
 /// Parameters of the margin problem.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MarginConfig {
     /// Friction coefficient of the hand's contacts (default 0.3, the paper's LP).
     pub mu: f64,

@@ -11,9 +11,10 @@
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use screwdriver::methods::built_in_named;
 use screwdriver::{
-    default_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRun, LoopConfig, Method, NoObserver,
-    PlannerConfig, Replan, TaskAssets,
+    task_model_dir, ClosedLoop, DiffusionPlanner, LoopConfig, NoObserver, PlannerConfig, Replan,
+    Seeds, Task, TaskAssets,
 };
 
 /// The first validation seed.
@@ -21,10 +22,10 @@ const SEED: u64 = 5000;
 
 fn bench(c: &mut Criterion) {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).expect("assets");
-    let planner =
-        DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).expect("model");
+    let model_dir = task_model_dir(Task::Turn);
+    let planner = DiffusionPlanner::load(&model_dir, PlannerConfig::default()).expect("model");
     let two_threads = DiffusionPlanner::load(
-        &default_model_dir(),
+        &model_dir,
         PlannerConfig {
             threads: 2,
             ..PlannerConfig::default()
@@ -36,18 +37,19 @@ fn bench(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(4));
     let cases = [
-        (Replan::Once, Method::Baseline, 1),
-        (Replan::Once, Method::Both, 1),
-        (Replan::EveryStep, Method::Baseline, 1),
-        (Replan::EveryStep, Method::Projection, 1),
-        (Replan::EveryStep, Method::LpDs, 1),
-        (Replan::EveryStep, Method::Both, 1),
-        (Replan::EveryStep, Method::Upright, 1),
-        (Replan::EveryStep, Method::Tracking, 1),
-        (Replan::EveryStep, Method::Baseline, 2),
-        (Replan::EveryStep, Method::Both, 2),
+        (Replan::Once, "baseline", 1),
+        (Replan::Once, "both", 1),
+        (Replan::EveryStep, "baseline", 1),
+        (Replan::EveryStep, "projection", 1),
+        (Replan::EveryStep, "lp-ds", 1),
+        (Replan::EveryStep, "both", 1),
+        (Replan::EveryStep, "upright", 1),
+        (Replan::EveryStep, "tracking", 1),
+        (Replan::EveryStep, "baseline", 2),
+        (Replan::EveryStep, "both", 2),
     ];
-    for (replan, method, threads) in cases {
+    for (replan, name, threads) in cases {
+        let method = built_in_named(name).expect("method");
         let config = LoopConfig {
             replan,
             ..LoopConfig::default()
@@ -56,8 +58,9 @@ fn bench(c: &mut Criterion) {
         let closed_loop = ClosedLoop::new(&assets, planner, config);
         let mut world = assets.simulator().expect("world");
         let mut seed = SEED;
-        let mut run =
-            EpisodeRun::start(&closed_loop, world.as_mut(), method, (seed, seed)).expect("start");
+        let mut run = closed_loop
+            .start(&method, world.as_mut(), Seeds::same(seed))
+            .expect("start");
         let name = match (replan, threads) {
             (Replan::Once, _) => format!("plan once: {method}"),
             (Replan::EveryStep, 1) => format!("replan every step: {method}"),
@@ -69,7 +72,8 @@ fn bench(c: &mut Criterion) {
                 for _ in 0..iters {
                     if run.is_done() {
                         seed += 1;
-                        run = EpisodeRun::start(&closed_loop, world.as_mut(), method, (seed, seed))
+                        run = closed_loop
+                            .start(&method, world.as_mut(), Seeds::same(seed))
                             .expect("start");
                     }
                     let start = Instant::now();

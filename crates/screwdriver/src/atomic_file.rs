@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{file_error, Result};
 
 /// The temporary file `write_atomically` writes before the rename: `.NAME.tmp` beside `path`.
-pub(crate) fn temporary_path(path: &Path) -> PathBuf {
+pub fn temporary_path(path: &Path) -> PathBuf {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -24,7 +24,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<()> {
 
 /// [`write_atomically`], calling `before_rename` once the temporary file is synced and before
 /// it replaces `path` (an `Err` from it leaves `path` untouched).
-pub(crate) fn write_atomically_then(
+pub fn write_atomically_then(
     path: &Path,
     bytes: &[u8],
     before_rename: impl FnOnce() -> Result<()>,

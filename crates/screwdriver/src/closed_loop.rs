@@ -1,107 +1,44 @@
-//! The perception-planning-correction-control loop of one episode.
+//! The perception-planning-correction-control loop: [`ClosedLoop::run`] runs one episode of
+//! any method, a step at a time through [`EpisodeRun`].
 
-use hand_sim::{CameraConfig, Simulator, WorldStatus, TASK_DOF};
-use nalgebra::Point3;
-use sdf_contact::ProjectorConfig;
+use hand_sim::Simulator;
 
-use crate::episode_run::{EpisodeRun, Landing};
+use crate::episode_run::{EpisodeRun, Perception};
 use crate::error::Result;
-use crate::execution::Execution;
-use crate::expert::ExpertConfig;
-use crate::hand_contact_model::HandContactModel;
-use crate::layout::EPISODE_STEPS;
-use crate::lp_ds_correction::LpDsConfig;
-use crate::method::Method;
-use crate::methods::Command;
+use crate::loop_config::LoopConfig;
+use crate::loop_parts::LoopParts;
+use crate::methods::{Correction, Method};
 use crate::observer::{NoObserver, StepObserver};
-use crate::planner::{Plan, Planner};
-use crate::pose_tracker::PoseTracker;
+use crate::planner::Planner;
 use crate::record::EpisodeRecord;
-use crate::regrasp::FingertipHomes;
-use crate::replan::Replan;
-use crate::task::{Stage, Task};
+use crate::seeds::Seeds;
 use crate::task_world::TaskAssets;
 
-/// Settings of an episode.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoopConfig {
-    /// The task: the paper's turn (default) or a quarter turn in stages.
-    pub task: Task,
-    /// Steps of each turn stage (default 12).
-    pub steps: usize,
-    /// Simulated time each action is held (default 1 s).
-    pub step_secs: f64,
-    /// The camera (default: the reference's; its noise seed is replaced by the trial seed).
-    pub camera: CameraConfig,
-    /// The projection (default: the paper's gradient descent).
-    pub projector: ProjectorConfig,
-    /// How deep inside the surface the projection puts a fingertip that the plan's target
-    /// leaves outside it (m; default PRESS_DEPTH). A target on the surface presses with no
-    /// force under position control; one `d` inside presses with about the fingertip's PD
-    /// stiffness times d.
-    pub press_depth_m: f64,
-    /// The same for [`Method::Upright`] alone (m; default None: `press_depth_m`). Upright's
-    /// targets lie on the upright screwdriver, so a deeper press squeezes the handle back
-    /// upright instead of tipping it further (docs/RESULTS.md, "Pressing harder").
-    pub upright_press_depth_m: Option<f64>,
-    /// The LP + DS correction (default: the paper's LP, K_x and DS).
-    pub lp_ds: LpDsConfig,
-    /// The expert (default: -pi/2 over the episode).
-    pub expert: ExpertConfig,
-    /// What the plan's actions are added to (default: the plan's own joints, the paper's
-    /// open-loop execution).
-    pub execution: Execution,
-    /// When plan-following methods plan (default: once per stage, the paper's).
-    pub replan: Replan,
-    /// Replanning: the share of the sampler's steps re-run from the previous plan, in
-    /// (0, 1] (default 0.5: DDIM-16 runs its last 8 steps).
-    pub warm_strength: f64,
+/// Makes a fresh world of some engine for an episode (see [`ClosedLoop::with_engine`]).
+pub type WorldFactory<'a> = dyn Fn(&TaskAssets) -> Result<Box<dyn Simulator>> + Sync + 'a;
+
+/// How one episode runs, besides its method and seeds: every field defaults to the plain
+/// episode (a fresh world of the loop's engine, no observer, the camera).
+#[derive(Default)]
+pub struct RunOptions<'r> {
+    /// The world to run in (any engine; None: a fresh one from the loop's factory).
+    pub world: Option<&'r mut dyn Simulator>,
+    /// Shown every control update before its command is executed, and every step's record
+    /// (None: nothing; the episode is the same either way).
+    pub observer: Option<&'r mut dyn StepObserver>,
+    /// Where the pose comes from (default: the camera).
+    pub perception: Perception,
 }
 
-impl Default for LoopConfig {
-    fn default() -> Self {
-        Self {
-            task: Task::Turn,
-            steps: EPISODE_STEPS,
-            step_secs: 1.0,
-            camera: CameraConfig::default(),
-            projector: ProjectorConfig::default(),
-            press_depth_m: PRESS_DEPTH,
-            upright_press_depth_m: None,
-            lp_ds: LpDsConfig::default(),
-            expert: ExpertConfig::default(),
-            execution: Execution::default(),
-            replan: Replan::default(),
-            warm_strength: 0.5,
-        }
+impl std::fmt::Debug for RunOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RunOptions")
+            .field("world", &self.world.as_ref().map(|w| w.engine()))
+            .field("observer", &self.observer.is_some())
+            .field("perception", &self.perception)
+            .finish()
     }
 }
-
-impl LoopConfig {
-    /// The press depth of [`Method::Upright`] (m).
-    pub fn upright_depth(&self) -> f64 {
-        self.upright_press_depth_m.unwrap_or(self.press_depth_m)
-    }
-
-    /// The stages of the episode of `seed`: the task's schedule ([`Task::schedule`]) with
-    /// each turn stage `steps` long; the paper's turn aims for the expert's goal.
-    pub fn stages(&self, seed: u64) -> Vec<Stage> {
-        let mut stages = self.task.schedule(seed);
-        for stage in stages.iter_mut().filter(|s| !s.mode.lifts_any()) {
-            stage.steps = self.steps;
-            if self.task == Task::Turn {
-                stage.turn = self.expert.goal_yaw;
-            }
-        }
-        stages
-    }
-}
-
-/// The default of [`LoopConfig::press_depth_m`] (m; 4 mm): the demonstrations' 8 N grip
-/// ([`ExpertConfig::grip_force_n`]) over the fingertip normal stiffness the hand's joint PD
-/// gives at settled grasps (1,500-2,400 N/m, [`ds_attractor::pd_compliance`]). The depths
-/// tried on the validation trials are in docs/RESULTS.md ("Validation").
-pub const PRESS_DEPTH: f64 = 0.004;
 
 /// Runs episodes of any method against one planner.
 pub struct ClosedLoop<'a> {
@@ -111,14 +48,11 @@ pub struct ClosedLoop<'a> {
     engine: Option<&'a WorldFactory<'a>>,
 }
 
-/// Makes a fresh world of some engine for an episode (see [`ClosedLoop::with_engine`]).
-pub type WorldFactory<'a> = dyn Fn(&TaskAssets) -> Result<Box<dyn Simulator>> + Sync + 'a;
-
 impl std::fmt::Debug for ClosedLoop<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ClosedLoop")
             .field("config", &self.config)
-            .finish()
+            .finish_non_exhaustive()
     }
 }
 
@@ -143,7 +77,7 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// The task's assets (and the engine of their worlds).
-    pub fn assets(&self) -> &TaskAssets {
+    pub fn assets(&self) -> &'a TaskAssets {
         self.assets
     }
 
@@ -153,125 +87,84 @@ impl<'a> ClosedLoop<'a> {
     }
 
     /// The loop's planner.
-    pub fn planner(&self) -> &dyn Planner {
+    pub fn planner(&self) -> &'a dyn Planner {
         self.planner
     }
 
-    /// One episode of `method` in a fresh world (of [`ClosedLoop::with_engine`]'s factory, by
-    /// default [`TaskAssets::simulator`], on the assets' engine); see [`ClosedLoop::run_in`].
-    pub fn run(&self, method: Method, seed: u64, noise_seed: u64) -> Result<EpisodeRecord> {
-        self.run_observed(method, seed, noise_seed, &mut NoObserver)
+    /// What its episodes share.
+    pub fn parts(&self) -> LoopParts<'_> {
+        LoopParts {
+            assets: self.assets,
+            planner: self.planner,
+            config: &self.config,
+        }
     }
 
-    /// [`ClosedLoop::run`], showing `observer` every control update (an [`crate::EpisodeVideo`]
-    /// records them).
-    pub fn run_observed(
+    /// A fresh world of the loop's engine ([`ClosedLoop::with_engine`]'s factory, by default
+    /// [`TaskAssets::simulator`]).
+    pub fn world(&self) -> Result<Box<dyn Simulator>> {
+        match self.engine {
+            Some(make) => make(self.assets),
+            None => self.assets.simulator(),
+        }
+    }
+
+    /// One episode of `method` from the random initial state of `seeds.state`, diffusion
+    /// noise from `seeds.noise`, run as `options` say. A drop ends the episode early
+    /// (recorded, not an error).
+    pub fn run(
         &self,
-        method: Method,
-        seed: u64,
-        noise_seed: u64,
-        observer: &mut dyn StepObserver,
+        method: &Method,
+        seeds: Seeds,
+        options: RunOptions<'_>,
     ) -> Result<EpisodeRecord> {
-        let mut world = match self.engine {
-            Some(make) => make(self.assets)?,
-            None => self.assets.simulator()?,
+        let correction = method.correction(self.assets, &self.config)?;
+        self.run_correction((method.name(), correction), seeds, options)
+    }
+
+    /// The episode of `method` from `seeds` in `world`, ready to run a step at a time
+    /// ([`EpisodeRun::control`], [`EpisodeRun::execute`]), its pose from the camera.
+    pub fn start<'w>(
+        &'w self,
+        method: &Method,
+        world: &mut dyn Simulator,
+        seeds: Seeds,
+    ) -> Result<EpisodeRun<'w>> {
+        let correction = method.correction(self.assets, &self.config)?;
+        EpisodeRun::start(
+            self.parts(),
+            world,
+            (method.name(), correction),
+            seeds,
+            Perception::Camera,
+        )
+    }
+
+    /// [`ClosedLoop::run`] with a correction built already, recorded under `name`.
+    pub fn run_correction(
+        &self,
+        (name, correction): (&str, Box<dyn Correction + '_>),
+        seeds: Seeds,
+        options: RunOptions<'_>,
+    ) -> Result<EpisodeRecord> {
+        let mut fresh = None;
+        let world: &mut dyn Simulator = match options.world {
+            Some(world) => world,
+            None => fresh.insert(self.world()?).as_mut(),
         };
-        self.run_in_observed(world.as_mut(), method, (seed, noise_seed), observer)
-    }
-
-    /// One episode of `method` in `world` (any engine), from the random initial state of
-    /// `seed`, diffusion noise from `noise_seed`. A drop ends the episode early (recorded,
-    /// not an error).
-    pub fn run_in(
-        &self,
-        world: &mut dyn Simulator,
-        method: Method,
-        seed: u64,
-        noise_seed: u64,
-    ) -> Result<EpisodeRecord> {
-        self.run_in_observed(world, method, (seed, noise_seed), &mut NoObserver)
-    }
-
-    /// [`ClosedLoop::run_in`], showing `observer` every control update before its command
-    /// is executed; `(seed, noise_seed)` as there.
-    pub fn run_in_observed(
-        &self,
-        world: &mut dyn Simulator,
-        method: Method,
-        seeds: (u64, u64),
-        observer: &mut dyn StepObserver,
-    ) -> Result<EpisodeRecord> {
-        let mut run = EpisodeRun::start(self, world, method, seeds)?;
+        let mut none = NoObserver;
+        let observer = options.observer.unwrap_or(&mut none);
+        let mut run = EpisodeRun::start(
+            self.parts(),
+            world,
+            (name, correction),
+            seeds,
+            options.perception,
+        )?;
         while !run.is_done() {
             let cycle = run.control(&*world)?;
             run.execute(world, cycle, observer)?;
         }
         Ok(run.finish(&*world))
-    }
-
-    /// The fingertips at the plan's state after step `t` of its stage (the last row's at the
-    /// end), for an observer; `None` without a plan.
-    pub(crate) fn planned_tips(
-        &self,
-        plan: Option<&Plan>,
-        t: usize,
-    ) -> Result<Option<[Point3<f64>; 3]>> {
-        let Some(row) = plan.and_then(|p| p.rows.get(t + 1).or(p.rows.last())) else {
-            return Ok(None);
-        };
-        let kin = self.assets.model.kinematics(&row.state)?;
-        Ok(Some(self.assets.model.fingertip_positions(&kin)))
-    }
-
-    /// The true fingertip contacts at the start, for the regrasps' landing errors.
-    pub(crate) fn landing(&self, q: &[f64; TASK_DOF]) -> Result<Landing<'_>> {
-        let contacts = HandContactModel::new(&self.assets.model, &self.assets.composite);
-        Ok(Landing::new(
-            &self.assets.model,
-            FingertipHomes::record(&self.assets.model, &contacts, q)?,
-        ))
-    }
-
-    /// The pose tracker of an episode, its camera noise drawn from `seed`.
-    pub(crate) fn tracker(&self, seed: u64) -> Result<PoseTracker> {
-        let camera = CameraConfig {
-            noise_seed: seed,
-            ..self.config.camera
-        };
-        PoseTracker::sharing(
-            self.assets.registration()?,
-            camera,
-            self.assets.model.mounting.world_from_screwdriver_base,
-        )
-    }
-
-    /// Sends `command` to `world` and steps it for the step's length; the world's health.
-    pub(crate) fn execute(
-        &self,
-        world: &mut dyn Simulator,
-        command: Command,
-    ) -> Result<WorldStatus> {
-        let mut status = WorldStatus::Ok;
-        match command {
-            Command::Hold(targets) => {
-                world.set_joint_targets(&targets)?;
-                status = world.step(self.config.step_secs)?.status;
-            }
-            Command::Stream(targets) => {
-                let dt = self.config.step_secs / targets.len().max(1) as f64;
-                for t in targets {
-                    world.set_joint_targets(&t)?;
-                    // An engine warning of an earlier sub-step is kept for the record.
-                    let now = world.step(dt)?.status;
-                    if now != WorldStatus::Ok {
-                        status = now;
-                    }
-                    if status.ends_episode() {
-                        break;
-                    }
-                }
-            }
-        }
-        Ok(status)
     }
 }

@@ -1,230 +1,292 @@
-//! Expert demonstrations: seeded episodes of the expert in the simulator, kept when they turn
-//! without a drop, written as one dataset file.
+//! Expert demonstrations: the closed loop running the expert (ground truth, no camera) with
+//! an observer, [`DemoRecorder`], that writes each stage's trajectory. One collector serves
+//! every task: the paper's turn is a one-stage schedule.
 
-use std::path::Path;
-
-use grasp_lp::{MarginConfig, MarginSolver};
-use hand_sim::{InitialState, Simulator, TaskLayout, HAND_TASK_DOF, TASK_DOF};
+use hand_sim::{TaskLayout, HAND_TASK_DOF, TASK_DOF};
+use nalgebra::Vector3;
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
-use crate::error::{file_error, Result, TaskError};
-use crate::expert::{expert_step, ExpertConfig, ExpertStep};
-use crate::hand_contact_model::HandContactModel;
-use crate::layout::{TrajectoryRow, EPISODE_STEPS, FORCE_DIM, HORIZON, STEP_DIM};
+use crate::closed_loop::{ClosedLoop, RunOptions};
+use crate::demo_file::{DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
+use crate::episode_run::Perception;
+use crate::error::{Result, TaskError};
+use crate::expert::ExpertConfig;
+use crate::layout::{TrajectoryRow, FORCE_DIM, HORIZON, STEP_DIM};
+use crate::loop_config::LoopConfig;
+use crate::methods::{built_in, Command, Method};
+use crate::observer::{ControlUpdate, StepObserver};
+use crate::planner::NoPlanner;
+use crate::record::StepRecord;
+use crate::seeds::Seeds;
+use crate::task::{Stage, Task, TaskSpec};
 use crate::task_world::{canonical_state, half_turn_shift, TaskAssets};
 
-/// Dataset file format version.
-pub const DEMO_FORMAT_VERSION: u32 = 1;
-
-/// One expert episode.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DemoEpisode {
-    /// Seed of the initial state.
+/// One expert episode's demonstrations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DemoRun {
+    /// Seed of the initial state (and of the regrasp order).
     pub seed: u64,
-    /// HORIZON x STEP_DIM values ([`crate::layout`]), yaw canonical (start in (-pi/2, pi/2]).
-    pub trajectory: Vec<f64>,
+    /// One trajectory per stage run with steps (the pregrasp has none), in order.
+    pub stages: Vec<DemoEpisode>,
     /// Final yaw minus initial yaw (rad, ground truth).
     pub yaw_change: f64,
-    /// Whether the screwdriver dropped or tipped (or the world failed) during the episode.
+    /// Whether the screwdriver dropped (or the world failed).
     pub dropped: bool,
-    /// Smallest grasp-LP margin over the steps (None if some step had no solvable grasp).
-    pub min_margin: Option<f64>,
-    /// Kept for training: no drop and at least half the goal turned.
-    pub kept: bool,
-    /// The diffusion context the trajectory is conditioned on (empty for the paper's turn;
-    /// the stage's [`crate::stage_context`] for the quarter turns).
-    #[serde(default)]
-    pub context: Vec<f64>,
-    /// The stage of its episode this trajectory is (0 for the turn).
-    #[serde(default)]
-    pub stage: usize,
 }
 
-/// A dataset of expert episodes.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DemoFile {
-    /// [`DEMO_FORMAT_VERSION`].
-    pub version: u32,
-    /// Rows per trajectory.
-    pub horizon: usize,
-    /// Values per row.
-    pub step_dim: usize,
-    /// The expert's goal (rad).
-    pub goal_yaw: f64,
-    /// Every episode run, kept or not.
-    pub episodes: Vec<DemoEpisode>,
-}
-
-/// Runs the expert from the random initial state of `seed` in a fresh world of the assets'
-/// engine; see [`expert_episode_in`].
-pub fn expert_episode(
+/// Runs `episodes` expert episodes of `task` with seeds `first_seed..` in parallel, in
+/// fresh worlds of the assets' engine; every stage's trajectory goes into the file (kept or
+/// not). `on_done` is called after each episode. An episode whose world fails is recorded as
+/// one dropped, empty trajectory. `Err` if there is no episode or the seeds would pass
+/// `u64::MAX`.
+pub fn collect_demos(
     assets: &TaskAssets,
-    seed: u64,
-    config: &ExpertConfig,
-) -> Result<DemoEpisode> {
-    expert_episode_in(assets.simulator()?.as_mut(), assets, seed, config)
-}
-
-/// Runs the expert in `world` (any engine) from the random initial state of `seed`.
-pub fn expert_episode_in(
-    world: &mut dyn Simulator,
-    assets: &TaskAssets,
-    seed: u64,
-    config: &ExpertConfig,
-) -> Result<DemoEpisode> {
-    let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-    let mut lp = MarginSolver::new(MarginConfig::default())?;
-    let start = world.reset(&InitialState::random(seed, &assets.grasp))?;
-    let yaw0 = start.q[TaskLayout::YAW];
-    let shift = half_turn_shift(yaw0);
-    let mut flat = Vec::with_capacity(HORIZON * STEP_DIM);
-    let mut dropped = false;
-    let mut min_margin = Some(f64::INFINITY);
-    for k in 0..EPISODE_STEPS {
-        let q = world.state().q;
-        let yaw_target = yaw0 + config.goal_yaw * (k + 1) as f64 / EPISODE_STEPS as f64;
-        let step = expert_step(
-            &assets.model,
-            &contact_model,
-            &q,
-            yaw_target,
-            config,
-            world.joint_stiffness(),
-            &mut lp,
-        )?;
-        min_margin = smaller_margin(min_margin, step.margin);
-        expert_row(&q, shift, &step).write(&mut flat);
-        world.set_joint_targets(&step.targets)?;
-        let report = world.step(1.0)?;
-        if report.status.ends_episode() {
-            dropped = true;
-            break;
-        }
-    }
-    let end = world.state().q;
-    if !dropped {
-        TrajectoryRow {
-            state: canonical_state(&end, shift),
-            action: [0.0; HAND_TASK_DOF],
-            forces: [0.0; FORCE_DIM],
-        }
-        .write(&mut flat);
-    }
-    let yaw_change = end[TaskLayout::YAW] - yaw0;
-    let kept = !dropped
-        && flat.len() == HORIZON * STEP_DIM
-        && yaw_change * config.goal_yaw.signum() >= 0.5 * config.goal_yaw.abs();
-    Ok(DemoEpisode {
-        seed,
-        trajectory: flat,
-        yaw_change,
-        dropped,
-        min_margin,
-        kept,
-        context: Vec::new(),
-        stage: 0,
+    task: Task,
+    (episodes, first_seed): (usize, u64),
+    expert: &ExpertConfig,
+    on_done: &(dyn Fn(&DemoRun) + Sync),
+) -> Result<DemoFile> {
+    demo_seeds(episodes, first_seed)?;
+    let config = LoopConfig {
+        task,
+        expert: *expert,
+        ..LoopConfig::default()
+    };
+    let closed_loop = ClosedLoop::new(assets, &NoPlanner, config);
+    let method = reference_method()?;
+    let runs: Vec<DemoRun> = (0..episodes as u64)
+        .into_par_iter()
+        .map(|i| {
+            let seed = first_seed + i;
+            let run = demo_run(&closed_loop, &method, seed).unwrap_or_else(|_| DemoRun {
+                seed,
+                stages: vec![failed(seed)],
+                yaw_change: 0.0,
+                dropped: true,
+            });
+            on_done(&run);
+            run
+        })
+        .collect();
+    Ok(DemoFile {
+        version: DEMO_FORMAT_VERSION,
+        horizon: HORIZON,
+        step_dim: STEP_DIM,
+        goal_yaw: task.goal_yaw(),
+        episodes: runs.into_iter().flat_map(|r| r.stages).collect(),
     })
 }
 
+/// `Err` unless there is an episode and seeds `first_seed..first_seed + episodes` fit in a
+/// u64.
+pub fn demo_seeds(episodes: usize, first_seed: u64) -> Result<()> {
+    let last = (episodes as u64)
+        .checked_sub(1)
+        .ok_or(TaskError::Invalid {
+            name: "episodes",
+            reason: "need at least one".into(),
+        })?;
+    first_seed.checked_add(last).map(|_| ()).ok_or_else(|| TaskError::Invalid {
+        name: "seed",
+        reason: format!(
+            "seeds {first_seed} to {first_seed} + {last} pass the largest seed, {}",
+            u64::MAX
+        ),
+    })
+}
+
+/// The expert through `closed_loop`'s schedule for `seed`, recorded.
+pub fn demo_run(closed_loop: &ClosedLoop<'_>, method: &Method, seed: u64) -> Result<DemoRun> {
+    let mut recorder = DemoRecorder::new(seed, closed_loop.config().task.spec());
+    let record = closed_loop.run(
+        method,
+        Seeds::same(seed),
+        RunOptions {
+            observer: Some(&mut recorder),
+            perception: Perception::GroundTruth,
+            ..RunOptions::default()
+        },
+    )?;
+    Ok(DemoRun {
+        seed,
+        stages: recorder.stages,
+        yaw_change: record.final_yaw_change,
+        dropped: record.dropped,
+    })
+}
+
+/// The built-in method that reads ground truth: the expert.
+fn reference_method() -> Result<Method> {
+    built_in()
+        .into_iter()
+        .find(Method::reads_ground_truth)
+        .ok_or(TaskError::Invalid {
+            name: "method",
+            reason: "no built-in method reads ground truth".into(),
+        })
+}
+
+/// A dropped, empty trajectory of `seed`.
+fn failed(seed: u64) -> DemoEpisode {
+    DemoEpisode {
+        seed,
+        trajectory: Vec::new(),
+        yaw_change: 0.0,
+        dropped: true,
+        min_margin: None,
+        kept: false,
+        context: Vec::new(),
+        stage: 0,
+    }
+}
+
+/// The stage being recorded.
+#[derive(Debug, Clone)]
+struct StageInProgress {
+    index: usize,
+    stage: Stage,
+    /// The step being run (0-based).
+    t: usize,
+    yaw0: f64,
+    shift: f64,
+    flat: Vec<f64>,
+    min_margin: Option<f64>,
+}
+
+/// The observer that writes each stage's trajectory as the loop runs a method that holds
+/// one set of targets a step and says the forces they press with (the expert): row k is the
+/// canonical state before step k, the action (targets minus the measured joints) and the
+/// forces; a stage that ends without a drop is padded to HORIZON rows with its final state
+/// (zero action and force).
+#[derive(Debug)]
+pub struct DemoRecorder {
+    seed: u64,
+    task: TaskSpec,
+    current: Option<StageInProgress>,
+    stages: Vec<DemoEpisode>,
+}
+
+impl DemoRecorder {
+    /// A recorder of the episode of `seed` of `task`.
+    pub fn new(seed: u64, task: TaskSpec) -> Self {
+        Self {
+            seed,
+            task,
+            current: None,
+            stages: Vec::new(),
+        }
+    }
+
+    /// The stages recorded so far.
+    pub fn stages(&self) -> &[DemoEpisode] {
+        &self.stages
+    }
+
+    /// Ends the stage in progress at the state `end` (its final row unless it dropped).
+    fn end_stage(&mut self, end: &[f64; TASK_DOF], dropped: bool) {
+        let Some(mut st) = self.current.take() else {
+            return;
+        };
+        let last = TrajectoryRow {
+            state: canonical_state(end, st.shift),
+            action: [0.0; HAND_TASK_DOF],
+            forces: [0.0; FORCE_DIM],
+        };
+        while !dropped && st.flat.len() < HORIZON * STEP_DIM {
+            last.write(&mut st.flat);
+        }
+        let yaw_change = end[TaskLayout::YAW] - st.yaw0;
+        let turn = st.stage.turn;
+        let turned_enough = turn == 0.0 || yaw_change * turn.signum() >= 0.5 * turn.abs();
+        self.stages.push(DemoEpisode {
+            seed: self.seed,
+            kept: !dropped && st.flat.len() == HORIZON * STEP_DIM && turned_enough,
+            trajectory: st.flat,
+            yaw_change,
+            dropped,
+            min_margin: st.min_margin,
+            context: self.task.context(&st.stage),
+            stage: st.index,
+        });
+    }
+}
+
+impl StepObserver for DemoRecorder {
+    fn on_control_update(&mut self, update: &ControlUpdate<'_>) -> Result<()> {
+        let q = update.world.state().q;
+        if update.t == 0 {
+            let yaw0 = q[TaskLayout::YAW];
+            self.current = Some(StageInProgress {
+                index: update.stage_index,
+                stage: *update.stage,
+                t: 0,
+                yaw0,
+                shift: half_turn_shift(yaw0),
+                flat: Vec::with_capacity(HORIZON * STEP_DIM),
+                min_margin: Some(f64::INFINITY),
+            });
+        }
+        let (Command::Hold(targets), Some(forces)) =
+            (&update.corrected.command, update.corrected.forces)
+        else {
+            return Err(TaskError::Invalid {
+                name: "demonstration",
+                reason: "the method must hold one set of targets a step and give their forces"
+                    .into(),
+            });
+        };
+        let st = self.current.as_mut().ok_or(TaskError::Invalid {
+            name: "demonstration",
+            reason: "a step outside a stage".into(),
+        })?;
+        st.t = update.t;
+        st.min_margin = smaller_margin(st.min_margin, update.corrected.lp_eta);
+        demo_row(&q, st.shift, targets, &forces).write(&mut st.flat);
+        Ok(())
+    }
+
+    fn on_step_recorded(
+        &mut self,
+        record: &StepRecord,
+        world: &dyn hand_sim::Simulator,
+    ) -> Result<()> {
+        let ends = self
+            .current
+            .as_ref()
+            .is_some_and(|st| st.t + 1 == st.stage.steps);
+        if record.dropped || ends {
+            self.end_stage(&world.state().q, record.dropped);
+        }
+        Ok(())
+    }
+}
+
 /// The smaller of two margins, None if either is (a step without a solvable grasp).
-pub(crate) fn smaller_margin(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+fn smaller_margin(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     match (a, b) {
         (Some(a), Some(b)) => Some(a.min(b)),
         _ => None,
     }
 }
 
-/// The trajectory row of an expert step from `q`: the canonical state (yaw shifted by
-/// `shift`), the action (targets minus the measured joints) and the pressing forces.
-pub(crate) fn expert_row(q: &[f64; TASK_DOF], shift: f64, step: &ExpertStep) -> TrajectoryRow {
+/// The trajectory row of a step from `q`: the canonical state (yaw shifted by `shift`), the
+/// action (`targets` minus the measured joints) and the pressing `forces`.
+fn demo_row(
+    q: &[f64; TASK_DOF],
+    shift: f64,
+    targets: &[f64; HAND_TASK_DOF],
+    forces: &[Vector3<f64>; 3],
+) -> TrajectoryRow {
     let mut row = TrajectoryRow {
         state: canonical_state(q, shift),
         action: [0.0; HAND_TASK_DOF],
         forces: [0.0; FORCE_DIM],
     };
-    for ((a, t), q) in row.action.iter_mut().zip(&step.targets).zip(q) {
+    for ((a, t), q) in row.action.iter_mut().zip(targets).zip(q) {
         *a = t - q;
     }
-    for (f, force) in step.forces.iter().enumerate() {
+    for (f, force) in forces.iter().enumerate() {
         row.forces[3 * f..3 * f + 3].copy_from_slice(force.as_slice());
     }
     row
-}
-
-/// Runs `episodes` expert episodes with seeds `first_seed..`, in parallel over episodes;
-/// `on_done` is called after each (for progress). An episode whose world fails is recorded as
-/// dropped, not as an error.
-pub fn collect_demos(
-    assets: &TaskAssets,
-    episodes: usize,
-    first_seed: u64,
-    config: &ExpertConfig,
-    on_done: &(dyn Fn(&DemoEpisode) + Sync),
-) -> DemoFile {
-    let episodes: Vec<DemoEpisode> = (0..episodes as u64)
-        .into_par_iter()
-        .map(|i| {
-            let seed = first_seed + i;
-            let episode = expert_episode(assets, seed, config).unwrap_or(DemoEpisode {
-                seed,
-                trajectory: Vec::new(),
-                yaw_change: 0.0,
-                dropped: true,
-                min_margin: None,
-                kept: false,
-                context: Vec::new(),
-                stage: 0,
-            });
-            on_done(&episode);
-            episode
-        })
-        .collect();
-    DemoFile {
-        version: DEMO_FORMAT_VERSION,
-        horizon: HORIZON,
-        step_dim: STEP_DIM,
-        goal_yaw: config.goal_yaw,
-        episodes,
-    }
-}
-
-impl DemoFile {
-    /// Writes the file atomically ([`crate::write_atomically`]).
-    pub fn save(&self, path: &Path) -> Result<()> {
-        let text = serde_json::to_string(self).map_err(|e| file_error(path, e))?;
-        crate::write_atomically(path, text.as_bytes())
-    }
-
-    /// Reads a file written by [`DemoFile::save`]; `Err` naming the file if it is missing, not
-    /// a dataset, of another version or of another layout.
-    pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| file_error(path, e))?;
-        let file: Self = serde_json::from_str(&text)
-            .map_err(|e| file_error(path, format!("not a demonstration file: {e}")))?;
-        if file.version != DEMO_FORMAT_VERSION {
-            return Err(file_error(
-                path,
-                format!(
-                    "version {} (this build reads {DEMO_FORMAT_VERSION})",
-                    file.version
-                ),
-            ));
-        }
-        if (file.horizon, file.step_dim) != (HORIZON, STEP_DIM) {
-            return Err(TaskError::File {
-                path: path.display().to_string(),
-                message: format!(
-                    "layout {}x{} (this build uses {HORIZON}x{STEP_DIM})",
-                    file.horizon, file.step_dim
-                ),
-            });
-        }
-        Ok(file)
-    }
-
-    /// Episodes kept for training.
-    pub fn kept(&self) -> impl Iterator<Item = &DemoEpisode> {
-        self.episodes.iter().filter(|e| e.kept)
-    }
 }

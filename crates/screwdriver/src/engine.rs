@@ -6,8 +6,24 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Result, TaskError};
 
 /// The physics engine of an episode's world.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    Default,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::EnumIter,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Engine {
     /// rapier3d-f64 ([`hand_sim::HandWorld`], the default).
     #[default]
@@ -19,18 +35,12 @@ pub enum Engine {
 /// How to get a build with MuJoCo, for the error of a build without it.
 pub const MUJOCO_BUILD_HINT: &str = "this program was built without MuJoCo: run \
     `eval \"$(crates/hand-sim/tools/fetch_mujoco.sh)\"`, then build with `--features mujoco` \
-    (e.g. `cargo run --release -p screwdriver --features mujoco -- ...`)";
+    (e.g. `cargo run --release -p screwdriver-lab --features mujoco -- ...`)";
 
 impl Engine {
-    /// Every engine, in report order.
-    pub const ALL: [Engine; 2] = [Engine::Rapier, Engine::Mujoco];
-
-    /// Its command-line name.
+    /// Its name (command line, files, `Display`).
     pub fn name(self) -> &'static str {
-        match self {
-            Engine::Rapier => "rapier",
-            Engine::Mujoco => "mujoco",
-        }
+        self.into()
     }
 
     /// Whether this build has the engine.
@@ -59,36 +69,18 @@ impl Engine {
     }
 }
 
-impl std::str::FromStr for Engine {
-    type Err = TaskError;
-
-    fn from_str(s: &str) -> Result<Self> {
-        Engine::ALL
-            .into_iter()
-            .find(|e| e.name() == s)
-            .ok_or_else(|| TaskError::Invalid {
-                name: "engine",
-                reason: format!("`{s}` is not one of rapier, mujoco"),
-            })
-    }
-}
-
-impl std::fmt::Display for Engine {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn engine_names_parse_and_an_unknown_one_is_refused() {
-        for e in Engine::ALL {
+        for e in <Engine as strum::IntoEnumIterator>::iter() {
             assert_eq!(e.name().parse::<Engine>().ok(), Some(e));
         }
-        let err = "bullet".parse::<Engine>().err().map(|e| e.to_string());
+        let err = crate::names::parse_name::<Engine>("engine", "bullet")
+            .err()
+            .map(|e| e.to_string());
         assert!(err.is_some_and(|e| e.contains("rapier, mujoco")));
     }
 

@@ -1,49 +1,84 @@
-//! One episode driven a step at a time: [`EpisodeRun`] cuts [`ClosedLoop::run_in`]'s loop at
-//! its control cycle (perception, plan, correction), so the cycle can be run, timed and
-//! benchmarked without the simulation.
+//! One episode of one method in one world, a step at a time: [`EpisodeRun`] owns the
+//! episode's state and its verbs. [`EpisodeRun::control`] is the control cycle (observe,
+//! estimate, plan, correct), apart from the simulation, so it can be run, timed and
+//! benchmarked alone; [`EpisodeRun::execute`] commands the step and records it.
 
 use std::time::Instant;
 
 use hand_sim::{
-    HandScrewdriverModel, InitialState, SimState, Simulator, TaskLayout, WorldStatus,
-    HAND_TASK_DOF, TASK_DOF,
+    CameraConfig, InitialState, SimState, Simulator, TaskLayout, HAND_TASK_DOF, TASK_DOF,
 };
 
-use crate::closed_loop::ClosedLoop;
-use crate::contact_mode::ContactMode;
-use crate::episode::Episode;
 use crate::error::Result;
-use crate::method::Method;
-use crate::methods::{Corrected, Correction};
+use crate::landing::Landing;
+use crate::loop_parts::LoopParts;
+use crate::methods::{Corrected, Correction, StepContext};
 use crate::observer::{ControlUpdate, StepObserver};
-use crate::pose_tracker::{nearest_branch, Observation, PoseTracker};
+use crate::plan::Plan;
+use crate::pose_tracker::{Observation, PoseTracker};
 use crate::record::{EpisodeRecord, StageMs, StepRecord};
-use crate::regrasp::FingertipHomes;
-use crate::replan::Replan;
+use crate::replan::{Replan, ReplanRequest, STEP_NOISE_STRIDE};
+use crate::seeds::Seeds;
+use crate::stage_cursor::StageCursor;
+use crate::step_record::{measured_state, step_record, Diagnostics};
 use crate::task::Stage;
+
+/// The noise seed of stage s is the episode's plus s times this (a prime, so stages of
+/// nearby trials do not share noise).
+pub const STAGE_NOISE_STRIDE: u64 = 1_000_003;
+
+/// Where the loop's pose of the screwdriver comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Perception {
+    /// The depth camera and registration (the default; the paper's).
+    #[default]
+    Camera,
+    /// The true pose, no rendering: for a method that reads ground truth anyway (the expert
+    /// collecting demonstrations), whose steps do not depend on the estimate.
+    GroundTruth,
+}
+
+/// The current stage's plan and the yaws at its start.
+#[derive(Debug, Clone, Default)]
+struct StagePlan {
+    /// The plan in force (replanning: the latest, anchored at the stage's start).
+    plan: Option<Plan>,
+    /// The estimated yaw at the stage's step 0 (rad).
+    yaw0: f64,
+    /// The true yaw at the stage's step 0 (rad).
+    true_yaw0: f64,
+}
 
 /// One episode of one method in one world, a step at a time.
 pub struct EpisodeRun<'l> {
-    closed_loop: &'l ClosedLoop<'l>,
-    tracker: PoseTracker,
+    parts: LoopParts<'l>,
+    method: String,
+    seeds: Seeds,
+    /// The pose tracker (None: ground truth, [`Perception::GroundTruth`]).
+    tracker: Option<PoseTracker>,
     correction: Box<dyn Correction + 'l>,
-    episode: Episode,
     landing: Landing<'l>,
     stages: Vec<Stage>,
-    /// The stage and the step within it of the next control cycle.
-    at: (usize, usize),
-    /// Steps recorded.
-    step: usize,
-    done: bool,
+    /// The next control cycle's place (None: the episode has ended).
+    at: Option<StageCursor>,
+    stage_plan: StagePlan,
+    /// The first stage's plan (the one the record names): candidate and cost.
+    first_plan: Option<(usize, f64)>,
+    /// The true yaw at the start (rad).
+    true_yaw0: f64,
+    steps: Vec<StepRecord>,
+    dropped: bool,
 }
 
 impl std::fmt::Debug for EpisodeRun<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("EpisodeRun")
+            .field("method", &self.method)
+            .field("seeds", &self.seeds)
             .field("at", &self.at)
-            .field("step", &self.step)
-            .field("done", &self.done)
-            .finish()
+            .field("steps", &self.steps.len())
+            .field("dropped", &self.dropped)
+            .finish_non_exhaustive()
     }
 }
 
@@ -63,66 +98,74 @@ pub struct ControlCycle {
 }
 
 impl<'l> EpisodeRun<'l> {
-    /// Resets `world` to the random initial state of `seed` and prepares the episode of
-    /// `method` (diffusion noise from `noise_seed`).
+    /// Resets `world` to the random initial state of `seeds.state` and prepares the episode
+    /// of `correction`, recorded as `method`, its pose from `perception`.
     pub fn start(
-        closed_loop: &'l ClosedLoop<'l>,
+        parts: LoopParts<'l>,
         world: &mut dyn Simulator,
-        method: Method,
-        (seed, noise_seed): (u64, u64),
+        (method, correction): (&str, Box<dyn Correction + 'l>),
+        seeds: Seeds,
+        perception: Perception,
     ) -> Result<Self> {
-        let tracker = closed_loop.tracker(seed)?;
-        let correction = method.correction(closed_loop.assets(), closed_loop.config())?;
-        let start = world.reset(&InitialState::random(seed, &closed_loop.assets().grasp))?;
-        let stages = closed_loop.config().stages(seed);
+        let tracker = match perception {
+            Perception::Camera => Some(tracker(&parts, seeds.state)?),
+            Perception::GroundTruth => None,
+        };
+        let start = world.reset(&InitialState::random(seeds.state, &parts.assets.grasp))?;
+        let stages = parts.config.stages(seeds.state);
         let steps = stages.iter().map(|s| s.steps).sum();
-        let episode = Episode::start(method, (seed, noise_seed), &start, steps);
-        let landing = closed_loop.landing(&start.q)?;
-        let mut run = Self {
-            closed_loop,
+        Ok(Self {
+            parts,
+            method: method.to_string(),
+            seeds,
             tracker,
             correction,
-            episode,
-            landing,
+            landing: Landing::at_start(parts.assets, &start.q)?,
+            at: StageCursor::default().settle(&stages),
             stages,
-            at: (0, 0),
-            step: 0,
-            done: false,
-        };
-        run.skip_empty_stages();
-        Ok(run)
+            stage_plan: StagePlan {
+                true_yaw0: start.q[TaskLayout::YAW],
+                ..StagePlan::default()
+            },
+            first_plan: None,
+            true_yaw0: start.q[TaskLayout::YAW],
+            steps: Vec::with_capacity(steps),
+            dropped: false,
+        })
     }
 
     /// Whether the episode has ended (every stage run, or a drop).
     pub fn is_done(&self) -> bool {
-        self.done
+        self.at.is_none()
     }
 
     /// The control cycle of the next step, the simulation excluded: render and estimate the
     /// pose, build q from the encoders and the estimate, plan (at a stage's step 0, or every
-    /// step when replanning), correct.
+    /// step when replanning), correct. `Err` if the episode has ended.
     pub fn control(&mut self, world: &dyn Simulator) -> Result<ControlCycle> {
-        let (s, t) = self.at;
-        let stage = &self.stages[s];
-        let config = self.closed_loop.config();
-        let planner = self.closed_loop.planner();
+        let at = self.cursor()?;
         let truth = world.state();
-        let observation = self.tracker.observe(world)?; // depth + segmentation, estimate
+        let observation = self.observe(world, &truth)?; // depth + segmentation, estimate
         let q = measured_state(&truth, &observation); // joint encoders + estimate
-        let follows = self.correction.follows_plan();
-        let plan_ms = match t {
-            0 => self
-                .episode
-                .plan((s, stage), (&q, &truth), planner, follows)?,
-            _ if config.replan == Replan::EveryStep => {
-                self.episode
-                    .replan((s, stage, t), &q, planner, config.warm_strength)?
-            }
-            _ => 0.0,
+        let plan_ms = self.plan(at, &q, &truth)?;
+        let stage = &self.stages[at.stage];
+        let row = self.stage_plan.plan.as_ref().and_then(|p| p.rows.get(at.t));
+        let config = self.parts.config;
+        let ctx = StepContext {
+            t: at.t,
+            steps: stage.steps,
+            stage,
+            step_secs: config.step_secs,
+            q: &q,
+            origin: config.execution.origin(&q, row),
+            action: row.map_or([0.0; HAND_TASK_DOF], |r| r.action),
+            plan: self.stage_plan.plan.as_ref(),
+            observation: &observation,
+            stage_yaw0: self.stage_plan.yaw0,
+            truth: &truth,
+            true_stage_yaw0: self.stage_plan.true_yaw0,
+            world,
         };
-        let ctx = self
-            .episode
-            .context((stage, t), &q, (&truth, &observation), world, config);
         let (corrected, correction_ms) = timed(|| self.correction.correct(&ctx))?;
         Ok(ControlCycle {
             truth,
@@ -141,8 +184,11 @@ impl<'l> EpisodeRun<'l> {
         cycle: ControlCycle,
         observer: &mut dyn StepObserver,
     ) -> Result<()> {
-        let (s, t) = self.at;
-        let stage = self.stages[s];
+        let at = self.cursor()?;
+        let stage = self.stages[at.stage];
+        if observer.observes() {
+            self.show(observer, &*world, at, &cycle)?;
+        }
         let ControlCycle {
             truth,
             observation,
@@ -150,101 +196,186 @@ impl<'l> EpisodeRun<'l> {
             plan_ms,
             correction_ms,
         } = cycle;
-        if observer.observes() {
-            let plan = self.episode.plan_in_force();
-            observer.on_control_update(&ControlUpdate {
-                step: self.step,
-                world: &*world,
-                estimate: observation.estimate.world_from_object,
-                planned_tips: self.closed_loop.planned_tips(plan, t)?,
-                cloud: &observation.cloud,
-                plan,
-                lp_forces: corrected.lp_forces,
-            })?;
-        }
-        let (status, simulation_ms) = timed(|| self.closed_loop.execute(world, corrected.command))?;
-        let ms = StageMs {
-            render: observation.render_ms,
-            perception: observation.perception_ms,
-            plan: plan_ms,
-            correction: correction_ms,
-            simulation: simulation_ms,
+        let diagnostics = Diagnostics {
+            lp_eta: corrected.lp_eta,
+            projection: corrected.projection,
         };
-        let diagnostics = (corrected.lp_eta, corrected.projection);
-        let record = step_record(
-            self.step,
-            (&truth, &observation),
-            &*world,
-            status,
-            diagnostics,
-        );
-        let landed = self.landing.error(&stage, t, &world.state())?;
-        self.step += 1;
+        let step_secs = self.parts.config.step_secs;
+        let (status, simulation_ms) = timed(|| corrected.command.send(world, step_secs))?;
         let record = StepRecord {
-            ms,
-            stage: s,
+            ms: StageMs {
+                render: observation.render_ms,
+                perception: observation.perception_ms,
+                plan: plan_ms,
+                correction: correction_ms,
+                simulation: simulation_ms,
+            },
+            stage: at.stage,
             mode: stage.mode,
-            landing_error_m: landed,
-            ..record
+            landing_error_m: self.landing.error(&stage, at.t, &world.state())?,
+            ..step_record(
+                self.steps.len(),
+                (&truth, &observation),
+                &*world,
+                status,
+                diagnostics,
+            )
         };
         if observer.observes() {
-            observer.on_step_recorded(&record)?;
+            observer.on_step_recorded(&record, &*world)?;
         }
-        if self.episode.record(record) {
-            self.done = true; // dropped
-            return Ok(());
-        }
-        self.at = (s, t + 1);
-        self.skip_empty_stages();
+        self.record(record, at);
         Ok(())
     }
 
     /// The episode's record, the world ending as `world` is.
     pub fn finish(self, world: &dyn Simulator) -> EpisodeRecord {
-        self.episode.finish(&world.state())
-    }
-
-    /// Moves past the stages whose steps are all run (and those of no steps); done after
-    /// the last.
-    fn skip_empty_stages(&mut self) {
-        while let Some(stage) = self.stages.get(self.at.0) {
-            if self.at.1 < stage.steps {
-                return;
-            }
-            self.at = (self.at.0 + 1, 0);
+        let end = world.state();
+        EpisodeRecord {
+            method: self.method,
+            seed: self.seeds.state,
+            noise_seed: self.seeds.noise,
+            steps: self.steps,
+            final_yaw_change: end.q[TaskLayout::YAW] - self.true_yaw0,
+            dropped: self.dropped,
+            plan: self.first_plan,
+            final_tilt: end.q[TaskLayout::ROLL].hypot(end.q[TaskLayout::PITCH]),
         }
-        self.done = true;
-    }
-}
-
-/// The true start-of-episode contacts the regrasps aim the lifted fingertips at.
-pub(crate) struct Landing<'a> {
-    model: &'a HandScrewdriverModel,
-    homes: FingertipHomes,
-}
-
-impl<'a> Landing<'a> {
-    /// The landing check of `homes`.
-    pub(crate) fn new(model: &'a HandScrewdriverModel, homes: FingertipHomes) -> Self {
-        Self { model, homes }
     }
 
-    /// After the last step of a regrasp, the largest distance of a lifted fingertip's centre
-    /// from its home at the state `after` (m, ground truth); None after any other step.
-    fn error(&self, stage: &Stage, t: usize, after: &SimState) -> Result<Option<f64>> {
-        if !stage.mode.lifts_any() || t + 1 != stage.steps {
+    /// The next cycle's place; `Err` once the episode has ended.
+    fn cursor(&self) -> Result<StageCursor> {
+        self.at.ok_or(crate::error::TaskError::Invalid {
+            name: "episode",
+            reason: "it has ended: no control cycle is left".into(),
+        })
+    }
+
+    /// This step's pose of the screwdriver: the tracker's estimate, or the truth.
+    fn observe(&mut self, world: &dyn Simulator, truth: &SimState) -> Result<Observation> {
+        match &mut self.tracker {
+            Some(tracker) => tracker.observe(world),
+            None => Ok(Observation::of_truth(
+                world.object_pose(),
+                [
+                    truth.q[TaskLayout::ROLL],
+                    truth.q[TaskLayout::PITCH],
+                    truth.q[TaskLayout::YAW],
+                ],
+            )),
+        }
+    }
+
+    /// At a stage's step 0, notes the stage's start yaws and samples its plan; later, under
+    /// [`Replan::EveryStep`], replans. Nothing for a method that follows no plan. The time
+    /// it took (ms).
+    fn plan(&mut self, at: StageCursor, q: &[f64; TASK_DOF], truth: &SimState) -> Result<f64> {
+        let start = Instant::now();
+        if at.t == 0 {
+            self.plan_stage(at.stage, q, truth)?;
+        } else if self.parts.config.replan == Replan::EveryStep {
+            let Some(previous) = &self.stage_plan.plan else {
+                return Ok(0.0);
+            };
+            let request = ReplanRequest { previous, t: at.t };
+            let seed = self
+                .stage_seed(at.stage)
+                .wrapping_add(STEP_NOISE_STRIDE.wrapping_mul(at.t as u64));
+            let stage = &self.stages[at.stage];
+            self.stage_plan.plan = Some(self.parts.planner.replan(q, stage, seed, &request)?);
+        } else {
+            return Ok(0.0);
+        }
+        Ok(start.elapsed().as_secs_f64() * 1e3)
+    }
+
+    /// The stage's start: its yaws, and its plan from `q` for a method that follows one (the
+    /// paper plans once per stage), its noise from the episode's noise seed plus
+    /// [`STAGE_NOISE_STRIDE`] times the stage index.
+    fn plan_stage(&mut self, s: usize, q: &[f64; TASK_DOF], truth: &SimState) -> Result<()> {
+        self.stage_plan = StagePlan {
+            plan: None,
+            yaw0: q[TaskLayout::YAW],
+            true_yaw0: truth.q[TaskLayout::YAW],
+        };
+        if self.correction.follows_plan() {
+            let plan = self
+                .parts
+                .planner
+                .plan(q, &self.stages[s], self.stage_seed(s))?;
+            self.first_plan.get_or_insert((plan.candidate, plan.cost));
+            self.stage_plan.plan = Some(plan);
+        }
+        Ok(())
+    }
+
+    /// The noise seed of stage `s`'s first plan.
+    fn stage_seed(&self, s: usize) -> u64 {
+        self.seeds
+            .noise
+            .wrapping_add(STAGE_NOISE_STRIDE.wrapping_mul(s as u64))
+    }
+
+    /// Shows `observer` the control update of `cycle` at `at`.
+    fn show(
+        &self,
+        observer: &mut dyn StepObserver,
+        world: &dyn Simulator,
+        at: StageCursor,
+        cycle: &ControlCycle,
+    ) -> Result<()> {
+        let plan = self.stage_plan.plan.as_ref();
+        observer.on_control_update(&ControlUpdate {
+            step: self.steps.len(),
+            stage_index: at.stage,
+            stage: &self.stages[at.stage],
+            t: at.t,
+            world,
+            estimate: cycle.observation.estimate.world_from_object,
+            planned_tips: self.planned_tips(plan, at.t)?,
+            cloud: &cycle.observation.cloud,
+            plan,
+            corrected: &cycle.corrected,
+        })
+    }
+
+    /// Keeps a step's record and moves on; a drop ends the episode.
+    fn record(&mut self, record: StepRecord, at: StageCursor) {
+        self.dropped = record.dropped;
+        self.steps.push(record);
+        self.at = match self.dropped {
+            true => None,
+            false => at.next().settle(&self.stages),
+        };
+    }
+
+    /// The fingertips at the plan's state after step `t` of its stage (the last row's at the
+    /// end), for an observer; `None` without a plan.
+    fn planned_tips(
+        &self,
+        plan: Option<&Plan>,
+        t: usize,
+    ) -> Result<Option<[nalgebra::Point3<f64>; 3]>> {
+        let Some(row) = plan.and_then(|p| p.rows.get(t + 1).or(p.rows.last())) else {
             return Ok(None);
-        }
-        let tips = self
-            .model
-            .fingertip_positions(&self.model.kinematics(&after.q)?);
-        let mut worst: f64 = 0.0;
-        for f in (0..3).filter(|&f| !stage.mode.in_contact[f]) {
-            let home = self.homes.home_in_world(self.model, &after.q, f)?;
-            worst = worst.max((tips[f] - home).norm());
-        }
-        Ok(Some(worst))
+        };
+        let model = &self.parts.assets.model;
+        let kin = model.kinematics(&row.state)?;
+        Ok(Some(model.fingertip_positions(&kin)))
     }
+}
+
+/// The pose tracker of an episode, its camera noise drawn from `seed`.
+fn tracker(parts: &LoopParts<'_>, seed: u64) -> Result<PoseTracker> {
+    let camera = CameraConfig {
+        noise_seed: seed,
+        ..parts.config.camera
+    };
+    PoseTracker::sharing(
+        parts.assets.registration()?,
+        camera,
+        parts.assets.model.mounting.world_from_screwdriver_base,
+    )
 }
 
 /// `f`'s value and its wall-clock time (ms).
@@ -252,53 +383,4 @@ fn timed<T>(f: impl FnOnce() -> Result<T>) -> Result<(T, f64)> {
     let start = Instant::now();
     let value = f()?;
     Ok((value, start.elapsed().as_secs_f64() * 1e3))
-}
-
-/// q from the joint encoders and the estimated pose (cap unobservable: 0).
-fn measured_state(state: &SimState, obs: &Observation) -> [f64; TASK_DOF] {
-    let mut q = state.q;
-    q[TaskLayout::ROLL] = obs.rpy[0];
-    q[TaskLayout::PITCH] = obs.rpy[1];
-    q[TaskLayout::YAW] = obs.rpy[2];
-    q[TaskLayout::CAP] = 0.0;
-    q
-}
-
-/// The step's record from the truth and observation before it and the world after it
-/// (stage times zero; the loop fills them in).
-fn step_record(
-    step: usize,
-    (before, obs): (&SimState, &Observation),
-    world: &dyn Simulator,
-    status: WorldStatus,
-    (lp_eta, projection): (Option<f64>, Option<(usize, f64)>),
-) -> StepRecord {
-    let after = world.state();
-    let truth = [
-        before.q[TaskLayout::ROLL],
-        before.q[TaskLayout::PITCH],
-        before.q[TaskLayout::YAW],
-    ];
-    let half = std::f64::consts::FRAC_PI_2;
-    let yaw_error = obs.rpy[2] - nearest_branch(truth[2], obs.rpy[2], 2);
-    StepRecord {
-        step,
-        truth_rpy: truth,
-        estimate_rpy: obs.rpy,
-        yaw_error: yaw_error.clamp(-half, half),
-        yaw_change: after.q[TaskLayout::YAW] - before.q[TaskLayout::YAW],
-        contacts_held: world.contacts().map(|c| c.in_contact),
-        normal_forces: world.contacts().map(|c| c.normal_force),
-        dropped: status.ends_episode(),
-        world_status: (status != WorldStatus::Ok).then(|| status.name().to_string()),
-        handle_top_offset: world.handle_top_offset(),
-        hand_q: after.q[..HAND_TASK_DOF].to_vec(),
-        lp_eta,
-        projection,
-        fitness: obs.estimate.fitness,
-        ms: StageMs::default(),
-        stage: 0,
-        mode: ContactMode::TURN,
-        landing_error_m: None,
-    }
 }

@@ -45,6 +45,13 @@ pub enum TaskError {
 pub type Result<T> = std::result::Result<T, TaskError>;
 
 /// `TaskError::File` for `path` with `message`.
+impl TaskError {
+    /// The error of the file at `path`: `message` says what was wrong with it.
+    pub fn file(path: &std::path::Path, message: impl ToString) -> Self {
+        file_error(path, message)
+    }
+}
+
 pub(crate) fn file_error(path: &std::path::Path, message: impl ToString) -> TaskError {
     TaskError::File {
         path: path.display().to_string(),

@@ -4,13 +4,28 @@
 use hand_sim::{HAND_TASK_DOF, TASK_DOF};
 use serde::{Deserialize, Serialize};
 
-use crate::error::TaskError;
 use crate::layout::TrajectoryRow;
 
 /// Which hand joints the plan's action a_t is added to at step t. The object's entries are
 /// always the estimate's: the projection and the LP act on the screwdriver where perception
 /// sees it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::EnumIter,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Execution {
     /// The plan's own row t (the default): step t commands the trajectory's targets q_t + a_t
     /// as sampled, whatever the hand did. This is the paper's baseline ("sample a full
@@ -27,15 +42,9 @@ pub enum Execution {
 }
 
 impl Execution {
-    /// Both, in report order.
-    pub const ALL: [Execution; 2] = [Execution::Planned, Execution::Encoders];
-
-    /// Its command-line name.
+    /// Its name (command line, files, `Display`).
     pub fn name(self) -> &'static str {
-        match self {
-            Execution::Planned => "planned",
-            Execution::Encoders => "encoders",
-        }
+        self.into()
     }
 
     /// The configuration step t's action is added to: `measured` (encoders and the estimated
@@ -51,26 +60,6 @@ impl Execution {
             q[..HAND_TASK_DOF].copy_from_slice(&row.state[..HAND_TASK_DOF]);
         }
         q
-    }
-}
-
-impl std::str::FromStr for Execution {
-    type Err = TaskError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Execution::ALL
-            .into_iter()
-            .find(|e| e.name() == s)
-            .ok_or_else(|| TaskError::Invalid {
-                name: "execution",
-                reason: format!("`{s}` is not one of planned, encoders"),
-            })
-    }
-}
-
-impl std::fmt::Display for Execution {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
     }
 }
 
@@ -92,10 +81,10 @@ mod tests {
         assert_eq!(planned[HAND_TASK_DOF..], measured[HAND_TASK_DOF..]);
         assert_eq!(Execution::Encoders.origin(&measured, Some(&row)), measured);
         assert_eq!(Execution::Planned.origin(&measured, None), measured);
-        for e in Execution::ALL {
+        for e in <Execution as strum::IntoEnumIterator>::iter() {
             assert_eq!(e.name().parse::<Execution>().ok(), Some(e));
         }
-        let Err(err) = "open".parse::<Execution>() else {
+        let Err(err) = crate::names::parse_name::<Execution>("execution", "open") else {
             panic!("`open` parsed")
         };
         let err = err.to_string();

@@ -1,8 +1,9 @@
-//! The expert planner that makes the demonstrations: each step turns the object target about
-//! its axis, keeps the contacts fixed on the object (sticking contact, with the fingertip
-//! spheres rolling on the handle: [`ExpertConfig::rolling_fingertips`]) and roll and pitch at
-//! zero, solves the fingers by damped least-squares IK within limits, presses each fingertip
-//! along the inward normal, and checks with the grasp LP that the contacts can hold.
+//! The expert's step, the mechanism behind [`crate::StagedExpert`] (the one entry point):
+//! each step turns the object target about its axis, keeps the contacts fixed on the object
+//! (sticking contact, with the fingertip spheres rolling on the handle:
+//! [`ExpertConfig::rolling_fingertips`]) and roll and pitch at zero, solves the fingers by
+//! damped least-squares IK within limits, presses each fingertip along the inward normal, and
+//! checks with the grasp LP that the contacts can hold.
 
 use grasp_lp::MarginSolver;
 use hand_sim::{HandScrewdriverModel, IkConfig, TaskLayout, HAND_TASK_DOF, TASK_DOF};
@@ -12,36 +13,31 @@ use crate::error::Result;
 use crate::grasp_contacts::grasp_from_gaps;
 use crate::hand_contact_model::HandContactModel;
 
-/// The expert's parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The expert's parameters (its goal is the task's: [`crate::Stage::turn`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ExpertConfig {
-    /// Yaw turned over the episode (default -pi/2, the reference goal).
-    pub goal_yaw: f64,
     /// Largest yaw asked for in one step (default pi/12 rad).
     pub max_step_yaw: f64,
     /// Force each fingertip presses with along the inward normal (default 8 N).
     pub grip_force_n: f64,
     /// When the sticking-contact IK cannot reach the step's goal (a finger at its joint
     /// limits), the step's turn is halved, up to this many times; the last try is commanded
-    /// as it is (default 3). Over 120 trials this took the expert's drops from 12.5% to 0% and
-    /// its contacts held from 85.7% to 92.4% (mean turned 0.953 -> 0.972 rad).
+    /// as it is (default 3; what it changes: docs/notes/2026-12-22-measurements-moved-from-the-code.md).
     pub max_halvings: u32,
     /// Fingertips within this gap count as contacts for the LP check (default 3 mm).
     pub contact_gap_m: f64,
     /// Carry each fingertip centre round the axis by the turn times R_s / R_c, the surface
     /// point's and the centre's distances from the axis, instead of by the turn itself
     /// (default on). A fingertip sphere that goes round without spinning and does not slip
-    /// rolls the handle (R_s + r) / R_s times as far as its centre turns: 1.69 for the 20 mm
-    /// handle and the 13.7 mm fingertips. Without this, each step turned about twice what it
-    /// asked (steps 0-7 of 120 test episodes: median 1.94) and left the next step little to
-    /// do, so the turn alternated 0.24, 0.02, 0.21, 0.02, ... rad per step.
+    /// rolls the handle (R_s + r) / R_s times as far as its centre turns (1.69 for the 20 mm
+    /// handle and the 13.7 mm fingertips); without it each step turns about twice what it asks
+    /// and the next one little (docs/notes/2026-12-22-measurements-moved-from-the-code.md).
     pub rolling_fingertips: bool,
 }
 
 impl Default for ExpertConfig {
     fn default() -> Self {
         Self {
-            goal_yaw: -std::f64::consts::FRAC_PI_2,
             max_step_yaw: std::f64::consts::PI / 12.0,
             grip_force_n: 8.0,
             max_halvings: 3,
@@ -80,37 +76,20 @@ pub enum FingerGoal {
     },
 }
 
-/// The expert's action from the measured `q` towards yaw `yaw_target` (Eq. 15-20 for the
-/// check), every fingertip in sticking contact. `lp` is reused across steps.
-pub fn expert_step(
-    model: &HandScrewdriverModel,
-    contact_model: &HandContactModel<'_>,
-    q: &[f64; TASK_DOF],
-    yaw_target: f64,
-    config: &ExpertConfig,
-    joint_stiffness: f64,
-    lp: &mut MarginSolver,
-) -> Result<ExpertStep> {
-    let goals = [FingerGoal::Stick; 3];
-    let step = ExpertGoal {
-        yaw_target,
-        fingers: &goals,
-    };
-    expert_step_to(model, contact_model, q, &step, config, joint_stiffness, lp)
-}
-
 /// What an expert step aims for: the object's yaw and each fingertip's goal.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ExpertGoal<'a> {
+pub(crate) struct ExpertGoal<'a> {
     /// The yaw to turn towards (rad; the current yaw in a regrasp).
     pub yaw_target: f64,
     /// Each fingertip's goal (index, middle, thumb).
     pub fingers: &'a [FingerGoal; 3],
 }
 
-/// [`expert_step`] with a goal per fingertip: the lifted fingers of a regrasp move to their
-/// waypoints while the others stick. The LP check covers the contacts as they are now.
-pub fn expert_step_to(
+/// The expert's action from the measured `q` towards `goal` (Eq. 15-20 for the check): the
+/// sticking fingertips carried with the object's turn, the lifted fingers of a regrasp to
+/// their waypoints. The LP check covers the contacts as they are now; `lp` is reused across
+/// steps. [`crate::StagedExpert`] is the entry point.
+pub(crate) fn expert_step_to(
     model: &HandScrewdriverModel,
     contact_model: &HandContactModel<'_>,
     q: &[f64; TASK_DOF],

@@ -1,74 +1,40 @@
-//! The diffusion planner: N candidate trajectories from the current state, the best one by
-//! predicted turn.
+//! The planner seam ([`Planner`]) and the diffusion planner: N candidate trajectories from
+//! the current state, the best one by predicted turn.
 
 use std::path::Path;
 
 use diffusion_traj::{DiffusionModel, SampleRequest, Sampler, WarmStart};
 use hand_sim::TaskLayout;
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::error::{file_error, Result, TaskError};
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
+use crate::plan::Plan;
 use crate::replan::{stitch, ReplanRequest};
 use crate::task::{stage_context, Stage, Task};
 
-/// A planned trajectory.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Plan {
-    /// The HORIZON rows.
-    pub rows: Vec<TrajectoryRow>,
-    /// Which candidate was chosen.
-    pub candidate: usize,
-    /// Its cost.
-    pub cost: f64,
-}
-
-impl Plan {
-    /// The yaw of row t + 1 relative to row 0 (rad) and the mean fingertip force magnitude of
-    /// row t (N): the reference the tracking method follows at step t. `None` past the end.
-    pub fn reference(&self, t: usize) -> Option<(f64, f64)> {
-        let (first, now, next) = (self.rows.first()?, self.rows.get(t)?, self.rows.get(t + 1)?);
-        let grip = now
-            .forces
-            .chunks_exact(3)
-            .map(|f| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt())
-            .sum::<f64>()
-            / 3.0;
-        Some((
-            next.state[TaskLayout::YAW] - first.state[TaskLayout::YAW],
-            grip,
-        ))
-    }
-}
-
-/// Plans from a start state.
+/// Plans a stage from a start state.
 pub trait Planner: Sync {
-    /// A trajectory whose first state is `q0` (the planner's canonical state), reproducible for
-    /// `seed`.
-    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan>;
-
-    /// A trajectory for `stage` from `q0`: conditioned on the stage's context where the
-    /// planner's model takes one, its candidates chosen by the stage's turn. The default
-    /// ignores the stage ([`Planner::plan`]).
-    fn plan_stage(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
-        let _ = stage;
-        self.plan(q0, seed)
-    }
+    /// A trajectory for `stage` whose first state is `q0` (the planner's canonical state),
+    /// reproducible for `seed`: conditioned on the stage where the planner's model takes a
+    /// context, its candidates chosen by the stage's turn.
+    fn plan(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan>;
 
     /// A fresh plan at step `request.t` of `stage` ([`crate::Replan::EveryStep`]), `now`
     /// being the state at that step: a plan anchored at the stage's start whose row t is
     /// `now`, so the methods read row t as when planning once. The default samples a plan
-    /// from `now` ([`Planner::plan_stage`]) and puts it after the rows executed
+    /// from `now` ([`Planner::plan`]) and puts it after the rows executed
     /// ([`crate::stitch`]); [`DiffusionPlanner`] samples the remaining rows with the executed
     /// ones known, warm-started from the plan in force.
-    fn replan_stage(
+    fn replan(
         &self,
         now: &[f64; STATE_DIM],
         stage: &Stage,
         seed: u64,
         request: &ReplanRequest<'_>,
     ) -> Result<Plan> {
-        let fresh = self.plan_stage(now, stage, seed)?;
+        let fresh = self.plan(now, stage, seed)?;
         Ok(stitch(request.previous, request.t, &fresh))
     }
 
@@ -77,13 +43,31 @@ pub trait Planner: Sync {
         0
     }
 
-    /// What decides the plans besides `q0` and `seed` (settings, and which model), in one
-    /// line: a campaign records it, and a resumed campaign must have the same.
-    fn describe(&self) -> String;
+    /// What decides the plans besides `q0` and `seed` (settings, and which model), as data:
+    /// a campaign records it, and a resumed campaign must have the same.
+    fn settings(&self) -> serde_json::Value;
+}
+
+/// The planner of a loop whose methods follow no plan (the expert collecting
+/// demonstrations): asked for a plan, it is an `Err`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoPlanner;
+
+impl Planner for NoPlanner {
+    fn plan(&self, _q0: &[f64; STATE_DIM], _stage: &Stage, _seed: u64) -> Result<Plan> {
+        Err(TaskError::Invalid {
+            name: "planner",
+            reason: "this loop has no planner: its methods must follow no plan".into(),
+        })
+    }
+
+    fn settings(&self) -> serde_json::Value {
+        serde_json::Value::String("no planner".into())
+    }
 }
 
 /// Settings of [`DiffusionPlanner`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PlannerConfig {
     /// Candidates sampled per plan (default 16, the reference's).
     pub candidates: usize,
@@ -91,9 +75,6 @@ pub struct PlannerConfig {
     pub sampler: Sampler,
     /// Classifier-free guidance weight (default 1: plain conditional; the model has no context).
     pub guidance: f64,
-    /// The yaw to turn over the trajectory in [`Planner::plan`] (default -pi/2);
-    /// [`Planner::plan_stage`] aims for the stage's turn instead.
-    pub goal_yaw: f64,
     /// Weight of |roll| + |pitch| at the end in the cost (default 1).
     pub tilt_weight: f64,
     /// Clip each step's predicted x0 to the training data's range (None, the default: as the
@@ -105,6 +86,9 @@ pub struct PlannerConfig {
     /// the same for any count). A campaign already runs an episode per core; a lone loop
     /// (`run`, the `closed_loop_cycle` bench) can give the plan both.
     pub threads: usize,
+    /// Replanning ([`crate::Replan::EveryStep`]): the share of the sampler's steps re-run
+    /// from the plan in force, in (0, 1] (default 0.5: DDIM-16 runs its last 8 steps).
+    pub warm_strength: f64,
 }
 
 impl Default for PlannerConfig {
@@ -116,10 +100,10 @@ impl Default for PlannerConfig {
                 eta: 0.0,
             },
             guidance: 1.0,
-            goal_yaw: -std::f64::consts::FRAC_PI_2,
             tilt_weight: 1.0,
             clip_denoised: None,
             threads: 1,
+            warm_strength: 0.5,
         }
     }
 }
@@ -187,13 +171,19 @@ impl DiffusionPlanner {
         Ok(planner)
     }
 
-    /// Wraps a model; `Err` if there are no candidates, or if `clip_denoised` asks for
-    /// clipping and the model stores no data range.
+    /// Wraps a model; `Err` if there are no candidates, if the warm strength is not in
+    /// (0, 1], or if `clip_denoised` asks for clipping and the model stores no data range.
     pub fn new(mut model: DiffusionModel, config: PlannerConfig) -> Result<Self> {
         if config.candidates == 0 {
             return Err(TaskError::Invalid {
                 name: "planner candidates",
                 reason: "must be >= 1".into(),
+            });
+        }
+        if !(config.warm_strength > 0.0 && config.warm_strength <= 1.0) {
+            return Err(TaskError::Invalid {
+                name: "planner warm_strength",
+                reason: format!("must be in (0, 1], got {}", config.warm_strength),
             });
         }
         if let Some(on) = config.clip_denoised {
@@ -227,8 +217,8 @@ impl DiffusionPlanner {
                 * (last[TaskLayout::ROLL].abs() + last[TaskLayout::PITCH].abs())
     }
 
-    /// The candidates [`Planner::plan`] chooses from, in sampling order: `candidates`
-    /// trajectories from `q0`, reproducible for `seed`.
+    /// The candidates [`Planner::plan`] chooses from for a stage of a model without context,
+    /// in sampling order: `candidates` trajectories from `q0`, reproducible for `seed`.
     pub fn candidates(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Vec<Vec<TrajectoryRow>>> {
         self.candidates_in(q0, &[], seed)
     }
@@ -268,13 +258,9 @@ impl DiffusionPlanner {
             .collect())
     }
 
-    /// The candidate of least cost (|predicted turn - goal| + tilt weight x final tilt);
-    /// candidates not of `HORIZON` rows are skipped. `Err` if none is left.
-    pub fn choose(&self, candidates: &[Vec<TrajectoryRow>]) -> Result<Plan> {
-        self.choose_for(candidates, self.config.goal_yaw)
-    }
-
-    /// [`DiffusionPlanner::choose`] for a turn of `goal_yaw` (rad).
+    /// The candidate of least cost for a turn of `goal_yaw` (rad): |predicted turn - goal|
+    /// + tilt weight x final tilt; candidates not of `HORIZON` rows are skipped. `Err` if none
+    /// is left.
     pub fn choose_for(&self, candidates: &[Vec<TrajectoryRow>], goal_yaw: f64) -> Result<Plan> {
         let mut best: Option<(usize, f64)> = None;
         for (i, rows) in candidates.iter().enumerate() {
@@ -299,18 +285,14 @@ impl DiffusionPlanner {
 }
 
 impl Planner for DiffusionPlanner {
-    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> Result<Plan> {
-        self.choose(&self.candidates(q0, seed)?)
-    }
-
-    fn plan_stage(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
+    fn plan(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> Result<Plan> {
         self.choose_for(
             &self.candidates_in(q0, &self.context(stage), seed)?,
             stage.turn,
         )
     }
 
-    fn replan_stage(
+    fn replan(
         &self,
         now: &[f64; STATE_DIM],
         stage: &Stage,
@@ -330,7 +312,7 @@ impl Planner for DiffusionPlanner {
         let trajectory = request.warm_trajectory();
         let warm = WarmStart {
             trajectory: &trajectory,
-            strength: request.warm_strength,
+            strength: self.config.warm_strength,
         };
         let candidates = self.candidates_warm(
             &start,
@@ -345,7 +327,7 @@ impl Planner for DiffusionPlanner {
         self.model.metadata().context_dim
     }
 
-    fn describe(&self) -> String {
-        format!("{:?}; {}", self.config, self.source)
+    fn settings(&self) -> serde_json::Value {
+        serde_json::json!({ "config": self.config, "model": self.source })
     }
 }

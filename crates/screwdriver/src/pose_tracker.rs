@@ -7,8 +7,9 @@ use std::time::Instant;
 use hand_sim::{segment, CameraConfig, DepthCamera, Simulator};
 use nalgebra::{Isometry3, Point3, Rotation3};
 use perception_icp::{
-    depth_to_cloud, AxisSweep, DepthImage, DepthMask, Estimate, Intrinsics, PointCloud,
-    PoseEstimator, RegistrationConfig, RegistrationPipeline, SegmentationImage,
+    depth_to_cloud, AxisSweep, DepthImage, DepthMask, Estimate, EstimateStatus, Intrinsics,
+    PointCloud, PoseEstimator, RegistrationConfig, RegistrationPipeline, SegmentationImage,
+    StageTimes,
 };
 use sdf_contact::Composite;
 
@@ -58,6 +59,31 @@ pub struct Observation {
     pub render_ms: f64,
     /// Back-projection and registration time (ms).
     pub perception_ms: f64,
+}
+
+impl Observation {
+    /// The true pose as an observation, for a loop that needs no perception (the expert
+    /// collecting demonstrations): `world_from_object` and its roll, pitch and yaw `rpy`
+    /// (rad), fitness 1, no cloud (its centroid the handle's centre), no time.
+    pub fn of_truth(world_from_object: Isometry3<f64>, rpy: [f64; 3]) -> Self {
+        Self {
+            estimate: Estimate {
+                world_from_object,
+                model_from_scan: world_from_object.inverse(),
+                fitness: 1.0,
+                inlier_rmse: 0.0,
+                ransac_inliers: 0,
+                status: EstimateStatus::Ok,
+                stage_ms: StageTimes::default(),
+            },
+            rpy,
+            cloud_centroid: world_from_object * Point3::new(0.0, 0.0, 0.15),
+            cloud_points: 0,
+            cloud: PointCloud::default(),
+            render_ms: 0.0,
+            perception_ms: 0.0,
+        }
+    }
 }
 
 /// Renders, segments and registers the screwdriver each step; the prior of every estimate

@@ -3,16 +3,31 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::TaskError;
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
-use crate::planner::Plan;
+use crate::plan::Plan;
 
 /// The noise seed of the plan at step t of a stage is the stage's plus t times this (a
 /// prime, other than the stages' stride of 1,000,003).
 pub const STEP_NOISE_STRIDE: u64 = 10_007;
 
 /// When a plan-following method samples a plan.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::EnumIter,
+    strum::IntoStaticStr,
+    strum::VariantNames,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Replan {
     /// At each stage's step 0 (the default; the paper's): the plan is executed for the
     /// stage's steps.
@@ -29,35 +44,9 @@ pub enum Replan {
 }
 
 impl Replan {
-    /// Both, in report order.
-    pub const ALL: [Replan; 2] = [Replan::Once, Replan::EveryStep];
-
-    /// Its command-line name.
+    /// Its name (command line, files, `Display`).
     pub fn name(self) -> &'static str {
-        match self {
-            Replan::Once => "once",
-            Replan::EveryStep => "every-step",
-        }
-    }
-}
-
-impl std::str::FromStr for Replan {
-    type Err = TaskError;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Replan::ALL
-            .into_iter()
-            .find(|r| r.name() == s)
-            .ok_or_else(|| TaskError::Invalid {
-                name: "replan",
-                reason: format!("`{s}` is not one of once, every-step"),
-            })
-    }
-}
-
-impl std::fmt::Display for Replan {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+        self.into()
     }
 }
 
@@ -68,8 +57,6 @@ pub struct ReplanRequest<'a> {
     pub previous: &'a Plan,
     /// The step (of the stage) being planned, at least 1.
     pub t: usize,
-    /// The share of the sampler's steps re-run from the plan in force, in (0, 1].
-    pub warm_strength: f64,
 }
 
 impl ReplanRequest<'_> {
@@ -132,10 +119,12 @@ mod tests {
 
     #[test]
     fn names_parse_and_others_are_refused_naming_both() {
-        for r in Replan::ALL {
+        for r in <Replan as strum::IntoEnumIterator>::iter() {
             assert_eq!(r.name().parse::<Replan>().ok(), Some(r));
         }
-        let err = "always".parse::<Replan>().err().map(|e| e.to_string());
+        let err = crate::names::parse_name::<Replan>("replan", "always")
+            .err()
+            .map(|e| e.to_string());
         assert!(err.is_some_and(|e| e.contains("once, every-step")));
     }
 
@@ -145,7 +134,6 @@ mod tests {
         let request = ReplanRequest {
             previous: &previous,
             t: 3,
-            warm_strength: 0.5,
         };
         let prefix = request.known_prefix(&[9.0; STATE_DIM]);
         assert_eq!(prefix.len(), 3 * STEP_DIM + STATE_DIM);

@@ -92,7 +92,7 @@ impl<'a> StagedExpert<'a> {
     }
 
     /// Every fingertip sticking, the object towards `yaw_target` (rad), with the grip `grip_n`
-    /// (N; None: the config's): [`crate::expert_step`].
+    /// (N; None: the config's).
     pub fn step_towards(
         &mut self,
         q: &[f64; TASK_DOF],

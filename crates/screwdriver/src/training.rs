@@ -7,7 +7,7 @@ use diffusion_traj::{
     TrajectoryDataset, TrajectorySample,
 };
 
-use crate::demos::DemoFile;
+use crate::demo_file::DemoFile;
 use crate::error::{Result, TaskError};
 use crate::layout::{HORIZON, STATE_DIM, STEP_DIM};
 

@@ -1,6 +1,6 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
-use screwdriver::{DemoFile, DiffusionPlanner, Method, PlannerConfig, TaskAssets};
+use screwdriver::{DemoFile, DiffusionPlanner, PlannerConfig, Task, TaskAssets};
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("screwdriver-{name}-{}", std::process::id()));
@@ -36,7 +36,7 @@ fn missing_or_corrupt_model_files_are_named() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("model.json"), "{err}");
-    let shipped = screwdriver::default_model_dir();
+    let shipped = screwdriver::task_model_dir(Task::Turn);
     std::fs::copy(shipped.join("model.json"), dir.join("model.json")).unwrap();
     let err = DiffusionPlanner::load(&dir, PlannerConfig::default())
         .unwrap_err()
@@ -119,7 +119,10 @@ fn bad_demo_files_and_method_names_are_named() {
     };
     let err = screwdriver::dataset(&empty).unwrap_err().to_string();
     assert!(err.contains("no kept episode"), "{err}");
-    let err = "spin".parse::<Method>().unwrap_err().to_string();
-    assert!(err.contains("`spin`"), "{err}");
-    assert_eq!("lp-ds".parse::<Method>().unwrap(), Method::LpDs);
+    let err = screwdriver::methods::built_in_named("spin")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("`spin`") && err.contains("lp-ds"), "{err}");
+    let lp_ds = screwdriver::methods::built_in_named("lp-ds").unwrap();
+    assert_eq!(lp_ds.name(), "lp-ds");
 }

@@ -1,10 +1,29 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use screwdriver::layout::{HORIZON, STATE_DIM};
+use screwdriver::methods::{built_in, built_in_named};
 use screwdriver::{
-    default_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, Execution, LoopConfig, Method,
-    Plan, Planner, PlannerConfig, Replan, ReplanRequest, Stage, StageMs, TaskAssets,
+    task_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, Execution, LoopConfig, Method,
+    Plan, Planner, PlannerConfig, Replan, ReplanRequest, RunOptions, Seeds, Stage, StageMs, Task,
+    TaskAssets,
 };
+
+/// The built-in method named `name`.
+fn method(name: &str) -> Method {
+    built_in_named(name).unwrap()
+}
+
+/// The shipped model of the paper's turn.
+fn default_model_dir() -> std::path::PathBuf {
+    task_model_dir(Task::Turn)
+}
+
+/// `method`'s episode in `closed_loop` from seeds (`seed`, `seed`), plain.
+fn run(closed_loop: &ClosedLoop<'_>, method: &Method, seed: u64) -> EpisodeRecord {
+    closed_loop
+        .run(method, Seeds::same(seed), RunOptions::default())
+        .unwrap()
+}
 
 /// The record without its wall-clock times.
 fn without_times(mut r: EpisodeRecord) -> EpisodeRecord {
@@ -23,9 +42,9 @@ fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
         ..LoopConfig::default()
     };
     let closed_loop = ClosedLoop::new(&assets, &planner, config);
-    for method in Method::ALL {
-        let a = closed_loop.run(method, 5, 5).unwrap();
-        let b = closed_loop.run(method, 5, 5).unwrap();
+    for method in built_in() {
+        let a = run(&closed_loop, &method, 5);
+        let b = run(&closed_loop, &method, 5);
         assert_eq!(a.steps.len(), 2, "{method}");
         assert_eq!(a.method, method.name());
         for s in &a.steps {
@@ -37,13 +56,12 @@ fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
             assert!(s.ms.perception > 0.0 && s.ms.simulation > 0.0);
             assert_eq!(s.hand_q.len(), 12);
         }
-        match method {
-            Method::Projection | Method::Both | Method::Upright => {
-                assert!(a.steps.iter().all(|s| s.projection.is_some()))
-            }
-            _ => assert!(a.steps.iter().all(|s| s.projection.is_none())),
-        }
-        assert_eq!(a.plan.is_none(), method == Method::Expert);
+        let projects = ["projection", "both", "upright"].contains(&method.name());
+        assert!(
+            a.steps.iter().all(|s| s.projection.is_some() == projects),
+            "{method}"
+        );
+        assert_eq!(a.plan.is_none(), method.reads_ground_truth());
         assert_eq!(
             without_times(a),
             without_times(b),
@@ -56,19 +74,19 @@ fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
 fn the_baseline_executes_the_plans_own_targets_or_the_encoders_plus_its_steps() {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
-    let run = |execution: Execution, method: Method| {
+    let run = |execution: Execution, method: &str| {
         let config = LoopConfig {
             steps: 3,
             execution,
             ..LoopConfig::default()
         };
-        without_times(
-            ClosedLoop::new(&assets, &planner, config)
-                .run(method, 7, 7)
-                .unwrap(),
-        )
+        without_times(run(
+            &ClosedLoop::new(&assets, &planner, config),
+            &self::method(method),
+            7,
+        ))
     };
-    for method in [Method::Baseline, Method::Projection, Method::LpDs] {
+    for method in ["baseline", "projection", "lp-ds"] {
         let (planned, encoders) = (
             run(Execution::Planned, method),
             run(Execution::Encoders, method),
@@ -83,7 +101,7 @@ fn the_baseline_executes_the_plans_own_targets_or_the_encoders_plus_its_steps() 
         );
     }
     // The methods that do not follow the plan's joints do not depend on it.
-    for method in [Method::Tracking, Method::Expert] {
+    for method in ["tracking", "expert"] {
         assert_eq!(
             run(Execution::Planned, method),
             run(Execution::Encoders, method),
@@ -109,9 +127,9 @@ fn episodes_run_in_the_worlds_of_another_engine() {
     };
     let default = ClosedLoop::new(&assets, &planner, config.clone());
     let other = ClosedLoop::new(&assets, &planner, config).with_engine(&engine);
-    for method in [Method::Baseline, Method::LpDs] {
-        let a = without_times(default.run(method, 4, 4).unwrap());
-        let b = without_times(other.run(method, 4, 4).unwrap());
+    for method in [method("baseline"), method("lp-ds")] {
+        let a = without_times(run(&default, &method, 4));
+        let b = without_times(run(&other, &method, 4));
         assert_eq!(a, b, "{method}");
     }
     assert_eq!(made.load(Ordering::Relaxed), 2);
@@ -125,27 +143,23 @@ struct Noting<'a> {
 }
 
 impl Planner for Noting<'_> {
-    fn plan(&self, q0: &[f64; STATE_DIM], seed: u64) -> screwdriver::Result<Plan> {
-        self.inner.plan(q0, seed)
-    }
-
-    fn plan_stage(
+    fn plan(
         &self,
         q0: &[f64; STATE_DIM],
         stage: &Stage,
         seed: u64,
     ) -> screwdriver::Result<Plan> {
-        self.inner.plan_stage(q0, stage, seed)
+        self.inner.plan(q0, stage, seed)
     }
 
-    fn replan_stage(
+    fn replan(
         &self,
         now: &[f64; STATE_DIM],
         stage: &Stage,
         seed: u64,
         request: &ReplanRequest<'_>,
     ) -> screwdriver::Result<Plan> {
-        let fresh = self.inner.replan_stage(now, stage, seed, request)?;
+        let fresh = self.inner.replan(now, stage, seed, request)?;
         let t = request.t;
         let anchored = fresh.rows.len() == HORIZON
             && fresh.rows[..t] == request.previous.rows[..t]
@@ -154,8 +168,8 @@ impl Planner for Noting<'_> {
         Ok(fresh)
     }
 
-    fn describe(&self) -> String {
-        self.inner.describe()
+    fn settings(&self) -> serde_json::Value {
+        self.inner.settings()
     }
 }
 
@@ -167,17 +181,19 @@ fn replanning_every_step_starts_as_planning_once_then_plans_from_each_state() {
         inner: &inner,
         requests: Default::default(),
     };
-    let run = |replan: Replan, method: Method| {
+    let run = |replan: Replan, method: &str| {
         let config = LoopConfig {
             steps: 3,
             replan,
             ..LoopConfig::default()
         };
-        ClosedLoop::new(&assets, &planner, config)
-            .run(method, 7, 7)
-            .unwrap()
+        run(
+            &ClosedLoop::new(&assets, &planner, config),
+            &self::method(method),
+            7,
+        )
     };
-    for method in [Method::Baseline, Method::LpDs, Method::Tracking] {
+    for method in ["baseline", "lp-ds", "tracking"] {
         planner.requests.lock().unwrap().clear();
         let once = run(Replan::Once, method);
         assert!(planner.requests.lock().unwrap().is_empty(), "{method}");
@@ -195,8 +211,8 @@ fn replanning_every_step_starts_as_planning_once_then_plans_from_each_state() {
     // The expert follows no plan: nothing to replan, the same episode.
     planner.requests.lock().unwrap().clear();
     assert_eq!(
-        without_times(run(Replan::Once, Method::Expert)),
-        without_times(run(Replan::EveryStep, Method::Expert))
+        without_times(run(Replan::Once, "expert")),
+        without_times(run(Replan::EveryStep, "expert"))
     );
     assert!(planner.requests.lock().unwrap().is_empty());
 }
@@ -218,11 +234,11 @@ fn a_plan_on_two_threads_is_the_plan_on_one() {
         ..LoopConfig::default()
     };
     let run = |planner: &DiffusionPlanner| {
-        without_times(
-            ClosedLoop::new(&assets, planner, config.clone())
-                .run(Method::Both, 11, 11)
-                .unwrap(),
-        )
+        without_times(run(
+            &ClosedLoop::new(&assets, planner, config.clone()),
+            &method("both"),
+            11,
+        ))
     };
     assert_eq!(run(&one), run(&two));
 }

@@ -1,31 +1,42 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 //! The expert's turn per step against what it asks for.
 
+use hand_sim::{InitialState, Simulator, TaskLayout};
 use screwdriver::{
-    default_model_dir, ClosedLoop, DiffusionPlanner, ExpertConfig, LoopConfig, Method,
-    PlannerConfig, TaskAssets,
+    ContactMode, ExpertConfig, HandContactModel, Stage, StageStep, StagedExpert, TaskAssets,
 };
 
 /// Mean turn (rad, positive in the goal's direction) of each of the first `steps` steps of
-/// the expert over `seeds`, asked for the episode's share of pi/24 per step (the goal of
-/// 12 steps, pi/2, scaled to `steps`).
+/// the expert over `seeds`, in a turn stage asking for pi/24 per step (the 12-step turn's
+/// share of pi/2).
 fn mean_turns(assets: &TaskAssets, expert: ExpertConfig, seeds: &[u64], steps: usize) -> Vec<f64> {
-    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
-    let config = LoopConfig {
+    let stage = Stage {
+        mode: ContactMode::TURN,
         steps,
-        expert: ExpertConfig {
-            goal_yaw: -std::f64::consts::PI / 24.0 * steps as f64,
-            ..expert
-        },
-        ..LoopConfig::default()
+        turn: -std::f64::consts::PI / 24.0 * steps as f64,
     };
-    let closed_loop = ClosedLoop::new(assets, &planner, config);
     let mut sums = vec![0.0; steps];
     for &seed in seeds {
-        let record = closed_loop.run(Method::Expert, seed, seed).unwrap();
-        assert_eq!(record.steps.len(), steps, "seed {seed} dropped");
-        for (sum, s) in sums.iter_mut().zip(&record.steps) {
-            *sum -= s.yaw_change; // the goal is a negative yaw
+        let contacts = HandContactModel::new(&assets.model, &assets.composite);
+        let mut staged =
+            StagedExpert::new(&assets.model, contacts, expert, assets.joint_stiffness()).unwrap();
+        let mut world = assets.world().unwrap();
+        let start = world
+            .reset(&InitialState::random(seed, &assets.grasp))
+            .unwrap();
+        let yaw0 = start.q[TaskLayout::YAW];
+        for (k, sum) in sums.iter_mut().enumerate() {
+            let q = world.state().q;
+            let at = StageStep {
+                stage: &stage,
+                k,
+                yaw0,
+            };
+            let step = staged.step(&q, &at, None).unwrap();
+            world.set_joint_targets(&step.targets).unwrap();
+            let report = world.step(1.0).unwrap();
+            assert!(!report.status.ends_episode(), "seed {seed} dropped");
+            *sum -= world.state().q[TaskLayout::YAW] - q[TaskLayout::YAW]; // the goal is a negative yaw
         }
     }
     sums.iter().map(|s| s / seeds.len() as f64).collect()

@@ -1,48 +1,51 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 //! The shipped model against the expert it was trained on, from grasps it never saw.
 
-use grasp_lp::{MarginConfig, MarginSolver};
 use hand_sim::{InitialState, Simulator, TaskLayout};
 use screwdriver::layout::EPISODE_STEPS;
 use screwdriver::{
-    canonical_state, default_model_dir, expert_step, half_turn_shift, DiffusionPlanner,
-    ExpertConfig, HandContactModel, Planner, PlannerConfig, TaskAssets,
+    canonical_state, half_turn_shift, task_model_dir, DiffusionPlanner, ExpertConfig,
+    HandContactModel, Planner, PlannerConfig, StageStep, StagedExpert, Task, TaskAssets,
 };
+
+fn default_model_dir() -> std::path::PathBuf {
+    task_model_dir(Task::Turn)
+}
 
 /// The demonstrations use seeds 1,000,000 to 1,001,699; these start states are new. For each,
 /// the settled grasp's first expert action (what a demonstration would start with) against
-/// the chosen plan's first action, both from the true state. Measured: 0.291 of the expert's
-/// action size with the shipped model, 0.312 with the previous one (trained on the expert
-/// before `ExpertConfig::rolling_fingertips`; 0.241 against that expert), 0.904 with the one
-/// before it (no linear skip).
+/// the chosen plan's first action, both from the true state (the figures measured with the
+/// shipped and the earlier models: docs/notes/2026-12-22-measurements-moved-from-the-code.md).
 #[test]
 fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
     let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
     let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
-    let contact_model = HandContactModel::new(&assets.model, &assets.composite);
-    let mut lp = MarginSolver::new(MarginConfig::default()).unwrap();
-    let config = ExpertConfig::default();
+    let stage = Task::Turn.schedule(0, EPISODE_STEPS)[0];
     let (mut error, mut size) = (0.0, 0.0);
     for seed in 7_000_000..7_000_008u64 {
+        let contact_model = HandContactModel::new(&assets.model, &assets.composite);
+        let mut staged = StagedExpert::new(
+            &assets.model,
+            contact_model,
+            ExpertConfig::default(),
+            assets.sim.joint_stiffness,
+        )
+        .unwrap();
         let mut world = assets.world().unwrap();
         let q = world
             .reset(&InitialState::random(seed, &assets.grasp))
             .unwrap()
             .q;
-        let yaw_target = q[TaskLayout::YAW] + config.goal_yaw / EPISODE_STEPS as f64;
-        let expert = expert_step(
-            &assets.model,
-            &contact_model,
-            &q,
-            yaw_target,
-            &config,
-            assets.sim.joint_stiffness,
-            &mut lp,
-        )
-        .unwrap();
+        let at = StageStep {
+            stage: &stage,
+            k: 0,
+            yaw0: q[TaskLayout::YAW],
+        };
+        let expert = staged.step(&q, &at, None).unwrap();
         let plan = planner
             .plan(
                 &canonical_state(&q, half_turn_shift(q[TaskLayout::YAW])),
+                &stage,
                 seed,
             )
             .unwrap();
@@ -61,7 +64,7 @@ fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
     );
 }
 
-/// `plan` is `choose` over `candidates`: the same seed gives the same 16 candidates, the
+/// `plan` is `choose_for` over `candidates`: the same seed gives the same 16 candidates, the
 /// chosen one has the least cost of them, and an empty candidate list is an error.
 #[test]
 fn the_plan_is_the_cheapest_of_the_candidates() {
@@ -80,10 +83,11 @@ fn the_plan_is_the_cheapest_of_the_candidates() {
         planner.candidates(&q0, 3).unwrap(),
         "reproducible"
     );
-    let plan = planner.plan(&q0, 3).unwrap();
-    assert_eq!(plan, planner.choose(&candidates).unwrap());
+    let stage = Task::Turn.schedule(0, EPISODE_STEPS)[0];
+    let goal = stage.turn;
+    let plan = planner.plan(&q0, &stage, 3).unwrap();
+    assert_eq!(plan, planner.choose_for(&candidates, goal).unwrap());
     assert_eq!(plan.rows, candidates[plan.candidate]);
-    let goal = PlannerConfig::default().goal_yaw;
     for rows in &candidates {
         let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
         let cost = (last[TaskLayout::YAW] - first[TaskLayout::YAW] - goal).abs()
@@ -95,5 +99,5 @@ fn the_plan_is_the_cheapest_of_the_candidates() {
             plan.cost
         );
     }
-    assert!(planner.choose(&[]).is_err());
+    assert!(planner.choose_for(&[], goal).is_err());
 }

@@ -3,9 +3,10 @@
 #![allow(clippy::expect_used, clippy::unwrap_used)]
 
 use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus};
+use screwdriver::methods::built_in_named;
 use screwdriver::{
-    default_model_dir, task_model_dir, ClosedLoop, ContactMode, DiffusionPlanner, ExpertConfig,
-    HandContactModel, LoopConfig, Method, PlannerConfig, Stage, StageStep, StagedExpert, Task,
+    task_model_dir, ClosedLoop, ContactMode, DiffusionPlanner, ExpertConfig, HandContactModel,
+    LoopConfig, PlannerConfig, RunOptions, Seeds, Stage, StageStep, StagedExpert, Task,
     TaskAssets, QUARTER_TURN, REGRASP_STEPS,
 };
 
@@ -124,8 +125,14 @@ fn the_loop_runs_a_quarter_turn_stage_by_stage_and_records_each_stage() {
     let closed_loop = ClosedLoop::new(&assets, &planner, config.clone());
     let stages = config.stages(SEED);
     let with_steps: Vec<usize> = (0..stages.len()).filter(|&s| stages[s].steps > 0).collect();
-    for method in [Method::Expert, Method::LpDs] {
-        let record = closed_loop.run(method, SEED, SEED).unwrap();
+    for method in ["expert", "lp-ds"] {
+        let record = closed_loop
+            .run(
+                &built_in_named(method).unwrap(),
+                Seeds::same(SEED),
+                RunOptions::default(),
+            )
+            .unwrap();
         let summaries = record.stage_summaries();
         if !record.dropped {
             assert_eq!(record.steps.len(), 2 + 2 * REGRASP_STEPS + 2, "{method}");
@@ -143,7 +150,7 @@ fn the_loop_runs_a_quarter_turn_stage_by_stage_and_records_each_stage() {
         for step in &record.steps {
             assert_eq!(step.mode, stages[step.stage].mode);
         }
-        if method == Method::Expert {
+        if method == "expert" {
             assert!(!record.dropped);
             assert!(
                 record.final_yaw_change < -0.3,
@@ -156,7 +163,7 @@ fn the_loop_runs_a_quarter_turn_stage_by_stage_and_records_each_stage() {
 
 #[test]
 fn a_model_of_the_wrong_context_width_is_refused_naming_both_widths() {
-    let turn_model = default_model_dir();
+    let turn_model = task_model_dir(Task::Turn);
     let err = DiffusionPlanner::load_for(&turn_model, PlannerConfig::default(), Task::QuarterTurn)
         .unwrap_err()
         .to_string();

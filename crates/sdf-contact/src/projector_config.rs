@@ -4,6 +4,7 @@ use crate::error::{check_non_negative, check_positive, Result, SdfError};
 
 /// Which algorithm [`crate::ContactProjector::project`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ProjectionMethod {
     /// The paper's Algorithm 1: fixed-rate gradient steps with per-contact rates (Eq. 11-14).
     #[default]
@@ -14,6 +15,7 @@ pub enum ProjectionMethod {
 
 /// Parameters of the contact projection. `Default` is the paper's setting (Section II-B).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ProjectorConfig {
     /// The algorithm (default: gradient descent, as in the paper).
     pub method: ProjectionMethod,

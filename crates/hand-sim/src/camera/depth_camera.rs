@@ -39,6 +39,7 @@ impl std::fmt::Debug for RenderPrimitive {
 /// Camera settings (defaults: the reference's 512 x 512 camera at (-0.3, 0.4, 1.48) looking at
 /// (0, 0, 1.405)).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CameraConfig {
     /// Image width (default: 512 pixels).
     pub width: usize,

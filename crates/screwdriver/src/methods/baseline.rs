@@ -1,11 +1,13 @@
 //! The paper's baseline: the plan's targets, executed open loop (Section III).
 
-use super::{add, Command, Corrected, Correction, StepContext};
 use crate::error::Result;
+use crate::loop_config::LoopConfig;
+use crate::methods::correction::{add, Command, Corrected, Correction, StepContext};
+use crate::task_world::TaskAssets;
 
 /// Commands q_t + a_t from the plan as sampled.
-#[derive(Debug, Default)]
-pub(crate) struct Baseline;
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Baseline;
 
 impl Correction for Baseline {
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
@@ -14,4 +16,9 @@ impl Correction for Baseline {
             &ctx.action,
         ))))
     }
+}
+
+/// The registry's constructor.
+pub(crate) fn build<'a>(_: &'a TaskAssets, _: &LoopConfig) -> Result<Box<dyn Correction + 'a>> {
+    Ok(Box::new(Baseline))
 }

@@ -2,14 +2,18 @@
 //! stage's turn per step, and the regrasps' waypoints (the upper reference, not a perception
 //! method).
 
-use super::{Command, Corrected, Correction, StepContext};
 use crate::error::Result;
+use crate::loop_config::LoopConfig;
+use crate::methods::correction::{Command, Corrected, Correction, StepContext};
+use crate::methods::tracking::staged_expert;
 use crate::staged_expert::{StageStep, StagedExpert};
+use crate::task_world::TaskAssets;
 
 /// The expert: [`StagedExpert`] on the true state, aiming at the stage's turn times
 /// (t + 1) / steps past the true yaw at the stage's start; the regrasps' homes are the true
 /// contacts at the episode's first step.
-pub(crate) struct Expert<'a>(pub(crate) StagedExpert<'a>);
+#[derive(Debug)]
+pub struct Expert<'a>(pub StagedExpert<'a>);
 
 impl Correction for Expert<'_> {
     fn follows_plan(&self) -> bool {
@@ -28,7 +32,16 @@ impl Correction for Expert<'_> {
         let step = self.0.step(&ctx.truth.q, &at, None)?;
         Ok(Corrected {
             lp_eta: step.margin,
+            forces: Some(step.forces),
             ..Corrected::plain(Command::Hold(step.targets))
         })
     }
+}
+
+/// The registry's constructor.
+pub(crate) fn build<'a>(
+    assets: &'a TaskAssets,
+    config: &LoopConfig,
+) -> Result<Box<dyn Correction + 'a>> {
+    Ok(Box::new(Expert(staged_expert(assets, config)?)))
 }

@@ -1,114 +1,22 @@
-//! The methods as the closed loop runs them: each a [`Correction`] that turns one step's
-//! context (the estimate, the plan's row, the world's contacts) into a command. `Method`
-//! maps to them in one place, [`crate::Method::correction`].
+//! The methods the loop runs. Each is a [`Correction`] (the seam, in `correction.rs`), built
+//! per episode by a [`Method`] value (name, colour, constructor); the seven built-in ones,
+//! each in its own file, are listed in `registry.rs`. A user adds one outside the crate with
+//! [`Method::new`] (the top-level example `a_correction_of_your_own`).
 
-pub(crate) mod baseline;
-pub(crate) mod expert;
-pub(crate) mod lp_ds;
-pub(crate) mod projection;
-pub(crate) mod tracking;
+mod baseline;
+mod correction;
+mod expert;
+mod lp_ds;
+mod method;
+mod projection;
+mod registry;
+mod tracking;
 
-use hand_sim::{SimState, Simulator, HAND_TASK_DOF, TASK_DOF};
-use nalgebra::Vector3;
-
-use crate::error::Result;
-use crate::planner::Plan;
-use crate::pose_tracker::Observation;
-use crate::task::Stage;
-
-/// What a method sees at step `t` of a stage.
-pub struct StepContext<'a> {
-    /// Step index within the stage (0-based; the plan's row). The paper's turn is one stage.
-    pub t: usize,
-    /// Steps in the stage.
-    pub steps: usize,
-    /// The stage: its contact mode, steps and turn.
-    pub stage: &'a Stage,
-    /// How long the command is held (s).
-    pub step_secs: f64,
-    /// The joint encoders and the estimated pose (cap 0): what a real robot would know.
-    pub q: &'a [f64; TASK_DOF],
-    /// The configuration the plan's step starts from ([`crate::Execution::origin`]).
-    pub origin: [f64; TASK_DOF],
-    /// The plan's action at step t (zero without a plan or past its end; rad).
-    pub action: [f64; HAND_TASK_DOF],
-    /// The stage's plan, made at its step 0 (None for a method that follows none).
-    pub plan: Option<&'a Plan>,
-    /// This step's observation (the estimate and the scan's centroid).
-    pub observation: &'a Observation,
-    /// The estimated yaw at the stage's step 0 (rad).
-    pub stage_yaw0: f64,
-    /// Ground truth before the step: for the expert alone, the upper reference.
-    pub truth: &'a SimState,
-    /// The true yaw at the start of the stage (rad): for the expert alone.
-    pub true_stage_yaw0: f64,
-    /// The world, for what the hand itself senses (commanded targets, fingertip contacts).
-    pub world: &'a dyn Simulator,
-}
-
-impl std::fmt::Debug for StepContext<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("StepContext")
-            .field("t", &self.t)
-            .field("stage", self.stage)
-            .field("q", self.q)
-            .field("origin", &self.origin)
-            .field("action", &self.action)
-            .finish_non_exhaustive()
-    }
-}
-
-/// What a method commands for one step.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Command {
-    /// One set of joint targets held for the step (task order, rad).
-    Hold([f64; HAND_TASK_DOF]),
-    /// Joint targets at a fixed rate over the step.
-    Stream(Vec<[f64; HAND_TASK_DOF]>),
-}
-
-/// A step's command with what the correction reports about itself.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Corrected {
-    /// The command.
-    pub command: Command,
-    /// The grasp LP's margin, where the method solves one.
-    pub lp_eta: Option<f64>,
-    /// The projection's iterations and final max |SDF|, where the method projects.
-    pub projection: Option<(usize, f64)>,
-    /// The grasp LP's force on each fingertip (index, middle, thumb; N, world frame; zero out
-    /// of contact), where the method turns them into attractors (LP + DS).
-    pub lp_forces: Option<[Vector3<f64>; 3]>,
-}
-
-impl Corrected {
-    /// `command` with nothing to report.
-    pub fn plain(command: Command) -> Self {
-        Self {
-            command,
-            lp_eta: None,
-            projection: None,
-            lp_forces: None,
-        }
-    }
-}
-
-/// One method's step: the context in, the command out.
-pub trait Correction {
-    /// Whether the method samples a diffusion plan at step 0 (the expert does not).
-    fn follows_plan(&self) -> bool {
-        true
-    }
-
-    /// The command for the step of `ctx`.
-    fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected>;
-}
-
-/// `q`'s hand joints plus an action.
-pub(crate) fn add(q: &[f64; TASK_DOF], action: &[f64; HAND_TASK_DOF]) -> [f64; HAND_TASK_DOF] {
-    let mut out = [0.0; HAND_TASK_DOF];
-    for i in 0..HAND_TASK_DOF {
-        out[i] = q[i] + action[i];
-    }
-    out
-}
+pub use baseline::Baseline;
+pub use correction::{add, Command, Corrected, Correction, StepContext};
+pub use expert::Expert;
+pub use lp_ds::LpDs;
+pub use method::{BuildCorrection, BuildFn, Method, PaperResult, Role};
+pub use projection::Projection;
+pub use registry::{built_in, built_in_named, built_in_names};
+pub use tracking::Tracking;

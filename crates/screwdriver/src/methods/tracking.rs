@@ -2,12 +2,16 @@
 //! the expert's sticking-contact IK to an upright target; in a regrasp, the expert's
 //! waypoints on the estimated pose.
 
-use super::{Command, Corrected, Correction, StepContext};
 use crate::error::Result;
+use crate::hand_contact_model::HandContactModel;
+use crate::loop_config::LoopConfig;
+use crate::methods::correction::{Command, Corrected, Correction, StepContext};
 use crate::staged_expert::{StageStep, StagedExpert};
+use crate::task_world::TaskAssets;
 
 /// Follows the plan's turn (relative to its start) and fingertip force, on perception.
-pub(crate) struct Tracking<'a>(pub(crate) StagedExpert<'a>);
+#[derive(Debug)]
+pub struct Tracking<'a>(pub StagedExpert<'a>);
 
 impl Correction for Tracking<'_> {
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
@@ -29,7 +33,29 @@ impl Correction for Tracking<'_> {
         };
         Ok(Corrected {
             lp_eta: step.margin,
+            forces: Some(step.forces),
             ..Corrected::plain(Command::Hold(step.targets))
         })
     }
+}
+
+/// The registry's constructor.
+pub(crate) fn build<'a>(
+    assets: &'a TaskAssets,
+    config: &LoopConfig,
+) -> Result<Box<dyn Correction + 'a>> {
+    Ok(Box::new(Tracking(staged_expert(assets, config)?)))
+}
+
+/// The expert's mechanism over `assets` with the loop's expert settings.
+pub(crate) fn staged_expert<'a>(
+    assets: &'a TaskAssets,
+    config: &LoopConfig,
+) -> Result<StagedExpert<'a>> {
+    StagedExpert::new(
+        &assets.model,
+        HandContactModel::new(&assets.model, &assets.composite),
+        config.expert,
+        assets.joint_stiffness(),
+    )
 }

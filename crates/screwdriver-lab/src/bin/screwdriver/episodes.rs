@@ -1,0 +1,212 @@
+//! `screwdriver run`: one episode per method, a per-step table and a summary.
+
+use hand_sim::CameraConfig;
+use screwdriver::{
+    write_atomically, EpisodeRecord, LoopConfig, ObserverList, PlannerConfig, RunOptions, Seeds,
+    Task, QUARTER_TURN,
+};
+use screwdriver_lab::EpisodeVideo;
+
+use crate::setup::Setup;
+use crate::{mean, parse_methods, RunArgs};
+
+/// Runs `args.method` (or every method) once from `args.seed` and prints the tables.
+pub fn run(args: &RunArgs) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let methods = parse_methods(&args.method)?;
+    let (seed, noise_seed) = (args.seed, args.noise_seed.unwrap_or(args.seed));
+    let loop_config = args.execution.apply(LoopConfig {
+        task: args.task.task,
+        ..LoopConfig::default()
+    });
+    let camera = loop_config.camera;
+    let setup = Setup::load(
+        args.model.as_deref(),
+        args.execution.planner(PlannerConfig::default()),
+        loop_config,
+        args.engine.engine,
+    )?;
+    let closed_loop = setup.closed_loop();
+    let single = |flag: &str| {
+        anyhow::ensure!(
+            methods.len() == 1,
+            "{flag} records one episode: give a single --method, not {}",
+            args.method.join(",")
+        );
+        Ok(())
+    };
+    let mut video = match &args.video {
+        Some(_) => {
+            single("--video")?;
+            Some(EpisodeVideo::new(CameraConfig {
+                width: 320,
+                height: 320,
+                fov_y_deg: 40.0,
+                ..camera
+            })?)
+        }
+        None => None,
+    };
+    #[cfg(feature = "rerun")]
+    let mut recording = match &args.rerun {
+        Some(path) => {
+            single("--rerun")?;
+            Some(screwdriver_lab::RerunRecording::create(
+                path,
+                &setup.assets.model,
+            )?)
+        }
+        None => None,
+    };
+    #[cfg(not(feature = "rerun"))]
+    anyhow::ensure!(
+        args.rerun.is_none(),
+        "--rerun needs a build with the rerun feature: \
+         cargo run --release -p screwdriver-lab --features rerun -- run ..."
+    );
+    let mut records = Vec::new();
+    for m in &methods {
+        let mut observers = ObserverList::default();
+        if let Some(video) = video.as_mut() {
+            observers.0.push(video);
+        }
+        #[cfg(feature = "rerun")]
+        if let Some(recording) = recording.as_mut() {
+            observers.0.push(recording);
+        }
+        let options = RunOptions {
+            observer: Some(&mut observers),
+            ..RunOptions::default()
+        };
+        let record = closed_loop
+            .run(m, Seeds::new(seed, noise_seed), options)
+            .with_context(|| format!("method {m}, seed {seed}"))?;
+        if !args.quiet && args.task.task == Task::Turn {
+            print_steps(&record);
+        } else if !args.quiet {
+            print_stages(&record);
+        }
+        records.push(record);
+    }
+    print_summary(&records, seed, noise_seed);
+    if let (Some(path), Some(video)) = (&args.video, &video) {
+        video.write_gif(path)?;
+        println!("wrote {} ({} frames)", path.display(), video.frames());
+    }
+    #[cfg(feature = "rerun")]
+    if let (Some(path), Some(recording)) = (&args.rerun, recording) {
+        let updates = recording.updates();
+        recording.finish()?;
+        println!("wrote {} ({updates} control updates)", path.display());
+    }
+    if let Some(path) = &args.json {
+        write_atomically(path, serde_json::to_string_pretty(&records)?.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// One line per episode: turned, dropped, contacts, compute, pose errors.
+fn print_summary(records: &[EpisodeRecord], seed: u64, noise_seed: u64) {
+    println!("\nseed {seed}, noise seed {noise_seed}: summary (goal -1.571 rad)");
+    println!(
+        "{:<11} {:>10} {:>8} {:>8} {:>9} {:>12} {:>12} {:>10}",
+        "method",
+        "yaw (rad)",
+        "dropped",
+        "success",
+        "contacts",
+        "compute ms",
+        "roll/pitch°",
+        "yaw err°"
+    );
+    for r in records {
+        let tilt = mean(r.steps.iter().map(|s| {
+            0.5 * ((s.estimate_rpy[0] - s.truth_rpy[0]).abs()
+                + (s.estimate_rpy[1] - s.truth_rpy[1]).abs())
+        }));
+        let yaw_err = mean(r.steps.iter().map(|s| s.yaw_error.abs()));
+        println!(
+            "{:<11} {:>10.3} {:>8} {:>8} {:>8.0}% {:>12.2} {:>12.2} {:>10.2}",
+            r.method,
+            r.final_yaw_change,
+            r.dropped,
+            r.success(QUARTER_TURN),
+            100.0 * r.contact_share(),
+            r.median_compute_ms(),
+            tilt.to_degrees(),
+            yaw_err.to_degrees()
+        );
+    }
+}
+
+/// One line per stage: its mode, steps, turn, tilt change, held contacts and landing error.
+fn print_stages(r: &EpisodeRecord) {
+    println!("\n{} (seed {})", r.method, r.seed);
+    println!(
+        "{:>5} {:<21} {:>5} {:>10} {:>10} {:>8} {:>11} {:>8}",
+        "stage", "mode", "steps", "dyaw rad", "dtilt deg", "held", "landing mm", "dropped"
+    );
+    for st in r.stage_summaries() {
+        let landing = st
+            .landing_error_m
+            .map_or("-".to_string(), |e| format!("{:.1}", 1e3 * e));
+        println!(
+            "{:>5} {:<21} {:>5} {:>10.3} {:>10.2} {:>7.0}% {:>11} {:>8}",
+            st.stage,
+            st.mode.name(),
+            st.steps,
+            st.yaw_change,
+            st.tilt_change.to_degrees(),
+            100.0 * st.held_contacts,
+            landing,
+            st.dropped
+        );
+    }
+}
+
+fn print_steps(r: &EpisodeRecord) {
+    println!(
+        "\n{} (seed {}, plan candidate {:?})",
+        r.method,
+        r.seed,
+        r.plan.map(|p| p.0)
+    );
+    println!(
+        "{:>4} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>8} {:>8} {:>8}",
+        "step",
+        "roll",
+        "r est",
+        "pitch",
+        "p est",
+        "yaw",
+        "y est",
+        "dyaw",
+        "touch",
+        "perc ms",
+        "corr ms",
+        "sim ms"
+    );
+    for s in &r.steps {
+        let touch: String = s
+            .contacts_held
+            .iter()
+            .map(|&c| if c { 'x' } else { '.' })
+            .collect();
+        println!(
+            "{:>4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>8.4} {:>7} {:>8.2} {:>8.2} {:>8.1}",
+            s.step,
+            s.truth_rpy[0],
+            s.estimate_rpy[0],
+            s.truth_rpy[1],
+            s.estimate_rpy[1],
+            s.truth_rpy[2],
+            s.estimate_rpy[2],
+            s.yaw_change,
+            touch,
+            s.ms.perception,
+            s.ms.correction + s.ms.plan,
+            s.ms.simulation
+        );
+    }
+}

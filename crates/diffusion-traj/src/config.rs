@@ -8,7 +8,7 @@ use crate::schedule::ScheduleKind;
 use crate::unet::UNetConfig;
 
 /// The metadata format version written by this crate.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// The model's architecture and diffusion process. `Default`: cosine schedule, 256 steps, MLP
 /// denoiser, context dropout 0.1.

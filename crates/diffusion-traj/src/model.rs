@@ -219,30 +219,47 @@ impl DiffusionModel {
         Ok(Tensor::from_vec(m, (1, w), &Device::Cpu)?)
     }
 
-    /// Writes `DIR/model.safetensors` (EMA weights) and `DIR/model.json` (metadata), each to a
-    /// temporary file then renamed, so an interrupted save leaves the previous files intact.
+    /// Writes `DIR/model.safetensors` (EMA weights), then `DIR/model.json` (metadata with
+    /// the weights' SHA-256), each to a synced temporary file then renamed. A save killed at
+    /// any moment leaves the previous pair, or the new weights beside the previous metadata,
+    /// whose digest no longer matches: [`DiffusionModel::load`] refuses that pair, so two
+    /// models never pass as one. Two saves into one directory at once can leave either's
+    /// files; the digest refuses a mix of them too.
     pub fn save(&self, dir: &Path) -> Result<()> {
-        let io = |e: std::io::Error| DiffusionError::File {
-            path: dir.display().to_string(),
-            message: e.to_string(),
+        let io = |p: &Path| {
+            let path = p.display().to_string();
+            move |e: std::io::Error| DiffusionError::File {
+                path: path.clone(),
+                message: e.to_string(),
+            }
         };
-        std::fs::create_dir_all(dir).map_err(io)?;
+        std::fs::create_dir_all(dir).map_err(io(dir))?;
         let weights = dir.join("model.safetensors");
-        let tmp = dir.join("model.safetensors.tmp");
+        let tmp = dir.join(".model.safetensors.tmp");
         self.ema.save(&tmp).map_err(|e| DiffusionError::File {
             path: tmp.display().to_string(),
             message: e.to_string(),
         })?;
-        let json = serde_json::to_string_pretty(&self.meta)
+        let bytes = std::fs::read(&tmp).map_err(io(&tmp))?;
+        std::fs::File::open(&tmp)
+            .and_then(|f| f.sync_all())
+            .map_err(io(&tmp))?;
+        let file = ModelFile {
+            meta: self.meta.clone(),
+            weights_sha256: sha256_hex(&bytes),
+        };
+        let json = serde_json::to_string_pretty(&file)
             .map_err(|e| DiffusionError::Candle(e.to_string()))?;
-        let meta_tmp = dir.join("model.json.tmp");
-        std::fs::write(&meta_tmp, json).map_err(io)?;
-        std::fs::rename(&tmp, &weights).map_err(io)?;
-        std::fs::rename(&meta_tmp, dir.join("model.json")).map_err(io)
+        let meta_tmp = dir.join(".model.json.tmp");
+        write_synced(&meta_tmp, json.as_bytes()).map_err(io(&meta_tmp))?;
+        std::fs::rename(&tmp, &weights).map_err(io(&weights))?;
+        std::fs::rename(&meta_tmp, dir.join("model.json")).map_err(io(&dir.join("model.json")))
     }
 
-    /// Loads a model saved by [`DiffusionModel::save`]; `Err` naming the file if it is missing,
-    /// of another version, truncated or of another shape.
+    /// Loads a model saved by [`DiffusionModel::save`]; `Err` naming the file if it is
+    /// missing, of another version, truncated or of another shape, if the weights are not the
+    /// ones the metadata was saved with (their SHA-256), if a weight the configuration needs
+    /// is missing, or if the file holds a weight the configuration does not use.
     pub fn load(dir: &Path) -> Result<Self> {
         let meta_path = dir.join("model.json");
         let bad = |p: &Path, m: String| DiffusionError::File {
@@ -251,13 +268,28 @@ impl DiffusionModel {
         };
         let text =
             std::fs::read_to_string(&meta_path).map_err(|e| bad(&meta_path, e.to_string()))?;
-        let meta: Metadata = serde_json::from_str(&text)
+        let version = serde_json::from_str::<serde_json::Value>(&text)
+            .ok()
+            .and_then(|v| v.get("version").and_then(serde_json::Value::as_u64));
+        if version.is_some_and(|v| v != u64::from(FORMAT_VERSION)) {
+            return Err(bad(
+                &meta_path,
+                format!(
+                    "format version {} (this crate reads {FORMAT_VERSION}; version 1 recorded no digest of the weights)",
+                    version.unwrap_or_default()
+                ),
+            ));
+        }
+        let ModelFile {
+            meta,
+            weights_sha256: digest,
+        } = serde_json::from_str(&text)
             .map_err(|e| bad(&meta_path, format!("not model metadata: {e}")))?;
         if meta.version != FORMAT_VERSION {
             return Err(bad(
                 &meta_path,
                 format!(
-                    "format version {} (this crate reads {FORMAT_VERSION})",
+                    "format version {} (this crate reads {FORMAT_VERSION}; version 1 recorded no digest of the weights)",
                     meta.version
                 ),
             ));
@@ -267,15 +299,87 @@ impl DiffusionModel {
         if !weights.exists() {
             return Err(bad(&weights, "missing".into()));
         }
-        model
-            .ema
-            .load(&weights)
-            .map_err(|e| bad(&weights, e.to_string()))?;
+        let bytes = std::fs::read(&weights).map_err(|e| bad(&weights, e.to_string()))?;
+        if sha256_hex(&bytes) != digest {
+            return Err(bad(
+                &weights,
+                format!(
+                    "not the weights model.json was saved with (SHA-256 {}, model.json records {digest:?}): a save was interrupted, or the files are of two models",
+                    sha256_hex(&bytes)
+                ),
+            ));
+        }
+        set_weights(&model.ema, &bytes).map_err(|m| bad(&weights, m))?;
         check_weights_finite(&model.ema).map_err(|m| bad(&weights, m))?;
         copy_vars(&model.ema, &model.weights, 0.0)?;
         model.packed = OnceLock::new();
         Ok(model)
     }
+}
+
+/// `model.json`: the metadata, and the SHA-256 of the `model.safetensors` saved with it (hex),
+/// so that a load refuses weights of another save.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct ModelFile {
+    #[serde(flatten)]
+    meta: Metadata,
+    weights_sha256: String,
+}
+
+/// SHA-256 of `bytes`, as lowercase hex.
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Writes `bytes` to a new file at `path` and syncs it.
+fn write_synced(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut file = std::fs::File::create(path)?;
+    file.write_all(bytes)?;
+    file.sync_all()
+}
+
+/// Sets every variable of `weights` from the safetensors `bytes`; `Err` naming a weight the
+/// file lacks, one of another shape, or one in the file that no variable uses.
+fn set_weights(weights: &VarMap, bytes: &[u8]) -> std::result::Result<(), String> {
+    let tensors = candle_core::safetensors::load_buffer(bytes, &Device::Cpu)
+        .map_err(|e| format!("not a safetensors file: {e}"))?;
+    let vars = weights
+        .data()
+        .lock()
+        .map_err(|_| "the weights' lock is poisoned".to_string())?;
+    let mut unused: Vec<&String> = tensors.keys().filter(|k| !vars.contains_key(*k)).collect();
+    unused.sort();
+    if let Some(name) = unused.first() {
+        return Err(format!(
+            "holds weight {name}, which the configuration in model.json does not use ({} unused)",
+            unused.len()
+        ));
+    }
+    let mut names: Vec<&String> = vars.keys().collect();
+    names.sort();
+    for name in names {
+        let tensor = tensors.get(name).ok_or_else(|| {
+            format!("lacks weight {name}, which the configuration in model.json needs")
+        })?;
+        let var = &vars[name];
+        if tensor.dims() != var.as_tensor().dims() {
+            return Err(format!(
+                "weight {name} has shape {:?}; the configuration needs {:?}",
+                tensor.dims(),
+                var.as_tensor().dims()
+            ));
+        }
+        let value = tensor
+            .to_dtype(var.as_tensor().dtype())
+            .map_err(|e| format!("weight {name}: {e}"))?;
+        var.set(&value).map_err(|e| format!("weight {name}: {e}"))?;
+    }
+    Ok(())
 }
 
 /// `Err` naming the first weight tensor (in name order) with a NaN or infinite value.

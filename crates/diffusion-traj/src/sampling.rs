@@ -117,6 +117,22 @@ impl<'a> SampleRequest<'a> {
             }
             check_finite("context", c)?;
         }
+        if let Sampler::Ddim { steps, eta } = self.sampler {
+            if steps == 0 || steps > m.config.steps {
+                return Err(DiffusionError::InvalidParameter {
+                    name: "DDIM steps",
+                    value: steps as f64,
+                    reason: "must be in 1..=the model's diffusion steps (ModelConfig::steps)",
+                });
+            }
+            if !(0.0..=1.0).contains(&eta) {
+                return Err(DiffusionError::InvalidParameter {
+                    name: "DDIM eta",
+                    value: eta,
+                    reason: "must be in [0, 1]",
+                });
+            }
+        }
         if self.count == 0 {
             return Err(DiffusionError::InvalidParameter {
                 name: "candidates",
@@ -269,7 +285,7 @@ impl DiffusionModel {
         match sampler {
             Sampler::Ddpm => (0..self.schedule.steps()).rev().collect(),
             Sampler::Ddim { steps, .. } => {
-                let n = steps.clamp(1, self.schedule.steps());
+                let n = steps.clamp(1, self.schedule.steps()); // checked: in 1..=steps
                 let mut v: Vec<usize> = (0..n).map(|i| i * self.schedule.steps() / n).collect();
                 v.reverse();
                 v

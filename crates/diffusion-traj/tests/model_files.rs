@@ -100,11 +100,103 @@ fn nan_weights_are_refused_naming_the_file_and_the_weight() {
     let nan = candle_core::Tensor::from_vec(values, t.shape(), &candle_core::Device::Cpu).unwrap();
     tensors.insert(name.clone(), nan);
     candle_core::safetensors::save(&tensors, &path).unwrap();
+    record_digest(&dir);
     let err = DiffusionModel::load(&dir).unwrap_err().to_string();
     assert!(
         err.contains("model.safetensors") && err.contains(&name) && err.contains("not finite"),
         "{err}"
     );
+}
+
+/// Writes the digest of `dir`'s model.safetensors into its model.json, as a save would (for
+/// tests that edit the weights on purpose).
+fn record_digest(dir: &std::path::Path) {
+    use sha2::{Digest, Sha256};
+    let bytes = std::fs::read(dir.join("model.safetensors")).unwrap();
+    let hex: String = Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let path = dir.join("model.json");
+    let mut meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    meta["weights_sha256"] = serde_json::json!(hex);
+    std::fs::write(&path, meta.to_string()).unwrap();
+}
+
+/// A save killed between its two renames leaves the new weights beside the old metadata:
+/// the pair is refused, naming the weights, and so are the files of two models.
+#[test]
+fn weights_of_another_save_are_refused() {
+    let (dir, model) = saved_model("torn");
+    let (other_dir, _) = saved_model("torn-other");
+    // Another model's weights (the same shapes, other values) beside this one's metadata.
+    let data = dataset(64, 3);
+    let other = DiffusionModel::new(
+        &data,
+        ModelConfig {
+            init_seed: 7,
+            ..model.metadata().config.clone()
+        },
+    )
+    .unwrap();
+    other.save(&other_dir).unwrap();
+    std::fs::copy(
+        other_dir.join("model.safetensors"),
+        dir.join("model.safetensors"),
+    )
+    .unwrap();
+    let err = DiffusionModel::load(&dir).unwrap_err().to_string();
+    assert!(
+        err.contains("model.safetensors") && err.contains("not the weights model.json was saved with"),
+        "{err}"
+    );
+    // A model.json of the version before the digest is refused, saying why.
+    model.save(&dir).unwrap();
+    let err = load_edited(&dir, |m| {
+        m["version"] = serde_json::json!(1);
+        m.as_object_mut().unwrap().remove("weights_sha256");
+    });
+    assert!(err.contains("format version 1") && err.contains("digest"), "{err}");
+    assert!(DiffusionModel::load(&dir).is_ok());
+}
+
+/// A configuration that does not use every saved weight (fewer layers, no linear skip), or
+/// needs one the file lacks (more layers), is refused naming the weight.
+#[test]
+fn weights_the_configuration_does_not_use_or_lacks_are_refused_naming_them() {
+    let data = dataset(64, 3);
+    let config = ModelConfig {
+        steps: 16,
+        mlp: MlpConfig {
+            hidden: 16,
+            layers: 2,
+            time_embedding: 8,
+            linear_skip: true,
+        },
+        ..Default::default()
+    };
+    let model = DiffusionModel::new(&data, config).unwrap();
+    let dir = std::env::temp_dir().join(format!("diffusion-files-unused-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    model.save(&dir).unwrap();
+    for (edit, word) in [
+        (serde_json::json!({"layers": 1}), "does not use"),
+        (serde_json::json!({"layers": 0}), "does not use"),
+        (serde_json::json!({"linear_skip": false}), "does not use"),
+        (serde_json::json!({"layers": 3}), "lacks"),
+    ] {
+        let err = load_edited(&dir, |m| {
+            for (k, v) in edit.as_object().unwrap() {
+                m["config"]["mlp"][k] = v.clone();
+            }
+        });
+        assert!(
+            err.contains("model.safetensors") && err.contains(word) && err.contains("weight"),
+            "{edit}: {err}"
+        );
+    }
+    assert!(DiffusionModel::load(&dir).is_ok());
 }
 
 #[test]

@@ -170,6 +170,22 @@ fn a_revolute_joint_needs_finite_limits() {
         let text = error_text("limit.urdf", &bad);
         assert!(text.contains("j1") && text.contains("<limit"), "{text}");
     }
+    // A <limit> with no bounds (urdf-rs would read them as 0 and 0, freezing the joint), or
+    // with one of them, is refused naming the missing bound.
+    for (limit, missing) in [
+        (r#"effort="1" velocity="1""#, "lower"),
+        (r#"lower="-1" effort="1" velocity="1""#, "upper"),
+        (r#"upper="1" effort="1" velocity="1""#, "lower"),
+    ] {
+        let bad = with_j1(&format!(
+            r#"<joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit {limit}/></joint>"#
+        ));
+        let text = error_text("bounds.urdf", &bad);
+        assert!(
+            text.contains("j1") && text.contains("both bounds") && text.contains(missing),
+            "{limit}: {text}"
+        );
+    }
     // A continuous or fixed joint needs none.
     let fine = with_j1(
         r#"<joint name="j1" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>"#,

@@ -130,7 +130,7 @@ pub use pipeline::{
     AxisSweep, Estimate, EstimateStatus, PoseEstimator, RegistrationConfig, RegistrationPipeline,
     StageTimes,
 };
-pub use ply::{read_ply, write_ply, PlyFormat};
+pub use ply::{ply_bytes, read_ply, read_ply_bytes, write_ply, PlyFormat};
 pub use point_cloud::PointCloud;
 pub use pose_blend::blend_poses;
 pub use radius_grid::{radius_neighbourhoods, Neighbourhoods};

@@ -136,7 +136,14 @@ struct Header {
 /// no finite x, y, z for every vertex.
 pub fn read_ply(path: &str) -> Result<PointCloud> {
     let bytes = std::fs::read(path).map_err(|e| bad(path, e.to_string()))?;
-    parse_ply(&bytes).map_err(|m| bad(path, m))
+    read_ply_bytes(path, &bytes)
+}
+
+/// [`read_ply`] of a file's bytes already in memory; `name` (a path, say) is named in every
+/// error. An ASCII row is one line, ended by a line end, holding exactly its element's values,
+/// so a file cut short is an error, never other values.
+pub fn read_ply_bytes(name: &str, bytes: &[u8]) -> Result<PointCloud> {
+    parse_ply(bytes).map_err(|m| bad(name, m))
 }
 
 fn parse_ply(bytes: &[u8]) -> std::result::Result<PointCloud, String> {
@@ -267,14 +274,21 @@ struct Body<'a> {
     bytes: &'a [u8],
     at: usize,
     encoding: Encoding,
-    /// The ASCII body's words (empty for binary).
+    /// The ASCII body's lines (empty for binary), one row each.
+    lines: std::str::Lines<'a>,
+    /// The file's line number of the ASCII row being read (1-based).
+    line: usize,
+    /// The words of the ASCII row being read.
     words: std::str::SplitAsciiWhitespace<'a>,
+    /// Whether the ASCII body ends with a line end (its last row is whole).
+    text_ends_with_newline: bool,
 }
 
 impl<'a> Body<'a> {
     fn new(bytes: &'a [u8], header: &Header) -> std::result::Result<Self, String> {
-        let rest = &bytes[header.body.min(bytes.len())..];
-        let words = match header.encoding {
+        let body = header.body.min(bytes.len());
+        let rest = &bytes[body..];
+        let text = match header.encoding {
             Encoding::Ascii => std::str::from_utf8(rest).map_err(|_| "body is not text")?,
             Encoding::Binary { .. } => "",
         };
@@ -282,8 +296,51 @@ impl<'a> Body<'a> {
             bytes,
             at: header.body,
             encoding: header.encoding,
-            words: words.split_ascii_whitespace(),
+            lines: text.lines(),
+            line: bytes[..body].iter().filter(|&&b| b == b'\n').count(),
+            words: "".split_ascii_whitespace(),
+            text_ends_with_newline: text.ends_with('\n'),
         })
+    }
+
+    /// ASCII: moves to the next non-blank line, the row's; `Err` if the file ends first.
+    fn start_row(&mut self, element: &Element, row: usize) -> std::result::Result<(), String> {
+        if self.encoding != Encoding::Ascii {
+            return Ok(());
+        }
+        loop {
+            self.line += 1;
+            let Some(line) = self.lines.next() else {
+                return Err(format!(
+                    "element {} row {row}: the file ends before it",
+                    element.name
+                ));
+            };
+            if !line.trim().is_empty() {
+                if self.lines.clone().next().is_none() && !self.text_ends_with_newline {
+                    return Err(format!(
+                        "line {}: element {} row {row} has no line end: the file is cut short",
+                        self.line, element.name
+                    ));
+                }
+                self.words = line.split_ascii_whitespace();
+                return Ok(());
+            }
+        }
+    }
+
+    /// ASCII: `Err` naming the line if the row has values left over.
+    fn end_row(&mut self, element: &Element, row: usize) -> std::result::Result<(), String> {
+        let extra = self.words.clone().count();
+        if self.encoding == Encoding::Ascii && extra > 0 {
+            return Err(format!(
+                "line {}: element {} row {row} has {extra} more values than its {} properties",
+                self.line,
+                element.name,
+                element.properties.len()
+            ));
+        }
+        Ok(())
     }
 
     /// `Err` if `element`'s rows cannot fit in what is left of the file (so a huge declared
@@ -322,13 +379,21 @@ impl<'a> Body<'a> {
         }
     }
 
-    /// One row of `element`: every scalar property's value (lists are read past and give NaN).
+    /// One row of `element`: every scalar property's value (lists are read past and give
+    /// NaN). An ASCII row is one line holding exactly its values.
     fn row(&mut self, element: &Element, row: usize) -> std::result::Result<Vec<f64>, String> {
-        let ends = || {
-            format!(
+        self.start_row(element, row)?;
+        let line = self.line;
+        let ascii = self.encoding == Encoding::Ascii;
+        let ends = || match ascii {
+            true => format!(
+                "line {line}: element {} row {row} has fewer values than its properties, or a bad number",
+                element.name
+            ),
+            false => format!(
                 "element {} row {row}: file ends early or bad number",
                 element.name
-            )
+            ),
         };
         let mut out = Vec::with_capacity(element.properties.len());
         for (_, kind) in &element.properties {
@@ -349,6 +414,7 @@ impl<'a> Body<'a> {
                 }
             }
         }
+        self.end_row(element, row)?;
         Ok(out)
     }
 
@@ -382,6 +448,14 @@ impl<'a> Body<'a> {
 
 /// Writes a cloud (and its normals) as PLY.
 pub fn write_ply(path: &str, cloud: &PointCloud, format: PlyFormat) -> Result<()> {
+    let out = ply_bytes(cloud, format);
+    let mut file = std::fs::File::create(path).map_err(|e| bad(path, e.to_string()))?;
+    file.write_all(&out).map_err(|e| bad(path, e.to_string()))
+}
+
+/// The bytes [`write_ply`] writes: doubles, ASCII in Rust's shortest round-trip form, so
+/// [`read_ply_bytes`] gives the cloud back exactly.
+pub fn ply_bytes(cloud: &PointCloud, format: PlyFormat) -> Vec<u8> {
     let mut out = Vec::new();
     let name = match format {
         PlyFormat::Ascii => "ascii",
@@ -409,6 +483,5 @@ pub fn write_ply(path: &str, cloud: &PointCloud, format: PlyFormat) -> Result<()
                 .for_each(|v| out.extend_from_slice(&v.to_le_bytes())),
         }
     }
-    let mut file = std::fs::File::create(path).map_err(|e| bad(path, e.to_string()))?;
-    file.write_all(&out).map_err(|e| bad(path, e.to_string()))
+    out
 }

@@ -141,3 +141,30 @@ fn lying_or_empty_files_are_errors_naming_the_file() {
         assert!(err.contains(&path), "{name}: {err}");
     }
 }
+
+/// An ASCII row is one line holding exactly its element's values: one more on the first row
+/// (which would shift every later row by one value) or one fewer is an error naming the line.
+#[test]
+fn an_ascii_row_with_more_or_fewer_values_than_declared_names_its_line() {
+    let header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+    let extra = format!("{header}1 2 3 9\n4 5 6\n7 8 9\n");
+    let err = read_ply(&write("extra.ply", extra.as_bytes()))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("extra.ply") && err.contains("line 8") && err.contains("1 more values"),
+        "{err}"
+    );
+    let fewer = format!("{header}10 20 30\n40 50\n70 80 90\n");
+    let err = read_ply(&write("fewer.ply", fewer.as_bytes()))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("line 9") && err.contains("fewer values"),
+        "{err}"
+    );
+    // Blank lines between rows and CRLF line ends are still rows of their own.
+    let spaced = format!("{header}1 2 3\r\n\n4 5 6\n7 8 9\n").replace('\n', "\r\n");
+    let cloud = read_ply(&write("spaced.ply", spaced.as_bytes())).unwrap();
+    assert_eq!(cloud.points.len(), 3);
+}

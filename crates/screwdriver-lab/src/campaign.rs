@@ -11,12 +11,24 @@ use screwdriver::{ClosedLoop, Method, Result, RunOptions, TaskError};
 
 use crate::campaign_config::{trial_seeds, trials_path, CampaignConfig};
 use crate::campaign_settings::{settings_path, CampaignSettings};
+use crate::trial_check::check_trials;
 use crate::trial_log::{no_hook, recover, TrialAppender, WriteHook};
 use crate::trial_record::TrialRecord;
 
-/// `Err` unless there is a method, a trial and a job, no method is given twice, and every
-/// trial's seeds fit.
+/// The most trials a campaign takes: a million trials' records are about 10 GB per method.
+pub const MAX_TRIALS: usize = 1_000_000;
+
+/// `Err` unless there is a method, a trial (at most [`MAX_TRIALS`]) and a job, no method is
+/// given twice, and every trial's seeds fit.
 fn check_config(methods: &[Method], trials: usize, seed: u64, jobs: usize) -> Result<()> {
+    if trials > MAX_TRIALS {
+        return Err(TaskError::Invalid {
+            name: "trials",
+            reason: format!(
+                "{trials} is more than a campaign records ({MAX_TRIALS}; a trial's record of one method takes about 10 KB)"
+            ),
+        });
+    }
     if methods.is_empty() || trials == 0 || jobs == 0 {
         return Err(TaskError::Invalid {
             name: "campaign",
@@ -50,6 +62,7 @@ pub fn run_trials(
 ) -> Result<Vec<TrialRecord>> {
     let last = trials.iter().copied().max().unwrap_or(0);
     check_config(methods, last + 1, seed, jobs)?;
+    check_methods(closed_loop, methods)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .build()
@@ -91,6 +104,7 @@ pub(crate) fn run_campaign_hooked(
     hook: WriteHook<'_>,
 ) -> Result<Vec<TrialRecord>> {
     check_config(&config.methods, config.trials, config.seed, config.jobs)?;
+    check_methods(closed_loop, &config.methods)?;
     std::fs::create_dir_all(&config.out).map_err(|e| TaskError::file(&config.out, e))?;
     let _lock = lock_directory(&config.out)?;
     let path = trials_path(&config.out);
@@ -102,7 +116,7 @@ pub(crate) fn run_campaign_hooked(
         }
         check_settings(&settings, &config.out)?;
         done = recover(&path, hook)?;
-        check_trials(&settings, &path, &done)?;
+        check_trials(&settings, &path, &done, false)?;
     }
     // A new campaign's settings replace any left by one that never finished a trial; a
     // resume's differ at most in the trial count, which covers every trial recorded.
@@ -146,6 +160,19 @@ pub(crate) fn run_campaign_hooked(
     Ok(done)
 }
 
+/// Builds each method's correction once, so that a method whose settings cannot run (a press
+/// depth beyond the object, say) is refused, naming it, before any trial runs.
+pub fn check_methods(closed_loop: &ClosedLoop<'_>, methods: &[Method]) -> Result<()> {
+    for m in methods {
+        m.correction(closed_loop.assets(), closed_loop.config())
+            .map_err(|e| TaskError::Invalid {
+                name: "method settings",
+                reason: format!("{m}: {e}"),
+            })?;
+    }
+    Ok(())
+}
+
 /// Holds an exclusive lock on `DIR/campaign.lock` until dropped (the system drops it with the
 /// process); `Err` if another campaign holds it.
 fn lock_directory(dir: &Path) -> Result<std::fs::File> {
@@ -178,47 +205,6 @@ fn check_settings(settings: &CampaignSettings, dir: &Path) -> Result<()> {
             ),
         )),
     }
-}
-
-/// Each recorded trial must have run from this campaign's seeds, shard and methods.
-fn check_trials(settings: &CampaignSettings, trials: &Path, done: &[TrialRecord]) -> Result<()> {
-    for t in done {
-        let seed = trial_seeds(settings.seed, t.trial)?.state;
-        if t.seed != seed {
-            return Err(TaskError::file(
-                trials,
-                format!(
-                    "trial {} ran from seed {}, but --seed {} gives it {seed}: resume with the campaign's seed",
-                    t.trial, t.seed, settings.seed
-                ),
-            ));
-        }
-        if let Some(shard) = settings.shard.filter(|s| !s.holds(t.trial)) {
-            return Err(TaskError::file(
-                trials,
-                format!("trial {} is not shard {shard}'s", t.trial),
-            ));
-        }
-        let ran = t
-            .episodes
-            .iter()
-            .map(|e| e.method.as_str())
-            .chain(t.failures.iter().map(|(m, _)| m.as_str()));
-        if let Some(other) = ran
-            .into_iter()
-            .find(|m| !settings.methods.iter().any(|s| s == m))
-        {
-            return Err(TaskError::file(
-                trials,
-                format!(
-                    "trial {} ran method {other}, which is not in this run's {}",
-                    t.trial,
-                    settings.methods.join(",")
-                ),
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// Runs every method on trial `trial`: its initial state from seed `seed + trial`, its plan

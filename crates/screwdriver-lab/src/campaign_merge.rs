@@ -9,6 +9,7 @@ use screwdriver::{Result, TaskError};
 use crate::campaign_config::trials_path;
 use crate::trial_record::TrialRecord;
 use crate::campaign_settings::{settings_path, CampaignSettings};
+use crate::trial_check::check_trials;
 use crate::trial_log::read_trials;
 
 /// A campaign's settings and trials, sorted by trial index.
@@ -28,10 +29,9 @@ fn read_one(dir: &Path) -> Result<Campaign> {
             "missing: this is not a campaign directory, or one written by an older version",
         )
     })?;
-    Ok(Campaign {
-        settings,
-        trials: read_trials(&trials_path(dir))?,
-    })
+    let trials = read_trials(&trials_path(dir))?;
+    check_trials(&settings, &trials_path(dir), &trials, true)?;
+    Ok(Campaign { settings, trials })
 }
 
 /// Reads the campaign in `dirs`: one directory as it is (a campaign still running, or one

@@ -14,6 +14,7 @@ mod chart;
 mod figures;
 mod report;
 mod shard;
+mod trial_check;
 #[cfg(feature = "rerun")]
 mod rerun_recording;
 mod slip;
@@ -21,7 +22,7 @@ mod trial_log;
 mod trial_record;
 mod video;
 
-pub use campaign::{run_campaign, run_trials};
+pub use campaign::{check_methods, run_campaign, run_trials, MAX_TRIALS};
 pub use campaign_config::{trial_seeds, trials_path, CampaignConfig, NOISE_SEED_OFFSET};
 pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};

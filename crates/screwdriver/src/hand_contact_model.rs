@@ -80,15 +80,29 @@ impl<'a> HandContactModel<'a> {
     }
 
     /// The same model with its zero set `depth` (m) inside the surface (see the type's docs).
-    /// `Err` unless `depth` is finite and not negative.
+    /// `Err` unless `depth` is in [0, [`HandContactModel::deepest_inside`]): at or beyond the
+    /// object's deepest point there is no surface left to press onto, and a projection would
+    /// move nothing.
     pub fn pressing(mut self, depth: f64) -> sdf_contact::Result<Self> {
-        if !(depth.is_finite() && depth >= 0.0) {
+        let deepest = self.deepest_inside();
+        if !(depth.is_finite() && (0.0..deepest).contains(&depth)) {
             return Err(SdfError::Model(format!(
-                "pressing depth must be finite and >= 0 m, got {depth}"
+                "pressing depth must be in [0, {:.1} mm), the object's deepest point below its surface; got {} mm",
+                1e3 * deepest,
+                1e3 * depth
             )));
         }
         self.depth = depth;
         Ok(self)
+    }
+
+    /// How deep the object's deepest point lies below its surface (m): minus the least SDF
+    /// along its axis (the object's z, where an axisymmetric object is deepest), sampled
+    /// every 0.5 mm over 0.5 m.
+    pub fn deepest_inside(&self) -> f64 {
+        (0..=1000)
+            .map(|i| self.sdf.distance(&Point3::new(0.0, 0.0, 0.0005 * f64::from(i))))
+            .fold(0.0, |deepest: f64, d| deepest.max(-d))
     }
 
     /// The fingertip gaps at `q` (the fingertips' SDF values, Eq. 11, and their normals).

@@ -65,7 +65,7 @@ mod task;
 mod task_world;
 mod training;
 
-pub use atomic_file::{temporary_path, write_atomically, write_atomically_then};
+pub use atomic_file::{check_writable, temporary_path, write_atomically, write_atomically_then};
 pub use closed_loop::{ClosedLoop, RunOptions, WorldFactory};
 pub use contact_mode::ContactMode;
 pub use demo_file::{DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};

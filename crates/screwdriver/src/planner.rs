@@ -172,7 +172,8 @@ impl DiffusionPlanner {
     }
 
     /// Wraps a model; `Err` if there are no candidates, if the warm strength is not in
-    /// (0, 1], or if `clip_denoised` asks for clipping and the model stores no data range.
+    /// (0, 1], if DDIM is asked for more steps than the model has, or if `clip_denoised` asks
+    /// for clipping and the model stores no data range.
     pub fn new(mut model: DiffusionModel, config: PlannerConfig) -> Result<Self> {
         if config.candidates == 0 {
             return Err(TaskError::Invalid {
@@ -185,6 +186,17 @@ impl DiffusionPlanner {
                 name: "planner warm_strength",
                 reason: format!("must be in (0, 1], got {}", config.warm_strength),
             });
+        }
+        if let Sampler::Ddim { steps, .. } = config.sampler {
+            let most = model.metadata().config.steps;
+            if steps == 0 || steps > most {
+                return Err(TaskError::Invalid {
+                    name: "planner sampler",
+                    reason: format!(
+                        "DDIM over {steps} steps; the model has {most} diffusion steps, so 1 to {most}"
+                    ),
+                });
+            }
         }
         if let Some(on) = config.clip_denoised {
             model.set_clip_denoised(on)?;

@@ -1,6 +1,7 @@
 //! The URDF's numbers read strictly, before urdf-rs parses the file: urdf-rs drops a word of a
 //! vector that is not a number (`xyz="0 zero 0.02 1"` becomes three values), accepts `nan`,
-//! and gives a revolute joint without `<limit>` the limits [0, 0]. This pass refuses those.
+//! and gives a revolute joint without `<limit>`, or a `<limit>` without `lower` or `upper`,
+//! the bound 0 (limits [0, 0] freeze the joint). This pass refuses those.
 
 use quick_xml::events::{BytesStart, Event};
 use quick_xml::Reader;
@@ -113,6 +114,13 @@ pub(super) fn check_urdf_numbers(source_name: &str, text: &str) -> Result<()> {
             ("limit", _) => {
                 if let Some(j) = joint.as_mut() {
                     j.has_limit = true;
+                    let lacks = |b: &str| !attrs.iter().any(|(k, _)| k == b);
+                    if let Some(b) = ["lower", "upper"].into_iter().find(|b| j.needs_limit && lacks(b)) {
+                        return Err(fail(
+                            format!("joint \"{}\"", j.name),
+                            format!("the <limit> of a revolute or prismatic joint needs both bounds; it has no {b}"),
+                        ));
+                    }
                 }
             }
             _ => {}

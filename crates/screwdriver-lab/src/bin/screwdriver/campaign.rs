@@ -79,6 +79,8 @@ fn experiment_loop(args: &ExperimentArgs) -> anyhow::Result<LoopConfig> {
             bail!("{flag} must be finite and >= 0, got {d}");
         }
     }
+    // A depth at or beyond the screwdriver's deepest point is refused by the methods' own
+    // check (`check_methods`), naming the range, before any trial runs.
     Ok(args.execution.apply(LoopConfig {
         press_depth_m: 1e-3 * args.press_depth_mm,
         upright_press_depth_m: args.upright_press_depth_mm.map(|d| 1e-3 * d),

@@ -16,9 +16,8 @@ use crate::{mean, DemosArgs, TrainArgs};
 /// Runs the expert `args.episodes` times and writes the demonstrations.
 pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     let (episodes, seed, out) = (args.episodes, args.seed, &args.out);
-    if episodes == 0 {
-        bail!("--episodes must be at least 1");
-    }
+    screwdriver::demo_seeds(episodes, seed)?;
+    screwdriver::check_writable(out).with_context(|| format!("--out {}", out.display()))?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(args.engine.engine)?;
     let config = ExpertConfig::default();
     let done = AtomicUsize::new(0);
@@ -53,10 +52,29 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// `Err` unless `dir` can take a model: a directory, or nothing yet, that takes new files
+/// (checked before the training, which takes minutes).
+fn check_model_dir(dir: &std::path::Path) -> anyhow::Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!("--out {}: exists and is not a directory", dir.display());
+    }
+    screwdriver::check_writable(&dir.join("model.json"))
+        .with_context(|| format!("--out {}", dir.display()))
+}
+
 /// Trains the model on the demonstrations and saves it.
 pub fn train(args: &TrainArgs) -> anyhow::Result<()> {
     let task = args.task.task;
-    let out = args.out.clone().unwrap_or_else(|| task_model_dir(task));
+    let shipped = task_model_dir(task);
+    let out = args.out.clone().unwrap_or_else(|| shipped.clone());
+    if args.out.is_none() && shipped.exists() {
+        bail!(
+            "train would replace the shipped model in {}: name it with --out {} to replace it, or give another --out",
+            shipped.display(),
+            shipped.display()
+        );
+    }
+    check_model_dir(&out)?;
     let (steps, seed) = (args.steps, args.seed);
     let mut file = DemoFile::load(args.demos.first().context("--demos names no file")?)?;
     for path in &args.demos[1..] {

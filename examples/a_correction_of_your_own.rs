@@ -5,7 +5,9 @@
 
 use dexterous::lab::{run_campaign, summarise, CampaignConfig};
 use dexterous::task::methods::{add, built_in_named, BuildCorrection};
-use dexterous::task::{task_model_dir, ClosedLoop, Command, Corrected, Correction, DiffusionPlanner};
+use dexterous::task::{
+    task_model_dir, ClosedLoop, Command, Corrected, Correction, DiffusionPlanner,
+};
 use dexterous::task::{LoopConfig, Method, PlannerConfig, Result, StepContext, Task, TaskAssets};
 
 /// The correction of one episode: q_t + a_t, each finger's distal joint `extra_rad` further.
@@ -30,23 +32,42 @@ struct PressHarderMethod {
 
 impl BuildCorrection for PressHarderMethod {
     fn build<'a>(&self, _: &'a TaskAssets, _: &LoopConfig) -> Result<Box<dyn Correction + 'a>> {
-        Ok(Box::new(PressHarder { extra_rad: self.extra_rad }))
+        Ok(Box::new(PressHarder {
+            extra_rad: self.extra_rad,
+        }))
     }
 }
 
 fn main() -> anyhow::Result<()> {
     let arg = |i: usize| std::env::args().nth(i);
     let trials: usize = arg(1).map_or(Ok(2), |s| s.parse())?;
-    let out = arg(2).map_or_else(|| std::env::temp_dir().join(format!("own-{}", std::process::id())), Into::into);
-    let mine = Method::new("press-harder", [0, 158, 115], PressHarderMethod { extra_rad: 0.05 })?
-        .with_settings(serde_json::json!({ "extra_rad": 0.05 }));
+    let out = arg(2).map_or_else(
+        || std::env::temp_dir().join(format!("own-{}", std::process::id())),
+        Into::into,
+    );
+    let mine = Method::new(
+        "press-harder",
+        [0, 158, 115],
+        PressHarderMethod { extra_rad: 0.05 },
+    )?
+    .with_settings(serde_json::json!({ "extra_rad": 0.05 }));
     let methods = vec![built_in_named("baseline")?, mine];
     let assets = TaskAssets::load(&TaskAssets::default_dir())?;
     let planner = DiffusionPlanner::load(&task_model_dir(Task::Turn), PlannerConfig::default())?;
     let closed_loop = ClosedLoop::new(&assets, &planner, LoopConfig::default());
     let names: Vec<String> = methods.iter().map(|m| m.name().to_string()).collect();
-    let config = CampaignConfig { methods, trials, seed: 5000, jobs: 2, out: out.clone(), resume: false, shard: None };
-    let done = run_campaign(&closed_loop, &config, &|done, total, _| eprintln!("trial {done}/{total}"))?;
+    let config = CampaignConfig {
+        methods,
+        trials,
+        seed: 5000,
+        jobs: 2,
+        out: out.clone(),
+        resume: false,
+        shard: None,
+    };
+    let done = run_campaign(&closed_loop, &config, &|done, total, _| {
+        eprintln!("trial {done}/{total}")
+    })?;
     print!("{}", summarise(&done, &names)?.markdown());
     println!("the trials are in {}", out.display());
     Ok(())

@@ -28,9 +28,9 @@ pub use grasp_lp as grasp;
 pub use hand_sim as sim;
 #[cfg(feature = "perception")]
 pub use perception_icp as perception;
-#[cfg(feature = "lab")]
-pub use screwdriver_lab as lab;
 #[cfg(feature = "task")]
 pub use screwdriver as task;
+#[cfg(feature = "lab")]
+pub use screwdriver_lab as lab;
 #[cfg(feature = "sdf")]
 pub use sdf_contact as sdf;

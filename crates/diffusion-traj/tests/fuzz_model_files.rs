@@ -19,7 +19,7 @@ fn saved(name: &str, seed: u64) -> (std::path::PathBuf, DiffusionModel) {
             hidden: 8,
             layers: 1,
             time_embedding: 4,
-            linear_skip: seed % 2 == 0,
+            linear_skip: seed.is_multiple_of(2),
         },
         init_seed: seed,
         ..Default::default()

@@ -148,7 +148,8 @@ fn weights_of_another_save_are_refused() {
     .unwrap();
     let err = DiffusionModel::load(&dir).unwrap_err().to_string();
     assert!(
-        err.contains("model.safetensors") && err.contains("not the weights model.json was saved with"),
+        err.contains("model.safetensors")
+            && err.contains("not the weights model.json was saved with"),
         "{err}"
     );
     // A model.json of the version before the digest is refused, saying why.
@@ -157,7 +158,10 @@ fn weights_of_another_save_are_refused() {
         m["version"] = serde_json::json!(1);
         m.as_object_mut().unwrap().remove("weights_sha256");
     });
-    assert!(err.contains("format version 1") && err.contains("digest"), "{err}");
+    assert!(
+        err.contains("format version 1") && err.contains("digest"),
+        "{err}"
+    );
     assert!(DiffusionModel::load(&dir).is_ok());
 }
 

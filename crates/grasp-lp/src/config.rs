@@ -57,8 +57,8 @@ pub struct MarginConfig {
     /// Clarabel's iteration cap (default 50).
     pub max_iterations: u32,
     /// Clarabel's absolute and relative duality-gap tolerance (default 1e-7, Clarabel's own
-    /// is 1e-8): measured, it keeps every constraint within 3e-8 and eta within 1e-7 of
-    /// HiGHS's, one or two interior-point iterations sooner.
+    /// is 1e-8: one or two interior-point iterations sooner, with the constraints and eta
+    /// still as tight as the tests of `tests/margin.rs` ask).
     pub gap_tolerance: f64,
 }
 

@@ -63,18 +63,15 @@
 //!   planar and spherical joints are rejected;
 //! - the finger joints are rapier impulse joints, solved iteratively; each finger link gets
 //!   the armature about its axis and the same inertia about the other directions
-//!   ([`SimConfig::joint_off_axis_inertia`]), which keeps the links within about 0.15 mm of
-//!   forward kinematics of the measured joints under grip (about 2 mm without it); the finger
-//!   links do not collide with each other;
+//!   ([`SimConfig::joint_off_axis_inertia`]), which keeps the links near forward kinematics
+//!   of the measured joints under grip; the finger links do not collide with each other;
 //! - the fingertip spheres are the fingers' only contact surfaces with the screwdriver: the
 //!   distal-link boxes collide with the table only ([`SimConfig::distal_links_touch_object`]).
 //!   The sphere stands in for the real sensor-covered fingertip and leaves the 16 mm between
-//!   the box's end and the sphere uncovered; with the boxes on, in the reference default pose
-//!   the index box's back corner digs into the cap top and carries the index's load (15.1 N
-//!   against 0 N on its tip, measured with [`HandWorld::link_contacts`]); with the boxes on
-//!   and without the off-axis inertia, the index tip lost contact while holding from 7 of 20
-//!   random starts. With both changes, 200 random starts held 5 s with no fingertip losing
-//!   contact (worst drift 0.0069 rad).
+//!   the box's end and the sphere uncovered; with the boxes on, the index box's back corner
+//!   digs into the cap top in the reference default pose and carries the index's load
+//!   ([`HandWorld::link_contacts`] shows it). The behaviour suite (`tests/world_behaviour.rs`)
+//!   holds 200 random grasps 5 s with every fingertip in contact.
 
 pub mod camera;
 pub mod error;

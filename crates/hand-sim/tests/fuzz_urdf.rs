@@ -64,7 +64,12 @@ fn summary(model: &RobotModel) -> Vec<String> {
     model
         .joints
         .iter()
-        .map(|j| format!("{} {:?} {:?} {:?} {}", j.name, j.kind, j.limits, j.axis, j.damping))
+        .map(|j| {
+            format!(
+                "{} {:?} {:?} {:?} {}",
+                j.name, j.kind, j.limits, j.axis, j.damping
+            )
+        })
         .collect()
 }
 

@@ -46,8 +46,8 @@ pub struct RegistrationConfig {
 
 impl RegistrationConfig {
     /// The paper's values with a symmetry-axis sweep and the point-to-point stage capped at 30
-    /// iterations (the point-to-plane stage that follows converges from there; measured on the
-    /// reference case: same accuracy, about a third less time).
+    /// iterations (the point-to-plane stage that follows converges from there, as accurate on
+    /// the reference case and faster: `cargo bench -p perception-icp`).
     pub fn tuned(axis_sweep: AxisSweep) -> Self {
         Self {
             coarse: IcpConfig {

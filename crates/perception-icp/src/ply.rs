@@ -385,7 +385,8 @@ impl<'a> Body<'a> {
         self.start_row(element, row)?;
         let line = self.line;
         let ascii = self.encoding == Encoding::Ascii;
-        let ends = || match ascii {
+        let ends = || {
+            match ascii {
             true => format!(
                 "line {line}: element {} row {row} has fewer values than its properties, or a bad number",
                 element.name
@@ -394,6 +395,7 @@ impl<'a> Body<'a> {
                 "element {} row {row}: file ends early or bad number",
                 element.name
             ),
+        }
         };
         let mut out = Vec::with_capacity(element.properties.len());
         for (_, kind) in &element.properties {

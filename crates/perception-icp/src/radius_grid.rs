@@ -13,7 +13,7 @@ use crate::kd_tree::{keep_nearest, KdTree};
 
 /// Cells per radius: a query scans (2 REACH + 1)^3 cells, (2 + 1 / REACH)^3 radius-cubes
 /// in all. REACH 2 scans 58% of the candidates of REACH 1, in 25 rows of 5 cells, and was
-/// slower on the reference scan (3.4 against 3.0 ms single-threaded).
+/// slower on the reference scan (`cargo bench -p perception-icp`).
 const REACH: usize = 1;
 
 /// Above this many cells the grid falls back to the k-d tree.

@@ -112,7 +112,10 @@ pub(crate) fn run_campaign_hooked(
     let mut done = Vec::new();
     if path.exists() {
         if !config.resume {
-            return Err(TaskError::file(&path, "exists: pass --resume to continue it"));
+            return Err(TaskError::file(
+                &path,
+                "exists: pass --resume to continue it",
+            ));
         }
         check_settings(&settings, &config.out)?;
         done = recover(&path, hook)?;

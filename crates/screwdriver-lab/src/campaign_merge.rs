@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use screwdriver::{Result, TaskError};
 
 use crate::campaign_config::trials_path;
-use crate::trial_record::TrialRecord;
 use crate::campaign_settings::{settings_path, CampaignSettings};
 use crate::trial_check::check_trials;
 use crate::trial_log::read_trials;
+use crate::trial_record::TrialRecord;
 
 /// A campaign's settings and trials, sorted by trial index.
 #[derive(Debug, Clone, PartialEq)]

@@ -52,7 +52,11 @@ impl CampaignSettings {
     pub fn of(closed_loop: &ClosedLoop<'_>, config: &CampaignConfig) -> Self {
         Self {
             version: CAMPAIGN_FORMAT_VERSION,
-            methods: config.methods.iter().map(|m| m.name().to_string()).collect(),
+            methods: config
+                .methods
+                .iter()
+                .map(|m| m.name().to_string())
+                .collect(),
             method_settings: config
                 .methods
                 .iter()
@@ -133,7 +137,11 @@ impl CampaignSettings {
     /// path in the file, other's value, self's value).
     pub fn first_difference(&self, other: &Self) -> Option<(String, String, String)> {
         let value = |s: &Self| {
-            let mut v = serde_json::to_value(Self { trials: 0, ..s.clone() }).unwrap_or_default();
+            let mut v = serde_json::to_value(Self {
+                trials: 0,
+                ..s.clone()
+            })
+            .unwrap_or_default();
             if let Some(fields) = v.as_object_mut() {
                 fields.remove("trials");
             }

@@ -31,7 +31,8 @@ pub(crate) fn register_font() -> Result<()> {
 /// A method's colour in every figure: a built-in method's registered one
 /// ([`screwdriver::Method::colour`]), grey for others.
 pub fn colour(method: &str) -> RGBColor {
-    let [r, g, b] = screwdriver::methods::built_in_named(method).map_or([127, 127, 127], |m| m.colour());
+    let [r, g, b] =
+        screwdriver::methods::built_in_named(method).map_or([127, 127, 127], |m| m.colour());
     RGBColor(r, g, b)
 }
 
@@ -103,7 +104,9 @@ pub(crate) fn write_png(
         let mut encoder = png::Encoder::new(&mut png_bytes, width, height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header().map_err(|e| TaskError::file(path, e))?;
+        let mut writer = encoder
+            .write_header()
+            .map_err(|e| TaskError::file(path, e))?;
         writer
             .write_image_data(&rgb)
             .map_err(|e| TaskError::file(path, e))?;

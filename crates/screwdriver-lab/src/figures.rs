@@ -11,8 +11,8 @@ use screwdriver::{nearest_branch, EpisodeRecord, Result};
 use crate::trial_record::TrialRecord;
 
 use crate::chart::{
-    colour, drawn, mean_ci95, reads_ground_truth, write_png, y_range, DrawResult,
-    ESTIMATE_COLOUR, FAMILY, LESS, MORE, TRUE_COLOUR,
+    colour, drawn, mean_ci95, reads_ground_truth, write_png, y_range, DrawResult, ESTIMATE_COLOUR,
+    FAMILY, LESS, MORE, TRUE_COLOUR,
 };
 
 fn episode<'a>(t: &'a TrialRecord, method: &str) -> Option<&'a EpisodeRecord> {

@@ -13,11 +13,11 @@ mod campaign_settings;
 mod chart;
 mod figures;
 mod report;
-mod shard;
-mod trial_check;
 #[cfg(feature = "rerun")]
 mod rerun_recording;
+mod shard;
 mod slip;
+mod trial_check;
 mod trial_log;
 mod trial_record;
 mod video;
@@ -31,8 +31,8 @@ pub use figures::{contacts_figure, paired_figure, pose_figure, stages_figure, wr
 pub use report::{bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary};
 #[cfg(feature = "rerun")]
 pub use rerun_recording::RerunRecording;
-pub use slip::{fingertip_slip, FingertipSlip};
 pub use shard::Shard;
+pub use slip::{fingertip_slip, FingertipSlip};
 pub use trial_log::read_trials;
 pub use trial_record::TrialRecord;
 pub use video::EpisodeVideo;

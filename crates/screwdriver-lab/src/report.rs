@@ -4,10 +4,12 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha12Rng;
 use serde::Serialize;
 
-use screwdriver::{median, stage_metrics, EpisodeRecord, Result, StageMetrics, TaskError, QUARTER_TURN};
+use screwdriver::{
+    median, stage_metrics, EpisodeRecord, Result, StageMetrics, TaskError, QUARTER_TURN,
+};
 
-use crate::trial_record::TrialRecord;
 use crate::chart::reads_ground_truth;
+use crate::trial_record::TrialRecord;
 
 /// One method's row of the summary table. "Turned" is minus the final yaw change, so that
 /// turning in the goal's direction (negative yaw) is positive.
@@ -208,9 +210,8 @@ fn method_summary(trials: &[TrialRecord], method: &str, base: &str) -> MethodSum
     let wins = paired.iter().filter(|(m, b)| m > b).count();
     let steps: Vec<&screwdriver::StepRecord> = eps.iter().flat_map(|e| &e.steps).collect();
     let forces: Vec<f64> = steps.iter().flat_map(|s| s.normal_forces).collect();
-    let stage = |f: &dyn Fn(&screwdriver::StageMs) -> f64| {
-        median(steps.iter().map(|s| f(&s.ms)).collect())
-    };
+    let stage =
+        |f: &dyn Fn(&screwdriver::StageMs) -> f64| median(steps.iter().map(|s| f(&s.ms)).collect());
     MethodSummary {
         method: method.to_string(),
         trials: eps.len(),

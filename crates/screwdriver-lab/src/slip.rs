@@ -54,8 +54,8 @@ pub fn fingertip_slip(
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
-    use screwdriver::TaskAssets;
     use hand_sim::TaskLayout;
+    use screwdriver::TaskAssets;
 
     #[test]
     fn a_still_hand_on_a_turning_handle_slides_as_far_as_the_surface_moves() {

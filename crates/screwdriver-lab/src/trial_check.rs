@@ -73,4 +73,3 @@ pub fn check_trials(
     }
     Ok(())
 }
-

@@ -6,8 +6,8 @@ use screwdriver::{
     TaskAssets,
 };
 use screwdriver_lab::{
-    read_campaign, read_trials, run_campaign, settings_path, summarise, trials_path,
-    write_figures, CampaignConfig, Shard,
+    read_campaign, read_trials, run_campaign, settings_path, summarise, trials_path, write_figures,
+    CampaignConfig, Shard,
 };
 
 /// The shipped assets and model.
@@ -148,7 +148,11 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
         "task turn, engine rapier, seed 40, 1 steps of 1 s per turn, execution planned, press depth 4 mm, upright press depth 4 mm"
     );
     assert_eq!(recorded.loop_config.task, Task::Turn);
-    assert_eq!(&recorded.loop_config, closed_loop.config(), "embedded whole");
+    assert_eq!(
+        &recorded.loop_config,
+        closed_loop.config(),
+        "embedded whole"
+    );
     assert_eq!(recorded.engine, screwdriver::Engine::Rapier);
     // A campaign resumed on another engine is refused, naming both (the settings are
     // checked before any world is made, so this holds in a build without MuJoCo too).
@@ -418,7 +422,7 @@ fn shards_joined_equal_the_whole_campaign_and_bad_joins_are_refused() {
     let other = run("other_seed", Some("1/2"), 61);
     let err = read_campaign(&[s0.clone(), other]).unwrap_err().to_string();
     assert!(
-        err.contains("other_seed") && err.contains("seed 61") && err.contains("seed 60"),
+        err.contains("other_seed") && err.contains("seed = 61") && err.contains("seed = 60"),
         "{err}"
     );
     // A shard whose last trial is missing (killed in flight) leaves a gap that is named.
@@ -476,5 +480,7 @@ fn seeds_that_would_wrap_are_refused() {
         .to_string();
     assert!(err.contains("largest seed"), "{err}");
     assert!(screwdriver_lab::trial_seeds(u64::MAX - screwdriver_lab::NOISE_SEED_OFFSET, 0).is_ok());
-    assert!(screwdriver_lab::trial_seeds(u64::MAX - screwdriver_lab::NOISE_SEED_OFFSET, 1).is_err());
+    assert!(
+        screwdriver_lab::trial_seeds(u64::MAX - screwdriver_lab::NOISE_SEED_OFFSET, 1).is_err()
+    );
 }

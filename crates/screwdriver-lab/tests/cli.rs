@@ -185,3 +185,227 @@ fn a_ds_rate_outside_1_to_500_hz_is_refused() {
         }
     }
 }
+
+/// The command's output and error text, and whether it took less than `secs` (work refused
+/// before it starts takes no episode).
+fn refused_quickly(args: &[&str], secs: f64) -> String {
+    let start = std::time::Instant::now();
+    let (code, err) = screwdriver(args);
+    assert_ne!(code, Some(0), "{args:?} ran: {err}");
+    assert!(
+        start.elapsed().as_secs_f64() < secs,
+        "{args:?} took {:.1} s before refusing",
+        start.elapsed().as_secs_f64()
+    );
+    err
+}
+
+#[test]
+fn demos_refuse_seeds_that_wrap_and_a_directory_as_out_before_any_episode() {
+    let err = refused_quickly(
+        &[
+            "demos",
+            "--episodes",
+            "2",
+            "--seed",
+            "18446744073709551615",
+            "--out",
+            "/tmp/never.json",
+        ],
+        20.0,
+    );
+    assert!(err.contains("largest seed"), "{err}");
+    let dir = temp_dir("demos-out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let err = refused_quickly(
+        &["demos", "--episodes", "50", "--out", dir.to_str().unwrap()],
+        20.0,
+    );
+    assert!(
+        err.contains("--out") && err.contains("is a directory"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn train_refuses_an_existing_file_as_out_and_the_shipped_model_unless_named() {
+    let dir = temp_dir("train-out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, b"not a model directory").unwrap();
+    let missing = dir.join("no-demos.json");
+    let err = refused_quickly(
+        &[
+            "train",
+            "--demos",
+            missing.to_str().unwrap(),
+            "--out",
+            file.to_str().unwrap(),
+        ],
+        20.0,
+    );
+    assert!(err.contains("not a directory"), "{err}");
+    assert_eq!(std::fs::read(&file).unwrap(), b"not a model directory");
+    // Without --out, train would write into the shipped model's directory: refused.
+    let err = refused_quickly(&["train", "--demos", missing.to_str().unwrap()], 20.0);
+    assert!(
+        err.contains("shipped model") && err.contains("--out"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_trial_count_past_what_a_campaign_records_is_refused_before_campaign_json() {
+    let out = temp_dir("huge");
+    let err = refused_quickly(
+        &[
+            "experiment",
+            "--methods",
+            "baseline",
+            "--trials",
+            "1000000000000",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        20.0,
+    );
+    assert!(err.contains("trials") && err.contains("1000000"), "{err}");
+    assert!(!out.join("campaign.json").exists());
+}
+
+#[test]
+fn a_method_twice_too_many_ddim_steps_and_a_press_depth_past_the_object_are_refused() {
+    let out = temp_dir("silent");
+    let out_arg = out.to_str().unwrap();
+    let err = refused_quickly(
+        &[
+            "experiment",
+            "--methods",
+            "baseline,baseline",
+            "--out",
+            out_arg,
+        ],
+        20.0,
+    );
+    assert!(err.contains("baseline is given twice"), "{err}");
+    let err = refused_quickly(
+        &["compare", "--ddim-steps", "100000", "--trials", "1"],
+        20.0,
+    );
+    assert!(
+        err.contains("DDIM over 100000 steps") && err.contains("1 to 256"),
+        "{err}"
+    );
+    for depth in ["1e300", "30"] {
+        let err = refused_quickly(
+            &[
+                "experiment",
+                "--methods",
+                "baseline,projection",
+                "--trials",
+                "1",
+                "--press-depth-mm",
+                depth,
+                "--out",
+                out_arg,
+            ],
+            20.0,
+        );
+        assert!(
+            err.contains("projection") && err.contains("pressing depth must be in [0,"),
+            "{depth}: {err}"
+        );
+    }
+    assert!(!out.join("trials.jsonl").exists());
+}
+
+#[test]
+fn output_paths_of_run_are_checked_before_any_episode() {
+    let dir = temp_dir("run-out");
+    std::fs::create_dir_all(&dir).unwrap();
+    let d = dir.to_str().unwrap();
+    for flag in ["--json", "--video"] {
+        let err = refused_quickly(&["run", "--method", "baseline", flag, d], 20.0);
+        assert!(
+            err.contains(flag) && err.contains("is a directory"),
+            "{flag}: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `run --json` onto a device writes into it and leaves it a device; through a link, it
+/// writes the link's target.
+#[test]
+fn run_json_writes_through_a_link_and_into_a_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let (code, err) = screwdriver(&[
+        "run",
+        "--method",
+        "expert",
+        "--json",
+        "/dev/null",
+        "--quiet",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(std::fs::metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    let dir = temp_dir("run-link");
+    std::fs::create_dir_all(dir.join("real")).unwrap();
+    let link = dir.join("ep.json");
+    std::os::unix::fs::symlink("real/ep.json", &link).unwrap();
+    let (code, err) = screwdriver(&[
+        "run",
+        "--method",
+        "expert",
+        "--json",
+        link.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(std::fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    let text = std::fs::read_to_string(dir.join("real/ep.json")).unwrap();
+    assert!(text.contains("\"method\": \"expert\""), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A report checks every trial against campaign.json: another campaign's trial (its seed not
+/// this campaign's), or a trial past the campaign's count, is refused naming it.
+#[test]
+fn a_report_refuses_trials_that_campaign_json_does_not_describe() {
+    let dir = temp_dir("report-check");
+    let out = dir.to_str().unwrap();
+    let (code, err) = screwdriver(&[&ONE_TRIAL[..], &["--out", out]].concat());
+    assert_eq!(code, Some(0), "{err}");
+    let path = dir.join("trials.jsonl");
+    let line = std::fs::read_to_string(&path).unwrap();
+    let mut trial: serde_json::Value = serde_json::from_str(line.trim()).unwrap();
+    trial["seed"] = serde_json::json!(8);
+    std::fs::write(&path, format!("{trial}\n")).unwrap();
+    let (code, err) = screwdriver(&["report", out]);
+    assert_ne!(code, Some(0));
+    assert!(
+        err.contains("trial 0") && err.contains("another campaign"),
+        "{err}"
+    );
+    std::fs::write(&path, &line).unwrap();
+    let mut extra: serde_json::Value = serde_json::from_str(line.trim()).unwrap();
+    extra["trial"] = serde_json::json!(99);
+    extra["seed"] = serde_json::json!(99);
+    extra["noise_seed"] = serde_json::json!(1_000_099);
+    std::fs::write(&path, format!("{line}{extra}\n")).unwrap();
+    let (code, err) = screwdriver(&["report", out]);
+    assert_ne!(code, Some(0));
+    assert!(
+        err.contains("trial 99") && err.contains("past the campaign's 1 trials"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -16,7 +16,7 @@ fn step(i: usize, yaw: f64) -> StepRecord {
         estimate_rpy: [0.0, 0.0, yaw + 0.01],
         yaw_error: 0.01,
         yaw_change: -0.1,
-        contacts_held: [true, i % 2 == 0, true],
+        contacts_held: [true, i.is_multiple_of(2), true],
         normal_forces: [4.0, 3.5, 5.0],
         dropped: false,
         handle_top_offset: 0.001,
@@ -33,34 +33,42 @@ fn step(i: usize, yaw: f64) -> StepRecord {
 }
 
 fn trial() -> impl Strategy<Value = TrialRecord> {
-    (0usize..1000, 0usize..4, -1.0..1.0f64, any::<bool>()).prop_map(|(trial, steps, yaw, failed)| {
-        let seed = 100 + trial as u64;
-        TrialRecord {
-            trial,
-            seed,
-            noise_seed: seed + 1_000_000,
-            episodes: vec![EpisodeRecord {
-                method: "baseline".into(),
+    (0usize..1000, 0usize..4, -1.0..1.0f64, any::<bool>()).prop_map(
+        |(trial, steps, yaw, failed)| {
+            let seed = 100 + trial as u64;
+            TrialRecord {
+                trial,
                 seed,
                 noise_seed: seed + 1_000_000,
-                steps: (0..steps).map(|i| step(i, yaw)).collect(),
-                final_yaw_change: -0.1 * steps as f64,
-                dropped: false,
-                plan: Some((3, 0.25)),
-                final_tilt: 0.01,
-            }],
-            failures: if failed {
-                vec![("both".into(), "world failed".into())]
-            } else {
-                vec![]
-            },
-        }
-    })
+                episodes: vec![EpisodeRecord {
+                    method: "baseline".into(),
+                    seed,
+                    noise_seed: seed + 1_000_000,
+                    steps: (0..steps).map(|i| step(i, yaw)).collect(),
+                    final_yaw_change: -0.1 * steps as f64,
+                    dropped: false,
+                    plan: Some((3, 0.25)),
+                    final_tilt: 0.01,
+                }],
+                failures: if failed {
+                    vec![("both".into(), "world failed".into())]
+                } else {
+                    vec![]
+                },
+            }
+        },
+    )
 }
 
 fn settings() -> impl Strategy<Value = CampaignSettings> {
-    (1usize..500, any::<u64>(), proptest::option::of(0usize..3), 0.001..0.01f64, any::<bool>()).prop_map(
-        |(trials, seed, shard, depth, quarter)| CampaignSettings {
+    (
+        1usize..500,
+        any::<u64>(),
+        proptest::option::of(0usize..3),
+        0.001..0.01f64,
+        any::<bool>(),
+    )
+        .prop_map(|(trials, seed, shard, depth, quarter)| CampaignSettings {
             version: CAMPAIGN_FORMAT_VERSION,
             methods: vec!["baseline".into(), "lp-ds".into()],
             method_settings: Default::default(),
@@ -70,12 +78,15 @@ fn settings() -> impl Strategy<Value = CampaignSettings> {
             engine: screwdriver::Engine::Rapier,
             loop_config: LoopConfig {
                 press_depth_m: depth,
-                task: if quarter { Task::QuarterTurn } else { Task::Turn },
+                task: if quarter {
+                    Task::QuarterTurn
+                } else {
+                    Task::Turn
+                },
                 ..LoopConfig::default()
             },
             planner: serde_json::json!({"config": {"candidates": 16}, "model": "sha256 0"}),
-        },
-    )
+        })
 }
 
 fn dir(name: &str) -> std::path::PathBuf {

@@ -173,14 +173,20 @@ mod tests {
         use std::os::unix::fs::FileTypeExt;
         let null = Path::new("/dev/null");
         write_atomically(null, b"into the void").unwrap();
-        assert!(std::fs::metadata(null).unwrap().file_type().is_char_device());
+        assert!(std::fs::metadata(null)
+            .unwrap()
+            .file_type()
+            .is_char_device());
         check_writable(null).unwrap();
         // /dev/full takes no bytes: an error naming it, and it stays a device.
         let full = Path::new("/dev/full");
         if full.exists() {
             let err = write_atomically(full, b"x").unwrap_err().to_string();
             assert!(err.contains("/dev/full"), "{err}");
-            assert!(std::fs::metadata(full).unwrap().file_type().is_char_device());
+            assert!(std::fs::metadata(full)
+                .unwrap()
+                .file_type()
+                .is_char_device());
         }
         let dir = temp_dir("fifo");
         let fifo = dir.join("pipe");

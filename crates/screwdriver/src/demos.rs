@@ -80,19 +80,20 @@ pub fn collect_demos(
 /// `Err` unless there is an episode and seeds `first_seed..first_seed + episodes` fit in a
 /// u64.
 pub fn demo_seeds(episodes: usize, first_seed: u64) -> Result<()> {
-    let last = (episodes as u64)
-        .checked_sub(1)
-        .ok_or(TaskError::Invalid {
-            name: "episodes",
-            reason: "need at least one".into(),
-        })?;
-    first_seed.checked_add(last).map(|_| ()).ok_or_else(|| TaskError::Invalid {
-        name: "seed",
-        reason: format!(
-            "seeds {first_seed} to {first_seed} + {last} pass the largest seed, {}",
-            u64::MAX
-        ),
-    })
+    let last = (episodes as u64).checked_sub(1).ok_or(TaskError::Invalid {
+        name: "episodes",
+        reason: "need at least one".into(),
+    })?;
+    first_seed
+        .checked_add(last)
+        .map(|_| ())
+        .ok_or_else(|| TaskError::Invalid {
+            name: "seed",
+            reason: format!(
+                "seeds {first_seed} to {first_seed} + {last} pass the largest seed, {}",
+                u64::MAX
+            ),
+        })
 }
 
 /// The expert through `closed_loop`'s schedule for `seed`, recorded.

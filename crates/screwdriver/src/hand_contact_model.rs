@@ -21,10 +21,9 @@ const OBJECT_DOFS: [usize; 4] = [
 ///
 /// With [`HandContactModel::one_sided`], a fingertip inside the surface counts as in contact
 /// (distance 0, zero Jacobian row), so a projection moves only the fingertips that are off it.
-/// The engine's contacts are compliant: a pressing fingertip sits inside the surface by
-/// forward kinematics of the measured joints (0.3-0.4 mm in the settled nominal grasp; 2-4 mm
-/// before hand-sim's off-axis link inertia stopped the joints giving), and the two-sided model
-/// would pull it out of contact.
+/// The engine's contacts are compliant: a pressing fingertip sits a little inside the surface
+/// by forward kinematics of the measured joints, and the two-sided model would pull it out of
+/// contact.
 ///
 /// With [`HandContactModel::pressing`], the distance is measured to a surface `depth` inside
 /// the screwdriver's: a joint-position target projected onto it puts the fingertip that deep
@@ -101,7 +100,10 @@ impl<'a> HandContactModel<'a> {
     /// every 0.5 mm over 0.5 m.
     pub fn deepest_inside(&self) -> f64 {
         (0..=1000)
-            .map(|i| self.sdf.distance(&Point3::new(0.0, 0.0, 0.0005 * f64::from(i))))
+            .map(|i| {
+                self.sdf
+                    .distance(&Point3::new(0.0, 0.0, 0.0005 * f64::from(i)))
+            })
             .fold(0.0, |deepest: f64, d| deepest.max(-d))
     }
 

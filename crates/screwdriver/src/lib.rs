@@ -103,7 +103,9 @@ pub use stage_cursor::StageCursor;
 pub use stage_report::{stage_metrics, StageMetrics, StageSummary, SUCCESS_TOLERANCE};
 pub use staged_expert::{StageStep, StagedExpert};
 pub use step_record::{measured_state, step_record, Diagnostics};
-pub use task::{stage_context, Stage, Task, TaskSpec, QUARTER_TURN, REGRASP_STEPS, STAGE_CONTEXT_DIM};
+pub use task::{
+    stage_context, Stage, Task, TaskSpec, QUARTER_TURN, REGRASP_STEPS, STAGE_CONTEXT_DIM,
+};
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 

@@ -270,9 +270,9 @@ impl DiffusionPlanner {
             .collect())
     }
 
-    /// The candidate of least cost for a turn of `goal_yaw` (rad): |predicted turn - goal|
-    /// + tilt weight x final tilt; candidates not of `HORIZON` rows are skipped. `Err` if none
-    /// is left.
+    /// The candidate of least cost for a turn of `goal_yaw` (rad), the cost being
+    /// |predicted turn - goal| plus the tilt weight times the final tilt; candidates not of
+    /// `HORIZON` rows are skipped. `Err` if none is left.
     pub fn choose_for(&self, candidates: &[Vec<TrajectoryRow>], goal_yaw: f64) -> Result<Plan> {
         let mut best: Option<(usize, f64)> = None;
         for (i, rows) in candidates.iter().enumerate() {

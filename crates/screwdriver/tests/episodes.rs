@@ -143,12 +143,7 @@ struct Noting<'a> {
 }
 
 impl Planner for Noting<'_> {
-    fn plan(
-        &self,
-        q0: &[f64; STATE_DIM],
-        stage: &Stage,
-        seed: u64,
-    ) -> screwdriver::Result<Plan> {
+    fn plan(&self, q0: &[f64; STATE_DIM], stage: &Stage, seed: u64) -> screwdriver::Result<Plan> {
         self.inner.plan(q0, stage, seed)
     }
 

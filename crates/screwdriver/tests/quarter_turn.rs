@@ -6,8 +6,8 @@ use hand_sim::{InitialState, Simulator, TaskLayout, WorldStatus};
 use screwdriver::methods::built_in_named;
 use screwdriver::{
     task_model_dir, ClosedLoop, ContactMode, DiffusionPlanner, ExpertConfig, HandContactModel,
-    LoopConfig, PlannerConfig, RunOptions, Seeds, Stage, StageStep, StagedExpert, Task,
-    TaskAssets, QUARTER_TURN, REGRASP_STEPS,
+    LoopConfig, PlannerConfig, RunOptions, Seeds, Stage, StageStep, StagedExpert, Task, TaskAssets,
+    QUARTER_TURN, REGRASP_STEPS,
 };
 
 /// A validation seed (5000+) whose start is a typical grasp.

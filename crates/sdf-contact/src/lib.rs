@@ -8,8 +8,8 @@
 //!   [`Transformed`] and [`Union`]; a [`Composite`] is a union of placed primitives, and
 //!   [`sample_surface`] draws its model cloud (uniform by area, seeded).
 //! - [`Sdf::distance_and_gradient_batch`] evaluates many points in one call; a composite of
-//!   cylinders (the screwdriver) runs it four points at a time in SIMD lanes (measured
-//!   36 ns per point against 75 ns for one-point calls, `cargo bench -p sdf-contact --bench sdf`).
+//!   cylinders (the screwdriver) runs it four points at a time in SIMD lanes (its speed
+//!   against one-point calls: `cargo bench -p sdf-contact --bench sdf`).
 //! - [`MeshSdf`] on a parry triangle mesh (exact, slow) and [`GridSdf`] (trilinear, fast).
 //! - [`ContactModel`]: contact distances and their Jacobian over a configuration q;
 //!   [`ContactProjector`] moves q until every contact is on the surface: the paper's gradient

@@ -61,8 +61,7 @@ impl<S: Sdf> Sdf for Union<S> {
 impl<S: Sdf> Union<S> {
     /// The minimum of `eval` over the parts. Every part is evaluated: with no data-dependent
     /// branches, successive queries overlap in the CPU, which is faster for a handful of parts
-    /// than skipping parts by bounds (measured: 30 ns against 87 ns per point for the
-    /// four-part screwdriver).
+    /// than skipping parts by bounds (`cargo bench -p sdf-contact --bench sdf`).
     #[inline]
     fn nearest<T: Copy>(
         &self,

@@ -115,7 +115,10 @@ pub(super) fn check_urdf_numbers(source_name: &str, text: &str) -> Result<()> {
                 if let Some(j) = joint.as_mut() {
                     j.has_limit = true;
                     let lacks = |b: &str| !attrs.iter().any(|(k, _)| k == b);
-                    if let Some(b) = ["lower", "upper"].into_iter().find(|b| j.needs_limit && lacks(b)) {
+                    if let Some(b) = ["lower", "upper"]
+                        .into_iter()
+                        .find(|b| j.needs_limit && lacks(b))
+                    {
                         return Err(fail(
                             format!("joint \"{}\"", j.name),
                             format!("the <limit> of a revolute or prismatic joint needs both bounds; it has no {b}"),

@@ -30,8 +30,8 @@ pub struct SimConfig {
     /// axis (default: 0.001 kg m^2, as the armature). It leaves the joint's own dynamics
     /// alone: the joint takes those directions away. It conditions rapier's iterative joint
     /// solve: a light link with the armature only along its axis let the joints give under
-    /// grip, so that a settled grasp put the thumb tip about 2 mm from forward kinematics of
-    /// the measured joints (0.15 mm with it).
+    /// grip, which moved a settled grasp's thumb tip off forward kinematics of the measured
+    /// joints (docs/ARCHITECTURE.md, "The physics world").
     pub joint_off_axis_inertia: f64,
     /// Largest joint torque (default: 10 N m, the Allegro's effort limit).
     pub max_joint_torque: f64,

@@ -86,5 +86,9 @@ pub(crate) fn build_both<'a>(
     config: &LoopConfig,
 ) -> Result<Box<dyn Correction + 'a>> {
     let projection = Projection::new(assets, &config.projector, config.press_depth_m, false)?;
-    Ok(Box::new(LpDs::new(assets, &config.lp_ds, Some(projection))?))
+    Ok(Box::new(LpDs::new(
+        assets,
+        &config.lp_ds,
+        Some(projection),
+    )?))
 }

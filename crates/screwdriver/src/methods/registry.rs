@@ -23,13 +23,48 @@ const LP_DS_PAPER: Option<PaperResult> = Some(PaperResult {
 
 /// The built-in methods, in report order (colours: the tableau palette).
 const BUILT_IN: [Entry; 7] = [
-    (("baseline", [31, 119, 180]), baseline::build, Role::Reference, None),
-    (("projection", [255, 127, 14]), projection::build, Role::Method, PROJECTION_PAPER),
-    (("lp-ds", [44, 160, 44]), lp_ds::build, Role::Method, LP_DS_PAPER),
-    (("both", [214, 39, 40]), lp_ds::build_both, Role::Method, None),
-    (("upright", [140, 86, 75]), projection::build_upright, Role::Method, None),
-    (("tracking", [127, 127, 127]), tracking::build, Role::Method, None),
-    (("expert", [148, 103, 189]), expert::build, Role::GroundTruth, None),
+    (
+        ("baseline", [31, 119, 180]),
+        baseline::build,
+        Role::Reference,
+        None,
+    ),
+    (
+        ("projection", [255, 127, 14]),
+        projection::build,
+        Role::Method,
+        PROJECTION_PAPER,
+    ),
+    (
+        ("lp-ds", [44, 160, 44]),
+        lp_ds::build,
+        Role::Method,
+        LP_DS_PAPER,
+    ),
+    (
+        ("both", [214, 39, 40]),
+        lp_ds::build_both,
+        Role::Method,
+        None,
+    ),
+    (
+        ("upright", [140, 86, 75]),
+        projection::build_upright,
+        Role::Method,
+        None,
+    ),
+    (
+        ("tracking", [127, 127, 127]),
+        tracking::build,
+        Role::Method,
+        None,
+    ),
+    (
+        ("expert", [148, 103, 189]),
+        expert::build,
+        Role::GroundTruth,
+        None,
+    ),
 ];
 
 /// The built-in methods, in report order: baseline, projection, lp-ds, both (the paper's

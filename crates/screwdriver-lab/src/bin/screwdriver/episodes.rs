@@ -27,9 +27,14 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         args.engine.engine,
     )?;
     let closed_loop = setup.closed_loop();
-    for (flag, path) in [("--json", &args.json), ("--video", &args.video), ("--rerun", &args.rerun)] {
+    for (flag, path) in [
+        ("--json", &args.json),
+        ("--video", &args.video),
+        ("--rerun", &args.rerun),
+    ] {
         if let Some(path) = path {
-            screwdriver::check_writable(path).with_context(|| format!("{flag} {}", path.display()))?;
+            screwdriver::check_writable(path)
+                .with_context(|| format!("{flag} {}", path.display()))?;
         }
     }
     screwdriver_lab::check_methods(&closed_loop, &methods)?;

@@ -327,7 +327,10 @@ fn main() -> anyhow::Result<()> {
 /// The methods of `--method(s)`: built-in names, or all; `Err` naming a method given twice.
 pub fn parse_methods(names: &[String]) -> anyhow::Result<Vec<Method>> {
     if names.iter().any(|n| n == "all") {
-        anyhow::ensure!(names.len() == 1, "all stands alone, not beside other methods");
+        anyhow::ensure!(
+            names.len() == 1,
+            "all stands alone, not beside other methods"
+        );
         return Ok(screwdriver::methods::built_in());
     }
     for (i, n) in names.iter().enumerate() {

@@ -7,8 +7,8 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, median, task_model_config, task_model_dir, train_model, DemoFile,
-    ExpertConfig, TaskAssets,
+    collect_demos, median, task_model_config, task_model_dir, train_model, DemoFile, ExpertConfig,
+    TaskAssets,
 };
 
 use crate::{mean, DemosArgs, TrainArgs};

@@ -46,8 +46,12 @@ fn bench(c: &mut Criterion) {
         plan: Some(&plan),
         observation: &observation,
         stage_yaw0: q[hand_sim::TaskLayout::YAW],
+        stage_turn: stage.turn,
+        hold_yaw: None,
         truth: &truth,
         true_stage_yaw0: truth.q[hand_sim::TaskLayout::YAW],
+        true_stage_turn: stage.turn,
+        true_hold_yaw: None,
         world: &world,
     };
     let correction = |name: &str| {

@@ -26,11 +26,7 @@ fn main() -> anyhow::Result<()> {
     for k in 0..stage.steps {
         let q = world.state().q;
         let target = yaw0 + stage.turn * (k + 1) as f64 / stage.steps as f64;
-        let at = StageStep {
-            stage: &stage,
-            k,
-            yaw0,
-        };
+        let at = StageStep::new(&stage, k, yaw0);
         let step = expert.step(&q, &at, None)?;
         let gaps = cm.gaps(&q)?;
         world.set_joint_targets(&step.targets)?;

@@ -23,6 +23,16 @@ impl ContactMode {
     pub const THUMB_MIDDLE_REGRASP: ContactMode = ContactMode {
         in_contact: [true, false, false],
     };
+    /// The thumb is put back on the handle after it lost contact in a turn, index and middle
+    /// holding (+1, +1, -1): the expert's recovery.
+    pub const THUMB_RECOVERY: ContactMode = ContactMode {
+        in_contact: [true, true, false],
+    };
+    /// The middle is put back after it lost contact in a turn, index and thumb holding
+    /// (+1, -1, +1): the expert's recovery.
+    pub const MIDDLE_RECOVERY: ContactMode = ContactMode {
+        in_contact: [true, false, true],
+    };
     /// No fingertip touches yet (-1, -1, -1).
     pub const PREGRASP: ContactMode = ContactMode {
         in_contact: [false, false, false],
@@ -43,6 +53,8 @@ impl ContactMode {
             [true, true, true] => "turn",
             [false, true, true] => "index-regrasp",
             [true, false, false] => "thumb-middle-regrasp",
+            [true, true, false] => "thumb-recovery",
+            [true, false, true] => "middle-recovery",
             [false, false, false] => "pregrasp",
             _ => "other",
         }
@@ -51,6 +63,14 @@ impl ContactMode {
     /// The reference's flags: +1 for a fingertip in contact, -1 for a lifted one.
     pub fn flags(self) -> [f64; 3] {
         self.in_contact.map(|c| if c { 1.0 } else { -1.0 })
+    }
+
+    /// The mode with fingertip `f` (0 index, 1 middle, 2 thumb) lifted and the others held:
+    /// the mode that puts back a fingertip lost in a turn (the index's is the index regrasp).
+    pub fn lifting(f: usize) -> Self {
+        let mut in_contact = [true; 3];
+        in_contact[f.min(2)] = false;
+        ContactMode { in_contact }
     }
 
     /// Whether some fingertip lifts (a regrasp or the pregrasp).

@@ -10,7 +10,6 @@ use crate::closed_loop::{ClosedLoop, RunOptions};
 use crate::demo_file::{DemoEpisode, DemoFile, DEMO_FORMAT_VERSION};
 use crate::episode_run::Perception;
 use crate::error::{Result, TaskError};
-use crate::expert::ExpertConfig;
 use crate::layout::{TrajectoryRow, FORCE_DIM, HORIZON, STEP_DIM};
 use crate::loop_config::LoopConfig;
 use crate::methods::{built_in, Command, Method};
@@ -18,7 +17,7 @@ use crate::observer::{ControlUpdate, StepObserver};
 use crate::planner::NoPlanner;
 use crate::record::StepRecord;
 use crate::seeds::Seeds;
-use crate::task::{Stage, Task, TaskSpec};
+use crate::task::{Stage, TaskSpec, REGRASP_STEPS};
 use crate::task_world::{canonical_state, half_turn_shift, TaskAssets};
 
 /// One expert episode's demonstrations.
@@ -26,7 +25,9 @@ use crate::task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub struct DemoRun {
     /// Seed of the initial state (and of the regrasp order).
     pub seed: u64,
-    /// One trajectory per stage run with steps (the pregrasp has none), in order.
+    /// One trajectory per stage run with steps (the pregrasp has none), in order; a turn in
+    /// which the expert put back a lost fingertip is split into the turn so far (not kept),
+    /// the recovery (its own contact mode) and the rest of the turn.
     pub stages: Vec<DemoEpisode>,
     /// Final yaw minus initial yaw (rad, ground truth).
     pub yaw_change: f64,
@@ -34,25 +35,20 @@ pub struct DemoRun {
     pub dropped: bool,
 }
 
-/// Runs `episodes` expert episodes of `task` with seeds `first_seed..` in parallel, in
-/// fresh worlds of the assets' engine; every stage's trajectory goes into the file (kept or
-/// not). `on_done` is called after each episode. An episode whose world fails is recorded as
-/// one dropped, empty trajectory. `Err` if there is no episode or the seeds would pass
-/// `u64::MAX`.
+/// Runs `episodes` expert episodes of `config`'s task (its expert settings and turn-goal
+/// rule) with seeds `first_seed..` in parallel, in fresh worlds of the assets' engine; every
+/// stage's trajectory goes into the file (kept or not). `on_done` is called after each
+/// episode. An episode whose world fails is recorded as one dropped, empty trajectory. `Err`
+/// if there is no episode or the seeds would pass `u64::MAX`.
 pub fn collect_demos(
     assets: &TaskAssets,
-    task: Task,
+    config: &LoopConfig,
     (episodes, first_seed): (usize, u64),
-    expert: &ExpertConfig,
     on_done: &(dyn Fn(&DemoRun) + Sync),
 ) -> Result<DemoFile> {
     demo_seeds(episodes, first_seed)?;
-    let config = LoopConfig {
-        task,
-        expert: *expert,
-        ..LoopConfig::default()
-    };
-    let closed_loop = ClosedLoop::new(assets, &NoPlanner, config);
+    let task = config.task;
+    let closed_loop = ClosedLoop::new(assets, &NoPlanner, config.clone());
     let method = reference_method()?;
     let runs: Vec<DemoRun> = (0..episodes as u64)
         .into_par_iter()
@@ -145,8 +141,12 @@ fn failed(seed: u64) -> DemoEpisode {
 #[derive(Debug, Clone)]
 struct StageInProgress {
     index: usize,
+    /// The stage the trajectory is of: the schedule's, or a recovery's or the rest of a turn
+    /// after one ([`segment_of`]).
     stage: Stage,
-    /// The step being run (0-based).
+    /// The steps of the schedule's stage.
+    stage_steps: usize,
+    /// The step being run (0-based, in the schedule's stage).
     t: usize,
     yaw0: f64,
     shift: f64,
@@ -183,8 +183,9 @@ impl DemoRecorder {
         &self.stages
     }
 
-    /// Ends the stage in progress at the state `end` (its final row unless it dropped).
-    fn end_stage(&mut self, end: &[f64; TASK_DOF], dropped: bool) {
+    /// Ends the trajectory in progress at the state `end` (its final row unless it dropped);
+    /// an `interrupted` one (a turn cut short by a recovery) is written but not kept.
+    fn end_stage(&mut self, end: &[f64; TASK_DOF], dropped: bool, interrupted: bool) {
         let Some(mut st) = self.current.take() else {
             return;
         };
@@ -201,7 +202,7 @@ impl DemoRecorder {
         let turned_enough = turn == 0.0 || yaw_change * turn.signum() >= 0.5 * turn.abs();
         self.stages.push(DemoEpisode {
             seed: self.seed,
-            kept: !dropped && st.flat.len() == HORIZON * STEP_DIM && turned_enough,
+            kept: !dropped && !interrupted && st.flat.len() == HORIZON * STEP_DIM && turned_enough,
             trajectory: st.flat,
             yaw_change,
             dropped,
@@ -215,12 +216,19 @@ impl DemoRecorder {
 impl StepObserver for DemoRecorder {
     fn on_control_update(&mut self, update: &ControlUpdate<'_>) -> Result<()> {
         let q = update.world.state().q;
-        if update.t == 0 {
+        let in_progress = self.current.as_ref().map(|st| st.stage);
+        let segment = segment_of(update, in_progress.filter(|_| update.t > 0));
+        if update.t == 0 || in_progress.is_some_and(|st| st.mode != segment.mode) {
+            if update.t > 0 {
+                let interrupted = in_progress.is_some_and(|st| st.mode == update.stage.mode);
+                self.end_stage(&q, false, interrupted);
+            }
             let yaw0 = q[TaskLayout::YAW];
             self.current = Some(StageInProgress {
                 index: update.stage_index,
-                stage: *update.stage,
-                t: 0,
+                stage: segment,
+                stage_steps: update.stage.steps,
+                t: update.t,
                 yaw0,
                 shift: half_turn_shift(yaw0),
                 flat: Vec::with_capacity(HORIZON * STEP_DIM),
@@ -254,11 +262,38 @@ impl StepObserver for DemoRecorder {
         let ends = self
             .current
             .as_ref()
-            .is_some_and(|st| st.t + 1 == st.stage.steps);
+            .is_some_and(|st| st.t + 1 == st.stage_steps);
         if record.dropped || ends {
-            self.end_stage(&world.state().q, record.dropped);
+            self.end_stage(&world.state().q, record.dropped, false);
         }
         Ok(())
+    }
+}
+
+/// The stage a step's row belongs to: a recovery's own (the mode the method says it held,
+/// [`crate::Corrected::mode`], [`REGRASP_STEPS`] steps, no turn), the rest of a turn after a
+/// recovery (its share of the turn over the steps left), or the schedule's stage.
+/// `in_progress` is the trajectory being written (None at a stage's first step).
+fn segment_of(update: &ControlUpdate<'_>, in_progress: Option<Stage>) -> Stage {
+    let stage = *update.stage;
+    match update.corrected.mode {
+        Some(mode) if mode != stage.mode => Stage {
+            mode,
+            steps: REGRASP_STEPS,
+            turn: 0.0,
+        },
+        _ => match in_progress {
+            Some(st) if st.mode != stage.mode => {
+                let left = stage.steps.saturating_sub(update.t);
+                Stage {
+                    steps: left,
+                    turn: stage.turn * left as f64 / stage.steps.max(1) as f64,
+                    ..stage
+                }
+            }
+            Some(st) => st,
+            None => stage,
+        },
     }
 }
 

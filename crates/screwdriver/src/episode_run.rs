@@ -38,7 +38,7 @@ pub enum Perception {
     GroundTruth,
 }
 
-/// The current stage's plan and the yaws at its start.
+/// The current stage's plan, the yaws at its start and what it aims at.
 #[derive(Debug, Clone, Default)]
 struct StagePlan {
     /// The plan in force (replanning: the latest, anchored at the stage's start).
@@ -47,6 +47,10 @@ struct StagePlan {
     yaw0: f64,
     /// The true yaw at the stage's step 0 (rad).
     true_yaw0: f64,
+    /// The turn to make from the estimated and the true start yaw ([`crate::TurnGoal`]; rad).
+    turn: (f64, f64),
+    /// The yaw a regrasp's held fingers keep, on the estimate and on the truth (rad).
+    hold_yaw: (Option<f64>, Option<f64>),
 }
 
 /// One episode of one method in one world, a step at a time.
@@ -66,6 +70,8 @@ pub struct EpisodeRun<'l> {
     first_plan: Option<(usize, f64)>,
     /// The true yaw at the start (rad).
     true_yaw0: f64,
+    /// The estimated yaw at the first step (rad), once seen.
+    yaw0: Option<f64>,
     steps: Vec<StepRecord>,
     dropped: bool,
 }
@@ -129,6 +135,7 @@ impl<'l> EpisodeRun<'l> {
             },
             first_plan: None,
             true_yaw0: start.q[TaskLayout::YAW],
+            yaw0: None,
             steps: Vec::with_capacity(steps),
             dropped: false,
         })
@@ -162,8 +169,12 @@ impl<'l> EpisodeRun<'l> {
             plan: self.stage_plan.plan.as_ref(),
             observation: &observation,
             stage_yaw0: self.stage_plan.yaw0,
+            stage_turn: self.stage_plan.turn.0,
+            hold_yaw: self.stage_plan.hold_yaw.0,
             truth: &truth,
             true_stage_yaw0: self.stage_plan.true_yaw0,
+            true_stage_turn: self.stage_plan.turn.1,
+            true_hold_yaw: self.stage_plan.hold_yaw.1,
             world,
         };
         let (corrected, correction_ms) = timed(|| self.correction.correct(&ctx))?;
@@ -200,6 +211,7 @@ impl<'l> EpisodeRun<'l> {
             lp_eta: corrected.lp_eta,
             projection: corrected.projection,
         };
+        let mode = corrected.mode.unwrap_or(stage.mode);
         let step_secs = self.parts.config.step_secs;
         let (status, simulation_ms) = timed(|| corrected.command.send(world, step_secs))?;
         let record = StepRecord {
@@ -211,7 +223,7 @@ impl<'l> EpisodeRun<'l> {
                 simulation: simulation_ms,
             },
             stage: at.stage,
-            mode: stage.mode,
+            mode,
             landing_error_m: self.landing.error(&stage, at.t, &world.state())?,
             ..step_record(
                 self.steps.len(),
@@ -293,10 +305,18 @@ impl<'l> EpisodeRun<'l> {
     /// paper plans once per stage), its noise from the episode's noise seed plus
     /// [`STAGE_NOISE_STRIDE`] times the stage index.
     fn plan_stage(&mut self, s: usize, q: &[f64; TASK_DOF], truth: &SimState) -> Result<()> {
+        let (yaw0, true_yaw0) = (q[TaskLayout::YAW], truth.q[TaskLayout::YAW]);
+        let episode_yaw0 = *self.yaw0.get_or_insert(yaw0);
+        let rule = self.parts.config.turn_goal;
         self.stage_plan = StagePlan {
             plan: None,
-            yaw0: q[TaskLayout::YAW],
-            true_yaw0: truth.q[TaskLayout::YAW],
+            yaw0,
+            true_yaw0,
+            turn: (
+                rule.stage_turn(&self.stages, s, (episode_yaw0, yaw0)),
+                rule.stage_turn(&self.stages, s, (self.true_yaw0, true_yaw0)),
+            ),
+            hold_yaw: (rule.hold_yaw(yaw0), rule.hold_yaw(true_yaw0)),
         };
         if self.correction.follows_plan() {
             let plan = self

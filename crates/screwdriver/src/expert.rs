@@ -33,6 +33,13 @@ pub struct ExpertConfig {
     /// handle and the 13.7 mm fingertips); without it each step turns about twice what it asks
     /// and the next one little (docs/notes/2026-12-22-measurements-moved-from-the-code.md).
     pub rolling_fingertips: bool,
+    /// In a turn, a held fingertip whose measured normal force is below this (N), or that
+    /// the contact report has off the handle, has lost contact: the expert puts it back (the
+    /// regrasp's lift, move over and place, the others holding the yaw) and then finishes
+    /// the turn ([`crate::StagedExpert::step_sensing`]). None: no recovery (default: 0.5 N;
+    /// the expert of a task without regrasps, the paper's turn, never recovers).
+    #[serde(default)]
+    pub recover_below_n: Option<f64>,
 }
 
 impl Default for ExpertConfig {
@@ -43,6 +50,7 @@ impl Default for ExpertConfig {
             max_halvings: 3,
             contact_gap_m: 0.003,
             rolling_fingertips: true,
+            recover_below_n: Some(0.5),
         }
     }
 }

@@ -64,6 +64,7 @@ mod step_record;
 mod task;
 mod task_world;
 mod training;
+mod turn_goal;
 
 pub use atomic_file::{check_writable, temporary_path, write_atomically, write_atomically_then};
 pub use closed_loop::{ClosedLoop, RunOptions, WorldFactory};
@@ -108,6 +109,7 @@ pub use task::{
 };
 pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
+pub use turn_goal::TurnGoal;
 
 /// The shipped model's directory for `task`: `assets/model` (the paper's turn, no context)
 /// or `assets/model-quarter-turn` (conditioned on the stage, for both quarter-turn

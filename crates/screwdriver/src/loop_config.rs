@@ -11,6 +11,7 @@ use crate::layout::EPISODE_STEPS;
 use crate::lp_ds_config::LpDsConfig;
 use crate::replan::Replan;
 use crate::task::{Stage, Task};
+use crate::turn_goal::TurnGoal;
 
 /// Settings of an episode: the task, the loop's timing and camera, and the built-in methods'
 /// settings (a method of a user's own carries its own).
@@ -44,6 +45,10 @@ pub struct LoopConfig {
     pub execution: Execution,
     /// When plan-following methods plan (default: once per stage, the paper's).
     pub replan: Replan,
+    /// What each turn aims at and what a regrasp holds (default: the episode's cumulative
+    /// goal; the paper's one-stage turn is the same under either rule).
+    #[serde(default)]
+    pub turn_goal: TurnGoal,
 }
 
 impl Default for LoopConfig {
@@ -60,6 +65,7 @@ impl Default for LoopConfig {
             expert: ExpertConfig::default(),
             execution: Execution::default(),
             replan: Replan::default(),
+            turn_goal: TurnGoal::default(),
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Names of the settings enums ([`crate::Task`], [`crate::Execution`], [`crate::Replan`],
-//! [`crate::Engine`]): each enum's one table (strum's derives) parses, displays and lists
+//! [`crate::Engine`], [`crate::TurnGoal`]): each enum's one table (strum's derives) parses, displays and lists
 //! them; [`parse_name`] turns a failed parse into an error that names the setting and the
 //! choices.
 

@@ -4,7 +4,9 @@
 //! ([`FingertipHomes`]).
 
 use grasp_lp::{MarginConfig, MarginSolver};
-use hand_sim::{HandScrewdriverModel, TaskLayout, TASK_DOF};
+use hand_sim::{FingertipContact, HandScrewdriverModel, TaskLayout, TASK_DOF};
+
+use crate::contact_mode::ContactMode;
 
 use crate::error::Result;
 use crate::expert::{expert_step_to, ExpertConfig, ExpertGoal, ExpertStep, FingerGoal};
@@ -22,9 +24,24 @@ pub struct StagedExpert<'a> {
     config: ExpertConfig,
     joint_stiffness: f64,
     lp: MarginSolver,
+    recovery: Option<Recovery>,
+    /// Whether the stage in progress has had its recovery (one a turn: a fingertip just put
+    /// back presses only from the step after its landing, so a second check would fire again).
+    recovered: bool,
 }
 
-/// Where a step is in its stage.
+/// A fingertip being put back after it lost contact in a turn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Recovery {
+    /// The mode that lifts it (the others hold).
+    mode: ContactMode,
+    /// The regrasp step it is at (0: lift, 1: move over, 2: place).
+    phase: usize,
+    /// The yaw the held fingertips keep meanwhile (rad).
+    yaw: f64,
+}
+
+/// Where a step is in its stage, and what the stage aims at.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StageStep<'a> {
     /// The stage.
@@ -33,6 +50,25 @@ pub struct StageStep<'a> {
     pub k: usize,
     /// The yaw at the start of the stage (rad).
     pub yaw0: f64,
+    /// The turn a turn stage makes from `yaw0` over its steps (rad; [`StageStep::new`]: the
+    /// stage's own; [`crate::TurnGoal`] decides it in the loop).
+    pub turn: f64,
+    /// The yaw a regrasp's held fingers keep (rad; None: the yaw as it is each step).
+    pub hold_yaw: Option<f64>,
+}
+
+impl<'a> StageStep<'a> {
+    /// Step `k` of `stage` from `yaw0`, aiming at the stage's own turn, a regrasp holding the
+    /// yaw as it is (the reference's rule).
+    pub fn new(stage: &'a Stage, k: usize, yaw0: f64) -> Self {
+        Self {
+            stage,
+            k,
+            yaw0,
+            turn: stage.turn,
+            hold_yaw: None,
+        }
+    }
 }
 
 impl<'a> StagedExpert<'a> {
@@ -51,6 +87,8 @@ impl<'a> StagedExpert<'a> {
             config,
             joint_stiffness,
             lp: MarginSolver::new(MarginConfig::default())?,
+            recovery: None,
+            recovered: false,
         })
     }
 
@@ -81,14 +119,62 @@ impl<'a> StagedExpert<'a> {
             (Some(homes), true) => {
                 let phase = RegraspPhase::of_step(at.k);
                 let goals = homes.goals(self.model, &self.contacts, q, stage.mode, phase)?;
-                return self.step_to(q, q[TaskLayout::YAW], &goals, &config);
+                let hold = at.hold_yaw.unwrap_or(q[TaskLayout::YAW]);
+                return self.step_to(q, hold, &goals, &config);
             }
             _ => {
-                let share = stage.turn * (at.k + 1) as f64 / stage.steps.max(1) as f64;
+                let share = at.turn * (at.k + 1) as f64 / stage.steps.max(1) as f64;
                 (at.yaw0 + share, [FingerGoal::Stick; 3])
             }
         };
         self.step_to(q, yaw_target, &fingers, &config)
+    }
+
+    /// [`StagedExpert::step`] with the fingertips' measured `contacts`: in a turn (after its
+    /// first step, and with room left for the turn after it), a held fingertip that has lost
+    /// contact ([`ExpertConfig::recover_below_n`]) is put back first, by the regrasp's three
+    /// steps in the mode that lifts it alone, the others holding the yaw; then the turn goes
+    /// on towards its goal. One recovery a turn. The step and the contact mode it held.
+    pub fn step_sensing(
+        &mut self,
+        q: &[f64; TASK_DOF],
+        at: &StageStep<'_>,
+        grip_n: Option<f64>,
+        contacts: &[FingertipContact; 3],
+    ) -> Result<(ExpertStep, ContactMode)> {
+        if at.k == 0 || at.stage.mode.lifts_any() {
+            self.recovery = None;
+            self.recovered = false;
+        }
+        let (Some(below), Some(homes)) = (self.config.recover_below_n, self.homes) else {
+            return Ok((self.step(q, at, grip_n)?, at.stage.mode));
+        };
+        let room = at.k + crate::task::REGRASP_STEPS < at.stage.steps;
+        if !self.recovered && at.k > 0 && room && !at.stage.mode.lifts_any() {
+            let lost =
+                (0..3).find(|&f| !contacts[f].in_contact || contacts[f].normal_force < below);
+            self.recovery = lost.map(|f| Recovery {
+                mode: ContactMode::lifting(f),
+                phase: 0,
+                yaw: q[TaskLayout::YAW],
+            });
+            self.recovered = self.recovery.is_some();
+        }
+        let Some(r) = self.recovery else {
+            return Ok((self.step(q, at, grip_n)?, at.stage.mode));
+        };
+        let config = ExpertConfig {
+            grip_force_n: grip_n.unwrap_or(self.config.grip_force_n),
+            ..self.config
+        };
+        let phase = RegraspPhase::of_step(r.phase);
+        let goals = homes.goals(self.model, &self.contacts, q, r.mode, phase)?;
+        let step = self.step_to(q, r.yaw, &goals, &config)?;
+        self.recovery = (r.phase + 1 < crate::task::REGRASP_STEPS).then_some(Recovery {
+            phase: r.phase + 1,
+            ..r
+        });
+        Ok((step, r.mode))
     }
 
     /// Every fingertip sticking, the object towards `yaw_target` (rad), with the grip `grip_n`

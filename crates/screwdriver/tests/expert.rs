@@ -27,11 +27,7 @@ fn mean_turns(assets: &TaskAssets, expert: ExpertConfig, seeds: &[u64], steps: u
         let yaw0 = start.q[TaskLayout::YAW];
         for (k, sum) in sums.iter_mut().enumerate() {
             let q = world.state().q;
-            let at = StageStep {
-                stage: &stage,
-                k,
-                yaw0,
-            };
+            let at = StageStep::new(&stage, k, yaw0);
             let step = staged.step(&q, &at, None).unwrap();
             world.set_joint_targets(&step.targets).unwrap();
             let report = world.step(1.0).unwrap();

@@ -36,11 +36,7 @@ fn the_shipped_model_plans_the_experts_first_action_from_unseen_grasps() {
             .reset(&InitialState::random(seed, &assets.grasp))
             .unwrap()
             .q;
-        let at = StageStep {
-            stage: &stage,
-            k: 0,
-            yaw0: q[TaskLayout::YAW],
-        };
+        let at = StageStep::new(&stage, 0, q[TaskLayout::YAW]);
         let expert = staged.step(&q, &at, None).unwrap();
         let plan = planner
             .plan(

@@ -54,7 +54,7 @@ fn both_regrasps_after_a_turn_keep_the_screwdriver_up_and_land_the_fingertips_ho
         for k in 0..stage.steps {
             let q = world.state().q;
             let step = expert
-                .step(&q, &StageStep { stage, k, yaw0 }, None)
+                .step(&q, &StageStep::new(stage, k, yaw0), None)
                 .unwrap();
             world.set_joint_targets(&step.targets).unwrap();
             let status = world.step(1.0).unwrap().status;

@@ -31,10 +31,19 @@ pub struct StepContext<'a> {
     pub observation: &'a Observation,
     /// The estimated yaw at the stage's step 0 (rad).
     pub stage_yaw0: f64,
+    /// The turn the stage makes from `stage_yaw0` (rad; [`crate::TurnGoal`]: the stage's own
+    /// turn, or what is left to the episode's cumulative goal).
+    pub stage_turn: f64,
+    /// The yaw a regrasp's held fingers keep, on the estimate (rad; None: the yaw as it is).
+    pub hold_yaw: Option<f64>,
     /// Ground truth before the step: for the expert alone, the upper reference.
     pub truth: &'a SimState,
     /// The true yaw at the start of the stage (rad): for the expert alone.
     pub true_stage_yaw0: f64,
+    /// `stage_turn` from the true start yaw (rad): for the expert alone.
+    pub true_stage_turn: f64,
+    /// `hold_yaw` on the truth (rad): for the expert alone.
+    pub true_hold_yaw: Option<f64>,
     /// The world, for what the hand itself senses (commanded targets, fingertip contacts).
     pub world: &'a dyn Simulator,
 }
@@ -104,6 +113,9 @@ pub struct Corrected {
     /// The force each fingertip's target presses with (index, middle, thumb; N, world frame),
     /// where the method knows it (the expert's and tracking's IK): a demonstration records it.
     pub forces: Option<[Vector3<f64>; 3]>,
+    /// The contact mode the step held, where it is not the stage's (the expert putting back
+    /// a fingertip lost in a turn): the step's record carries it.
+    pub mode: Option<crate::contact_mode::ContactMode>,
 }
 
 impl Corrected {
@@ -115,6 +127,7 @@ impl Corrected {
             projection: None,
             lp_forces: None,
             forces: None,
+            mode: None,
         }
     }
 }

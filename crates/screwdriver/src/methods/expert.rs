@@ -28,20 +28,29 @@ impl Correction for Expert<'_> {
             stage: ctx.stage,
             k: ctx.t,
             yaw0: ctx.true_stage_yaw0,
+            turn: ctx.true_stage_turn,
+            hold_yaw: ctx.true_hold_yaw,
         };
-        let step = self.0.step(&ctx.truth.q, &at, None)?;
+        let contacts = ctx.world.contacts();
+        let (step, mode) = self.0.step_sensing(&ctx.truth.q, &at, None, &contacts)?;
         Ok(Corrected {
             lp_eta: step.margin,
             forces: Some(step.forces),
+            mode: (mode != ctx.stage.mode).then_some(mode),
             ..Corrected::plain(Command::Hold(step.targets))
         })
     }
 }
 
-/// The registry's constructor.
+/// The registry's constructor. The paper's one-grasp turn lifts no finger, so its expert does
+/// not recover a lost contact (its [`crate::ExpertConfig::recover_below_n`] is off there).
 pub(crate) fn build<'a>(
     assets: &'a TaskAssets,
     config: &LoopConfig,
 ) -> Result<Box<dyn Correction + 'a>> {
-    Ok(Box::new(Expert(staged_expert(assets, config)?)))
+    let mut config = config.clone();
+    if !config.task.spec().regrasps {
+        config.expert.recover_below_n = None;
+    }
+    Ok(Box::new(Expert(staged_expert(assets, &config)?)))
 }

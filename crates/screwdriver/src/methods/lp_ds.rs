@@ -67,6 +67,7 @@ impl Correction for LpDs<'_> {
             projection,
             lp_forces: Some(cmd.forces),
             forces: None,
+            mode: None,
         })
     }
 }

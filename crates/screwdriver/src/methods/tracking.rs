@@ -25,6 +25,8 @@ impl Correction for Tracking<'_> {
                 stage: ctx.stage,
                 k: ctx.t,
                 yaw0: ctx.stage_yaw0,
+                turn: ctx.stage_turn,
+                hold_yaw: ctx.hold_yaw,
             };
             self.0.step(ctx.q, &at, grip)?
         } else {

@@ -37,10 +37,10 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<()> {
         clip_denoised: (args.ddim_steps == 0).then_some(true),
         ..PlannerConfig::default()
     });
-    let mut loop_config = args.execution.apply(LoopConfig {
+    let mut loop_config = args.turn_goal.apply(args.execution.apply(LoopConfig {
         task: args.task.task,
         ..LoopConfig::default()
-    });
+    }));
     if args.lp_gravity {
         loop_config.lp_ds.gravity = Some(GravityModel::default());
     }
@@ -81,12 +81,12 @@ fn experiment_loop(args: &ExperimentArgs) -> anyhow::Result<LoopConfig> {
     }
     // A depth at or beyond the screwdriver's deepest point is refused by the methods' own
     // check (`check_methods`), naming the range, before any trial runs.
-    Ok(args.execution.apply(LoopConfig {
+    Ok(args.turn_goal.apply(args.execution.apply(LoopConfig {
         press_depth_m: 1e-3 * args.press_depth_mm,
         upright_press_depth_m: args.upright_press_depth_mm.map(|d| 1e-3 * d),
         task: args.task.task,
         ..LoopConfig::default()
-    }))
+    })))
 }
 
 /// Runs the campaign of `args` with progress on stderr, then its report.

@@ -15,10 +15,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     use anyhow::Context;
     let methods = parse_methods(&args.method)?;
     let (seed, noise_seed) = (args.seed, args.noise_seed.unwrap_or(args.seed));
-    let loop_config = args.execution.apply(LoopConfig {
+    let loop_config = args.turn_goal.apply(args.execution.apply(LoopConfig {
         task: args.task.task,
         ..LoopConfig::default()
-    });
+    }));
     let camera = loop_config.camera;
     let setup = Setup::load(
         args.model.as_deref(),
@@ -27,54 +27,46 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         args.engine.engine,
     )?;
     let closed_loop = setup.closed_loop();
-    for (flag, path) in [
-        ("--json", &args.json),
-        ("--video", &args.video),
-        ("--rerun", &args.rerun),
-    ] {
-        if let Some(path) = path {
-            screwdriver::check_writable(path)
-                .with_context(|| format!("{flag} {}", path.display()))?;
-        }
-    }
-    screwdriver_lab::check_methods(&closed_loop, &methods)?;
-    let single = |flag: &str| {
-        anyhow::ensure!(
-            methods.len() == 1,
-            "{flag} records one episode: give a single --method, not {}",
-            args.method.join(",")
-        );
-        Ok(())
-    };
-    let mut video = match &args.video {
-        Some(_) => {
-            single("--video")?;
-            Some(EpisodeVideo::new(CameraConfig {
-                width: 320,
-                height: 320,
-                fov_y_deg: 40.0,
-                ..camera
-            })?)
-        }
-        None => None,
-    };
-    #[cfg(feature = "rerun")]
-    let mut recording = match &args.rerun {
-        Some(path) => {
-            single("--rerun")?;
-            Some(screwdriver_lab::RerunRecording::create(
-                path,
-                &setup.assets.model,
-            )?)
-        }
-        None => None,
-    };
+    // What is refused is refused before anything is written: a build without rerun, a
+    // recording of several episodes, then an output that cannot be written (the recording's
+    // own file is created before the episode runs, and fails there).
     #[cfg(not(feature = "rerun"))]
     anyhow::ensure!(
         args.rerun.is_none(),
         "--rerun needs a build with the rerun feature: \
          cargo run --release -p screwdriver-lab --features rerun -- run ..."
     );
+    for (flag, given) in [("--video", &args.video), ("--rerun", &args.rerun)] {
+        anyhow::ensure!(
+            given.is_none() || methods.len() == 1,
+            "{flag} records one episode: give a single --method, not {}",
+            args.method.join(",")
+        );
+    }
+    for (flag, path) in [("--json", &args.json), ("--video", &args.video)] {
+        if let Some(path) = path {
+            screwdriver::check_writable(path)
+                .with_context(|| format!("{flag} {}", path.display()))?;
+        }
+    }
+    screwdriver_lab::check_methods(&closed_loop, &methods)?;
+    let mut video = match &args.video {
+        Some(_) => Some(EpisodeVideo::new(CameraConfig {
+            width: 320,
+            height: 320,
+            fov_y_deg: 40.0,
+            ..camera
+        })?),
+        None => None,
+    };
+    #[cfg(feature = "rerun")]
+    let mut recording = match &args.rerun {
+        Some(path) => Some(screwdriver_lab::RerunRecording::create(
+            path,
+            &setup.assets.model,
+        )?),
+        None => None,
+    };
     let mut records = Vec::new();
     for m in &methods {
         let mut observers = ObserverList::default();

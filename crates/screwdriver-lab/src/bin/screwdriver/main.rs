@@ -20,7 +20,7 @@ use std::str::FromStr;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
-use screwdriver::{Engine, Execution, LoopConfig, Method, PlannerConfig, Replan, Task};
+use screwdriver::{Engine, Execution, LoopConfig, Method, PlannerConfig, Replan, Task, TurnGoal};
 use screwdriver_lab::Shard;
 use strum::VariantNames;
 
@@ -123,6 +123,31 @@ pub struct TaskFlag {
     pub task: Task,
 }
 
+/// `--turn-goal`, shared by the commands that run episodes of a staged task.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct TurnGoalFlag {
+    /// What each turn of a quarter turn aims at: cumulative (the episode's goal so far, a
+    /// regrasp holding the yaw it started at) or relative (the reference's: each turn's own
+    /// share past where it starts). The paper's one-turn task is the same under either.
+    #[arg(long, default_value = "cumulative", value_parser = named::<TurnGoal>())]
+    pub turn_goal: TurnGoal,
+    /// The expert does not put back a fingertip that lost contact in a turn (it does by
+    /// default on the staged tasks; the paper's one-grasp turn never does).
+    #[arg(long)]
+    pub no_expert_recovery: bool,
+}
+
+impl TurnGoalFlag {
+    /// `config` with these flags' settings.
+    pub fn apply(&self, mut config: LoopConfig) -> LoopConfig {
+        config.turn_goal = self.turn_goal;
+        if self.no_expert_recovery {
+            config.expert.recover_below_n = None;
+        }
+        config
+    }
+}
+
 /// `--engine`, shared by the commands that run episodes.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct EngineFlag {
@@ -168,6 +193,8 @@ pub struct RunArgs {
     #[command(flatten)]
     pub task: TaskFlag,
     #[command(flatten)]
+    pub turn_goal: TurnGoalFlag,
+    #[command(flatten)]
     pub engine: EngineFlag,
     #[command(flatten)]
     pub execution: ExecutionFlag,
@@ -193,6 +220,8 @@ pub struct CompareArgs {
     pub lp_gravity: bool,
     #[command(flatten)]
     pub task: TaskFlag,
+    #[command(flatten)]
+    pub turn_goal: TurnGoalFlag,
     #[command(flatten)]
     pub engine: EngineFlag,
     #[command(flatten)]
@@ -238,6 +267,8 @@ pub struct ExperimentArgs {
     #[command(flatten)]
     pub task: TaskFlag,
     #[command(flatten)]
+    pub turn_goal: TurnGoalFlag,
+    #[command(flatten)]
     pub engine: EngineFlag,
     #[command(flatten)]
     pub execution: ExecutionFlag,
@@ -270,6 +301,8 @@ pub struct DemosArgs {
     pub out: PathBuf,
     #[command(flatten)]
     pub task: TaskFlag,
+    #[command(flatten)]
+    pub turn_goal: TurnGoalFlag,
     #[command(flatten)]
     pub engine: EngineFlag,
 }

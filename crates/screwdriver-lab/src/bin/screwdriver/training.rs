@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
-    collect_demos, median, task_model_config, task_model_dir, train_model, DemoFile, ExpertConfig,
+    collect_demos, median, task_model_config, task_model_dir, train_model, DemoFile, LoopConfig,
     TaskAssets,
 };
 
@@ -19,7 +19,10 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     screwdriver::demo_seeds(episodes, seed)?;
     screwdriver::check_writable(out).with_context(|| format!("--out {}", out.display()))?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(args.engine.engine)?;
-    let config = ExpertConfig::default();
+    let config = args.turn_goal.apply(LoopConfig {
+        task: args.task.task,
+        ..LoopConfig::default()
+    });
     let done = AtomicUsize::new(0);
     let start = Instant::now();
     let progress = |seed: u64, yaw: f64, kept: bool| {
@@ -31,7 +34,7 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
             );
         }
     };
-    let file = collect_demos(&assets, args.task.task, (episodes, seed), &config, &|r| {
+    let file = collect_demos(&assets, &config, (episodes, seed), &|r| {
         progress(r.seed, r.yaw_change, r.stages.iter().all(|s| s.kept))
     })?;
     file.save(out)?;

@@ -10,11 +10,13 @@ use hand_sim::{
 };
 
 use crate::error::Result;
+use crate::execution::Execution;
 use crate::landing::Landing;
 use crate::loop_parts::LoopParts;
 use crate::methods::{Corrected, Correction, StepContext};
 use crate::observer::{ControlUpdate, StepObserver};
 use crate::plan::Plan;
+use crate::plan_tracker::PlanTracker;
 use crate::pose_tracker::{Observation, PoseTracker};
 use crate::record::{EpisodeRecord, StageMs, StepRecord};
 use crate::replan::{Replan, ReplanRequest, STEP_NOISE_STRIDE};
@@ -60,6 +62,8 @@ pub struct EpisodeRun<'l> {
     seeds: Seeds,
     /// The pose tracker (None: ground truth, [`Perception::GroundTruth`]).
     tracker: Option<PoseTracker>,
+    /// The plan tracked in closed loop ([`Execution::Tracked`]), which makes the planned step.
+    plan_tracker: Option<PlanTracker<'l>>,
     correction: Box<dyn Correction + 'l>,
     landing: Landing<'l>,
     stages: Vec<Stage>,
@@ -117,6 +121,10 @@ impl<'l> EpisodeRun<'l> {
             Perception::Camera => Some(tracker(&parts, seeds.state)?),
             Perception::GroundTruth => None,
         };
+        let plan_tracker = match parts.config.execution {
+            Execution::Tracked => Some(PlanTracker::new(parts.assets, parts.config)?),
+            Execution::Planned | Execution::Encoders => None,
+        };
         let start = world.reset(&InitialState::random(seeds.state, &parts.assets.grasp))?;
         let stages = parts.config.stages(seeds.state);
         let steps = stages.iter().map(|s| s.steps).sum();
@@ -125,6 +133,7 @@ impl<'l> EpisodeRun<'l> {
             method: method.to_string(),
             seeds,
             tracker,
+            plan_tracker,
             correction,
             landing: Landing::at_start(parts.assets, &start.q)?,
             at: StageCursor::default().settle(&stages),
@@ -158,7 +167,7 @@ impl<'l> EpisodeRun<'l> {
         let stage = &self.stages[at.stage];
         let row = self.stage_plan.plan.as_ref().and_then(|p| p.rows.get(at.t));
         let config = self.parts.config;
-        let ctx = StepContext {
+        let mut ctx = StepContext {
             t: at.t,
             steps: stage.steps,
             stage,
@@ -177,6 +186,9 @@ impl<'l> EpisodeRun<'l> {
             true_hold_yaw: self.stage_plan.hold_yaw.1,
             world,
         };
+        if let (Some(tracker), Some(_)) = (&mut self.plan_tracker, ctx.plan) {
+            (ctx.origin, ctx.action) = tracker.origin_and_action(&ctx)?;
+        }
         let (corrected, correction_ms) = timed(|| self.correction.correct(&ctx))?;
         Ok(ControlCycle {
             truth,

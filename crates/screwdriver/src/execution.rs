@@ -1,5 +1,5 @@
 //! What a step's planned configuration q_t + a_t is built on: the plan's own joints (the
-//! paper's open-loop execution) or the joint encoders.
+//! paper's open-loop execution), the joint encoders, or the plan tracked in closed loop.
 
 use hand_sim::{HAND_TASK_DOF, TASK_DOF};
 use serde::{Deserialize, Serialize};
@@ -39,6 +39,12 @@ pub enum Execution {
     /// to the measured joints feeds them back, so a finger the object stopped or pushed aside
     /// starts its next step from there.
     Encoders,
+    /// The plan tracked in closed loop (beyond the paper): each step the plan's next yaw and
+    /// grip become a reference, and the planned step is the expert's sticking-contact IK step
+    /// towards it from the measured joints and the estimated pose ([`crate::PlanTracker`]),
+    /// so yaw progress and tilt are fed back; the corrections correct that step. Without a
+    /// plan it is `encoders`.
+    Tracked,
 }
 
 impl Execution {

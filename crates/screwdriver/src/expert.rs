@@ -40,6 +40,33 @@ pub struct ExpertConfig {
     /// the expert of a task without regrasps, the paper's turn, never recovers).
     #[serde(default)]
     pub recover_below_n: Option<f64>,
+    /// Force feedback on each held fingertip's press: the press commanded is the grip plus a
+    /// correction that integrates the shortfall of the measured normal force each step
+    /// ([`crate::StagedExpert::step_sensing`]), so a fingertip that unloads presses harder and
+    /// one that presses too hard backs off. None: the grip alone (default:
+    /// [`PressFeedback::default`]; a file without the field: None; the expert of a task
+    /// without regrasps, the paper's turn, has none).
+    #[serde(default)]
+    pub press_feedback: Option<PressFeedback>,
+}
+
+/// The integral force feedback of [`ExpertConfig::press_feedback`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PressFeedback {
+    /// The correction added per step, per newton the measured normal force falls short of the
+    /// grip (N/N; default 1).
+    pub gain: f64,
+    /// The most a fingertip is commanded to press with, grip and correction (N; default 16).
+    pub max_n: f64,
+}
+
+impl Default for PressFeedback {
+    fn default() -> Self {
+        Self {
+            gain: 1.0,
+            max_n: 16.0,
+        }
+    }
 }
 
 impl Default for ExpertConfig {
@@ -51,6 +78,7 @@ impl Default for ExpertConfig {
             contact_gap_m: 0.003,
             rolling_fingertips: true,
             recover_below_n: Some(0.5),
+            press_feedback: Some(PressFeedback::default()),
         }
     }
 }
@@ -91,6 +119,8 @@ pub(crate) struct ExpertGoal<'a> {
     pub yaw_target: f64,
     /// Each fingertip's goal (index, middle, thumb).
     pub fingers: &'a [FingerGoal; 3],
+    /// The force each fingertip presses with along the inward normal (N).
+    pub grips: [f64; 3],
 }
 
 /// The expert's action from the measured `q` towards `goal` (Eq. 15-20 for the check): the
@@ -163,10 +193,10 @@ pub(crate) fn expert_step_to(
     };
     q_goal[..HAND_TASK_DOF].copy_from_slice(&moved.q[..HAND_TASK_DOF]);
     let gaps = contact_model.gaps(&q_goal)?;
-    let mut forces = gaps.map(|g| -g.outward_normal * config.grip_force_n);
-    for (force, finger) in forces.iter_mut().zip(fingers) {
-        if let FingerGoal::Move { press: false, .. } = finger {
-            *force = Vector3::zeros();
+    let mut forces = [Vector3::zeros(); 3];
+    for (((force, finger), g), grip) in forces.iter_mut().zip(fingers).zip(&gaps).zip(goal.grips) {
+        if !matches!(finger, FingerGoal::Move { press: false, .. }) {
+            *force = -g.outward_normal * grip;
         }
     }
     let pressed = model.targets_for_fingertip_forces(&q_goal, &forces, joint_stiffness)?;

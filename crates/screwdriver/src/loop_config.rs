@@ -41,7 +41,7 @@ pub struct LoopConfig {
     /// The expert, and tracking's mechanism (default: [`ExpertConfig::default`]).
     pub expert: ExpertConfig,
     /// What the plan's actions are added to (default: the plan's own joints, the paper's
-    /// open-loop execution).
+    /// open-loop execution; [`LoopConfig::for_task`]: the task's).
     pub execution: Execution,
     /// When plan-following methods plan (default: once per stage, the paper's).
     pub replan: Replan,
@@ -49,6 +49,18 @@ pub struct LoopConfig {
     /// goal; the paper's one-stage turn is the same under either rule).
     #[serde(default)]
     pub turn_goal: TurnGoal,
+}
+
+impl LoopConfig {
+    /// The defaults for `task`: [`LoopConfig::default`] with the task and its execution
+    /// ([`crate::TaskSpec::default_execution`]).
+    pub fn for_task(task: Task) -> Self {
+        Self {
+            task,
+            execution: task.spec().default_execution(),
+            ..Self::default()
+        }
+    }
 }
 
 impl Default for LoopConfig {

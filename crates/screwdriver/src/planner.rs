@@ -12,6 +12,7 @@ use crate::error::{file_error, Result, TaskError};
 use crate::layout::{TrajectoryRow, HORIZON, STATE_DIM, STEP_DIM};
 use crate::plan::Plan;
 use crate::replan::{stitch, ReplanRequest};
+use crate::row_cost::RowCost;
 use crate::task::{stage_context, Stage, Task};
 
 /// Plans a stage from a start state.
@@ -77,6 +78,9 @@ pub struct PlannerConfig {
     pub guidance: f64,
     /// Weight of |roll| + |pitch| at the end in the cost (default 1).
     pub tilt_weight: f64,
+    /// The cost's terms over every row (default: all weights 0, the last row alone).
+    #[serde(default)]
+    pub rows: RowCost,
     /// Clip each step's predicted x0 to the training data's range (None, the default: as the
     /// model was trained, which for the shipped model is off). DDPM over all 256 steps needs
     /// it: the cosine schedule's last alpha_bar is 3.7e-8, and the shipped model's unclipped
@@ -101,6 +105,7 @@ impl Default for PlannerConfig {
             },
             guidance: 1.0,
             tilt_weight: 1.0,
+            rows: RowCost::default(),
             clip_denoised: None,
             threads: 1,
             warm_strength: 0.5,
@@ -109,7 +114,8 @@ impl Default for PlannerConfig {
 }
 
 /// The trained diffusion model with candidate selection: cost = |predicted yaw change - goal|
-/// + tilt_weight (|roll| + |pitch|) at the last row.
+/// + tilt_weight (|roll| + |pitch|) at the last row, plus the terms over every row
+/// ([`PlannerConfig::rows`]).
 #[derive(Debug)]
 pub struct DiffusionPlanner {
     model: DiffusionModel,
@@ -224,9 +230,14 @@ impl DiffusionPlanner {
     fn cost(&self, rows: &[TrajectoryRow], goal_yaw: f64) -> f64 {
         let (first, last) = (&rows[0].state, &rows[rows.len() - 1].state);
         let turned = last[TaskLayout::YAW] - first[TaskLayout::YAW];
-        (turned - goal_yaw).abs()
+        let end = (turned - goal_yaw).abs()
             + self.config.tilt_weight
-                * (last[TaskLayout::ROLL].abs() + last[TaskLayout::PITCH].abs())
+                * (last[TaskLayout::ROLL].abs() + last[TaskLayout::PITCH].abs());
+        if self.config.rows.is_off() {
+            end
+        } else {
+            end + self.config.rows.cost(rows, goal_yaw)
+        }
     }
 
     /// The candidates [`Planner::plan`] chooses from for a stage of a model without context,
@@ -271,7 +282,8 @@ impl DiffusionPlanner {
     }
 
     /// The candidate of least cost for a turn of `goal_yaw` (rad), the cost being
-    /// |predicted turn - goal| plus the tilt weight times the final tilt; candidates not of
+    /// |predicted turn - goal| plus the tilt weight times the final tilt, plus the terms over
+    /// every row ([`PlannerConfig::rows`]); candidates not of
     /// `HORIZON` rows are skipped. `Err` if none is left.
     pub fn choose_for(&self, candidates: &[Vec<TrajectoryRow>], goal_yaw: f64) -> Result<Plan> {
         let mut best: Option<(usize, f64)> = None;

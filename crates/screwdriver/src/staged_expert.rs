@@ -28,6 +28,9 @@ pub struct StagedExpert<'a> {
     /// Whether the stage in progress has had its recovery (one a turn: a fingertip just put
     /// back presses only from the step after its landing, so a second check would fire again).
     recovered: bool,
+    /// Each fingertip's press correction of [`ExpertConfig::press_feedback`] (N; 0 at a
+    /// stage's start and for a lifted fingertip).
+    press: [f64; 3],
 }
 
 /// A fingertip being put back after it lost contact in a turn.
@@ -89,6 +92,7 @@ impl<'a> StagedExpert<'a> {
             lp: MarginSolver::new(MarginConfig::default())?,
             recovery: None,
             recovered: false,
+            press: [0.0; 3],
         })
     }
 
@@ -146,7 +150,12 @@ impl<'a> StagedExpert<'a> {
             self.recovery = None;
             self.recovered = false;
         }
+        if at.k == 0 {
+            self.press = [0.0; 3];
+        }
+        let grip = grip_n.unwrap_or(self.config.grip_force_n);
         let (Some(below), Some(homes)) = (self.config.recover_below_n, self.homes) else {
+            self.feed_back_press(at.stage.mode, contacts, grip);
             return Ok((self.step(q, at, grip_n)?, at.stage.mode));
         };
         let room = at.k + crate::task::REGRASP_STEPS < at.stage.steps;
@@ -160,11 +169,16 @@ impl<'a> StagedExpert<'a> {
             });
             self.recovered = self.recovery.is_some();
         }
+        self.feed_back_press(
+            self.recovery.map_or(at.stage.mode, |r| r.mode),
+            contacts,
+            grip,
+        );
         let Some(r) = self.recovery else {
             return Ok((self.step(q, at, grip_n)?, at.stage.mode));
         };
         let config = ExpertConfig {
-            grip_force_n: grip_n.unwrap_or(self.config.grip_force_n),
+            grip_force_n: grip,
             ..self.config
         };
         let phase = RegraspPhase::of_step(r.phase);
@@ -192,6 +206,27 @@ impl<'a> StagedExpert<'a> {
         self.step_to(q, yaw_target, &[FingerGoal::Stick; 3], &config)
     }
 
+    /// Integrates each held fingertip's shortfall of the `grip` (N) in the measured
+    /// `contacts` into its press correction ([`ExpertConfig::press_feedback`]); a fingertip
+    /// that `mode` lifts has none.
+    fn feed_back_press(&mut self, mode: ContactMode, contacts: &[FingertipContact; 3], grip: f64) {
+        let Some(feedback) = self.config.press_feedback else {
+            return;
+        };
+        for ((press, held), contact) in self.press.iter_mut().zip(mode.in_contact).zip(contacts) {
+            let measured = if contact.in_contact {
+                contact.normal_force
+            } else {
+                0.0
+            };
+            *press = if held {
+                (*press + feedback.gain * (grip - measured)).clamp(-grip, feedback.max_n - grip)
+            } else {
+                0.0
+            };
+        }
+    }
+
     fn step_to(
         &mut self,
         q: &[f64; TASK_DOF],
@@ -199,9 +234,11 @@ impl<'a> StagedExpert<'a> {
         fingers: &[FingerGoal; 3],
         config: &ExpertConfig,
     ) -> Result<ExpertStep> {
+        let grips = self.press.map(|p| (config.grip_force_n + p).max(0.0));
         let goal = ExpertGoal {
             yaw_target,
             fingers,
+            grips,
         };
         expert_step_to(
             self.model,

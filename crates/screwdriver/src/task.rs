@@ -131,6 +131,17 @@ impl Task {
 }
 
 impl TaskSpec {
+    /// The execution the task's loop runs by default: the plan tracked in closed loop for a
+    /// task with regrasps (chosen on the quarter turn's validation trials, docs/RESULTS.md
+    /// "Quarter turn"), the plan's own joints, the paper's open loop, for the one-grasp turn.
+    pub fn default_execution(&self) -> crate::execution::Execution {
+        if self.regrasps {
+            crate::execution::Execution::Tracked
+        } else {
+            crate::execution::Execution::Planned
+        }
+    }
+
     /// The stages of the episode of `seed`: the pregrasp if the task regrasps, then `turns`
     /// turns of `turn_steps` steps sharing the goal evenly, with both regrasps between
     /// consecutive turns in an order drawn from `seed` (ChaCha8, so a seed names the same

@@ -5,7 +5,7 @@
 use crate::error::Result;
 use crate::loop_config::LoopConfig;
 use crate::methods::correction::{Command, Corrected, Correction, StepContext};
-use crate::methods::tracking::staged_expert;
+use crate::plan_tracker::staged_expert;
 use crate::staged_expert::{StageStep, StagedExpert};
 use crate::task_world::TaskAssets;
 
@@ -43,7 +43,9 @@ impl Correction for Expert<'_> {
 }
 
 /// The registry's constructor. The paper's one-grasp turn lifts no finger, so its expert does
-/// not recover a lost contact (its [`crate::ExpertConfig::recover_below_n`] is off there).
+/// not recover a lost contact and keeps the paper's fixed grip (its
+/// [`crate::ExpertConfig::recover_below_n`] and [`crate::ExpertConfig::press_feedback`] are
+/// off there).
 pub(crate) fn build<'a>(
     assets: &'a TaskAssets,
     config: &LoopConfig,
@@ -51,6 +53,7 @@ pub(crate) fn build<'a>(
     let mut config = config.clone();
     if !config.task.spec().regrasps {
         config.expert.recover_below_n = None;
+        config.expert.press_feedback = None;
     }
     Ok(Box::new(Expert(staged_expert(assets, &config)?)))
 }

@@ -38,8 +38,7 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<()> {
         ..PlannerConfig::default()
     });
     let mut loop_config = args.turn_goal.apply(args.execution.apply(LoopConfig {
-        task: args.task.task,
-        ..LoopConfig::default()
+        ..LoopConfig::for_task(args.task.task)
     }));
     if args.lp_gravity {
         loop_config.lp_ds.gravity = Some(GravityModel::default());
@@ -84,8 +83,7 @@ fn experiment_loop(args: &ExperimentArgs) -> anyhow::Result<LoopConfig> {
     Ok(args.turn_goal.apply(args.execution.apply(LoopConfig {
         press_depth_m: 1e-3 * args.press_depth_mm,
         upright_press_depth_m: args.upright_press_depth_mm.map(|d| 1e-3 * d),
-        task: args.task.task,
-        ..LoopConfig::default()
+        ..LoopConfig::for_task(args.task.task)
     })))
 }
 

@@ -16,8 +16,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     let methods = parse_methods(&args.method)?;
     let (seed, noise_seed) = (args.seed, args.noise_seed.unwrap_or(args.seed));
     let loop_config = args.turn_goal.apply(args.execution.apply(LoopConfig {
-        task: args.task.task,
-        ..LoopConfig::default()
+        ..LoopConfig::for_task(args.task.task)
     }));
     let camera = loop_config.camera;
     let setup = Setup::load(

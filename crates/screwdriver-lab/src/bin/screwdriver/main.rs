@@ -20,7 +20,9 @@ use std::str::FromStr;
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Parser, Subcommand};
-use screwdriver::{Engine, Execution, LoopConfig, Method, PlannerConfig, Replan, Task, TurnGoal};
+use screwdriver::{
+    Engine, Execution, LoopConfig, Method, PlannerConfig, Replan, RowCost, Task, TurnGoal,
+};
 use screwdriver_lab::Shard;
 use strum::VariantNames;
 
@@ -54,9 +56,12 @@ fn method_name() -> PossibleValuesParser {
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct ExecutionFlag {
     /// What the plan's actions are added to: planned (the plan's own joints, the paper's
-    /// open-loop execution) or encoders (the measured joints).
-    #[arg(long, default_value = "planned", value_parser = named::<Execution>())]
-    pub execution: Execution,
+    /// open-loop execution), encoders (the measured joints) or tracked (the plan's next yaw
+    /// and grip as a reference, the step made from the measured joints and the estimate by
+    /// the expert's sticking-contact IK; the corrections correct that step).
+    /// The default is the task's: planned for turn, tracked for the staged tasks.
+    #[arg(long, value_parser = named::<Execution>())]
+    pub execution: Option<Execution>,
     /// When plan-following methods plan: once (at each stage's start, the paper's) or
     /// every-step (from the estimated state at every step, warm-started from the previous
     /// plan; row 0 is then the measured state, whatever --execution says).
@@ -71,6 +76,29 @@ pub struct ExecutionFlag {
     /// at least 200 times a second whatever the rate.
     #[arg(long, default_value_t = LoopConfig::default().lp_ds.rate_hz, value_parser = ds_rate_hz)]
     pub ds_rate_hz: f64,
+    /// The plan cost's weights over every row, RAMP,TILT,SMOOTHNESS (each >= 0; 0,0,0, the
+    /// default: the paper's cost on the last row alone): the mean deviation from a steady yaw
+    /// ramp to the goal, the mean tilt, the mean joint second difference.
+    #[arg(long, default_value = "0,0,0", value_parser = row_weights)]
+    pub plan_row_weights: RowCost,
+}
+
+/// `--plan-row-weights`: three weights >= 0, comma-separated.
+fn row_weights(s: &str) -> Result<RowCost, String> {
+    let w: Vec<f64> = s
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().map_err(|e| format!("`{v}`: {e}")))
+        .collect::<Result<_, _>>()?;
+    match w[..] {
+        [ramp, tilt, smoothness] if w.iter().all(|v| v.is_finite() && *v >= 0.0) => Ok(RowCost {
+            ramp,
+            tilt,
+            smoothness,
+        }),
+        _ => Err(format!(
+            "three weights >= 0 (ramp,tilt,smoothness), got `{s}`"
+        )),
+    }
 }
 
 impl ExecutionFlag {
@@ -78,17 +106,18 @@ impl ExecutionFlag {
     pub fn apply(&self, config: LoopConfig) -> LoopConfig {
         let lp_ds = config.lp_ds.clone().at_rate(self.ds_rate_hz);
         LoopConfig {
-            execution: self.execution,
+            execution: self.execution.unwrap_or(config.execution),
             replan: self.replan,
             lp_ds,
             ..config
         }
     }
 
-    /// `planner` with these flags' settings (the warm strength).
+    /// `planner` with these flags' settings (the warm strength, the row weights).
     pub fn planner(&self, planner: PlannerConfig) -> PlannerConfig {
         PlannerConfig {
             warm_strength: self.warm_strength,
+            rows: self.plan_row_weights,
             ..planner
         }
     }
@@ -123,7 +152,7 @@ pub struct TaskFlag {
     pub task: Task,
 }
 
-/// `--turn-goal`, shared by the commands that run episodes of a staged task.
+/// `--turn-goal` and the expert's staged settings, shared by the commands that run episodes.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct TurnGoalFlag {
     /// What each turn of a quarter turn aims at: cumulative (the episode's goal so far, a
@@ -135,6 +164,21 @@ pub struct TurnGoalFlag {
     /// default on the staged tasks; the paper's one-grasp turn never does).
     #[arg(long)]
     pub no_expert_recovery: bool,
+    /// The staged expert's force feedback on each held fingertip's press: the gain of its
+    /// integral (N per N of shortfall per step, in [0, 2]; 0: off; default 1; the press
+    /// capped at 16 N). The paper's one-grasp turn has none.
+    #[arg(long, value_parser = press_gain)]
+    pub expert_press_gain: Option<f64>,
+}
+
+/// `--expert-press-gain`: a gain in [0, 2].
+fn press_gain(s: &str) -> Result<f64, String> {
+    let v: f64 = s.parse().map_err(|e| format!("`{s}`: {e}"))?;
+    if (0.0..=2.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must be in [0, 2], got {v}"))
+    }
 }
 
 impl TurnGoalFlag {
@@ -143,6 +187,12 @@ impl TurnGoalFlag {
         config.turn_goal = self.turn_goal;
         if self.no_expert_recovery {
             config.expert.recover_below_n = None;
+        }
+        if let Some(gain) = self.expert_press_gain {
+            config.expert.press_feedback = (gain > 0.0).then_some(screwdriver::PressFeedback {
+                gain,
+                ..screwdriver::PressFeedback::default()
+            });
         }
         config
     }

@@ -20,8 +20,7 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     screwdriver::check_writable(out).with_context(|| format!("--out {}", out.display()))?;
     let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(args.engine.engine)?;
     let config = args.turn_goal.apply(LoopConfig {
-        task: args.task.task,
-        ..LoopConfig::default()
+        ..LoopConfig::for_task(args.task.task)
     });
     let done = AtomicUsize::new(0);
     let start = Instant::now();

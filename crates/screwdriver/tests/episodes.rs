@@ -3,9 +3,9 @@
 use screwdriver::layout::{HORIZON, STATE_DIM};
 use screwdriver::methods::{built_in, built_in_named};
 use screwdriver::{
-    task_model_dir, ClosedLoop, DiffusionPlanner, EpisodeRecord, Execution, LoopConfig, Method,
-    Plan, Planner, PlannerConfig, Replan, ReplanRequest, RunOptions, Seeds, Stage, StageMs, Task,
-    TaskAssets,
+    task_model_dir, ClosedLoop, Command, ControlUpdate, DiffusionPlanner, EpisodeRecord, Execution,
+    LoopConfig, Method, Plan, Planner, PlannerConfig, Replan, ReplanRequest, RunOptions, Seeds,
+    Stage, StageMs, StepObserver, Task, TaskAssets,
 };
 
 /// The built-in method named `name`.
@@ -68,6 +68,53 @@ fn a_short_episode_of_every_method_runs_and_is_reproducible_bit_for_bit() {
             "{method} is not reproducible"
         );
     }
+}
+
+/// Keeps the targets of every `Hold` command the loop shows it.
+#[derive(Default)]
+struct HeldTargets(Vec<[f64; 12]>);
+
+impl StepObserver for HeldTargets {
+    fn on_control_update(&mut self, update: &ControlUpdate<'_>) -> screwdriver::Result<()> {
+        if let Command::Hold(targets) = &update.corrected.command {
+            self.0.push(*targets);
+        }
+        Ok(())
+    }
+}
+
+#[test]
+fn under_tracked_execution_the_baseline_commands_the_tracking_methods_step() {
+    let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
+    let planner = DiffusionPlanner::load(&default_model_dir(), PlannerConfig::default()).unwrap();
+    let first_targets = |execution: Execution, method: &str| {
+        let config = LoopConfig {
+            steps: 1,
+            execution,
+            ..LoopConfig::default()
+        };
+        let mut held = HeldTargets::default();
+        ClosedLoop::new(&assets, &planner, config)
+            .run(
+                &self::method(method),
+                Seeds::same(7),
+                RunOptions {
+                    observer: Some(&mut held),
+                    ..RunOptions::default()
+                },
+            )
+            .unwrap();
+        held.0[0]
+    };
+    // The tracked step is the tracking method's step, as the measured joints plus an action,
+    // so the baseline, which adds the action to its origin, commands it (to rounding).
+    let tracked = first_targets(Execution::Tracked, "baseline");
+    let tracking = first_targets(Execution::Planned, "tracking");
+    let planned = first_targets(Execution::Planned, "baseline");
+    for (a, b) in tracked.iter().zip(&tracking) {
+        assert!((a - b).abs() < 1e-12, "{a} against {b}");
+    }
+    assert_ne!(tracked, planned);
 }
 
 #[test]

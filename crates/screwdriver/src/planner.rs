@@ -113,8 +113,8 @@ impl Default for PlannerConfig {
     }
 }
 
-/// The trained diffusion model with candidate selection: cost = |predicted yaw change - goal|
-/// + tilt_weight (|roll| + |pitch|) at the last row, plus the terms over every row
+/// The trained diffusion model with candidate selection. The cost is |predicted yaw change -
+/// goal| plus tilt_weight (|roll| + |pitch|) at the last row, plus the terms over every row
 /// ([`PlannerConfig::rows`]).
 #[derive(Debug)]
 pub struct DiffusionPlanner {

@@ -75,7 +75,7 @@ impl<'a> RerunRecording<'a> {
         let partial = PathBuf::from(partial);
         let stream = RecordingStreamBuilder::new("screwdriver")
             .save(&partial)
-            .map_err(|e| TaskError::file(format!("rerun recording: {e}")))?;
+            .map_err(|e| file_error(format!("rerun recording: {e}")))?;
         let recording = Self {
             stream,
             model,
@@ -107,10 +107,10 @@ impl<'a> RerunRecording<'a> {
         }
         self.stream
             .flush_blocking()
-            .map_err(|e| TaskError::file(format!("rerun flush: {e}")))?;
+            .map_err(|e| file_error(format!("rerun flush: {e}")))?;
         self.stream.disconnect();
         std::fs::rename(&self.partial, &self.path)
-            .map_err(|e| TaskError::file(format!("renaming {}: {e}", self.partial.display())))
+            .map_err(|e| file_error(format!("renaming {}: {e}", self.partial.display())))
     }
 
     fn log(&self, entity: &str, what: &impl rerun::AsComponents) -> Result<()> {

@@ -236,7 +236,10 @@ fn save_load_sample_is_identical_and_bad_files_are_errors() {
     let text = std::fs::read_to_string(dir.join("model.json")).unwrap();
     std::fs::write(
         dir.join("model.json"),
-        text.replace("\"version\": 1", "\"version\": 99"),
+        text.replace(
+            &format!("\"version\": {}", model.metadata().version),
+            "\"version\": 99",
+        ),
     )
     .unwrap();
     assert!(DiffusionModel::load(&dir)

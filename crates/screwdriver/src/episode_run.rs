@@ -186,7 +186,9 @@ impl<'l> EpisodeRun<'l> {
             true_hold_yaw: self.stage_plan.hold_yaw.1,
             world,
         };
-        if let (Some(tracker), Some(_)) = (&mut self.plan_tracker, ctx.plan) {
+        let starts_from_step = self.correction.starts_from_the_plans_step();
+        if let (Some(tracker), Some(_), true) = (&mut self.plan_tracker, ctx.plan, starts_from_step)
+        {
             (ctx.origin, ctx.action) = tracker.origin_and_action(&ctx)?;
         }
         let (corrected, correction_ms) = timed(|| self.correction.correct(&ctx))?;

@@ -140,6 +140,13 @@ pub trait Correction {
         true
     }
 
+    /// Whether the command starts from the plan's step ([`StepContext::origin`] and
+    /// [`StepContext::action`]); the loop makes the tracked step of
+    /// [`crate::Execution::Tracked`] only for such a method (default: [`Correction::follows_plan`]).
+    fn starts_from_the_plans_step(&self) -> bool {
+        self.follows_plan()
+    }
+
     /// The command for the step of `ctx`.
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected>;
 }

@@ -13,6 +13,11 @@ use crate::task_world::TaskAssets;
 pub struct Tracking<'a>(pub PlanTracker<'a>);
 
 impl Correction for Tracking<'_> {
+    /// It makes its own tracked step from the plan's reference, not from the plan's step.
+    fn starts_from_the_plans_step(&self) -> bool {
+        false
+    }
+
     fn correct(&mut self, ctx: &StepContext<'_>) -> Result<Corrected> {
         let step = self.0.step(ctx)?;
         Ok(Corrected {

@@ -108,7 +108,8 @@ fn estimate(args: &Args) -> Result<Estimate, String> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| format!("{}: {e}", args.scan))?;
     runs.sort_by(|a, b| a.stage_ms.total_ms.total_cmp(&b.stage_ms.total_ms));
-    Ok(runs[runs.len() / 2])
+    let middle = runs.len() / 2;
+    Ok(runs.swap_remove(middle))
 }
 
 fn to_json(e: &Estimate) -> serde_json::Value {
@@ -122,10 +123,20 @@ fn to_json(e: &Estimate) -> serde_json::Value {
         "fitness": e.fitness,
         "inlier_rmse": e.inlier_rmse,
         "status": format!("{:?}", e.status),
+        "hypotheses": e.hypotheses.iter().map(|h| {
+            let m = h.model_from_scan.to_homogeneous();
+            serde_json::json!({
+                "model_from_scan": (0..4).map(|r| (0..4).map(|c| m[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>(),
+                "fitness": h.fitness,
+                "inlier_rmse": h.inlier_rmse,
+                "fine_residual": h.fine_residual,
+                "score": h.score,
+            })
+        }).collect::<Vec<_>>(),
         "stage_ms": {
             "downsample": s.downsample_ms, "normals": s.normals_ms, "fpfh": s.fpfh_ms,
             "ransac": s.ransac_ms, "icp_coarse": s.icp_coarse_ms, "icp_fine": s.icp_fine_ms,
-            "axis_sweep": s.axis_sweep_ms, "total": s.total_ms,
+            "axis_sweep": s.axis_sweep_ms, "hypotheses": s.hypotheses_ms, "total": s.total_ms,
         },
     })
 }

@@ -35,8 +35,14 @@ pub struct AxisSweep {
     /// A candidate replaces the sweep's start only if its score is below (1 - keep_margin)
     /// times the start's (default 0: the lowest score wins). For tracking, where the start
     /// is ICP from the previous pose, a margin keeps that pose when the view hides what
-    /// breaks the symmetry and the scores are near ties.
+    /// breaks the symmetry and the scores are near ties. With
+    /// [`crate::RegistrationConfig::hypotheses`], this chooses only the pose the stages refine
+    /// in full; the ranking of the hypotheses (the start among them) chooses the estimate.
     pub keep_margin: f64,
+    /// The object's exact symmetry about the axis: poses that differ by a multiple of
+    /// 2 pi / `symmetry_order` about it are the same pose, never two hypotheses (default 1: no
+    /// exact symmetry; 2 for a bar through the axis, symmetric under a half turn).
+    pub symmetry_order: u32,
 }
 
 impl AxisSweep {
@@ -52,19 +58,22 @@ impl AxisSweep {
             flip_shifts: [-0.03, 0.0, 0.03],
             refine_best: 6,
             keep_margin: 0.0,
+            symmetry_order: 1,
         }
     }
 }
 
 impl RegistrationPipeline {
     /// Tries rotations of the scan about the model's symmetry axis (and, with `flips`, upside
-    /// down), refines each briefly and keeps the one with the lowest truncated score.
+    /// down), refines each briefly and scores it by the truncated fit. The chosen pose first
+    /// (the lowest score, the start kept within `keep_margin`), then the other refined
+    /// candidates and the start, best first: the hypotheses a caller may keep.
     pub(crate) fn sweep(
         &self,
         sweep: &AxisSweep,
         source: &[Point3<f64>],
         start: &Isometry3<f64>,
-    ) -> Result<Isometry3<f64>> {
+    ) -> Result<Vec<Isometry3<f64>>> {
         let target = self.target();
         let refine = IcpConfig {
             max_iterations: sweep.refine_iterations.max(1),
@@ -93,8 +102,9 @@ impl RegistrationPipeline {
                 * Isometry3::from_parts(Translation3::identity(), rotation)
                 * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
         };
+        let start_score = score(start);
         let mut best = (
-            score(start) * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),
+            start_score * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),
             *start,
         );
         let mut candidates: Vec<(Vector3<f64>, UnitQuaternion<f64>)> = Vec::new();
@@ -131,11 +141,24 @@ impl RegistrationPipeline {
                 Ok((score(&candidate), candidate))
             })
             .collect::<Result<_>>()?;
-        for (s, candidate) in refined {
-            if s < best.0 {
-                best = (s, candidate);
+        let mut chosen = None;
+        for (i, (s, candidate)) in refined.iter().enumerate() {
+            if *s < best.0 {
+                (best, chosen) = ((*s, *candidate), Some(i));
             }
         }
-        Ok(best.1)
+        let mut others: Vec<(f64, Isometry3<f64>)> = refined
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != chosen)
+            .map(|(_, c)| *c)
+            .collect();
+        if chosen.is_some() {
+            others.push((start_score, *start));
+        }
+        others.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(std::iter::once(best.1)
+            .chain(others.into_iter().map(|(_, t)| t))
+            .collect())
     }
 }

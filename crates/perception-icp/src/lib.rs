@@ -100,6 +100,9 @@ mod camera;
 mod error;
 mod feature_matching;
 mod fpfh;
+mod free_space;
+mod hypotheses;
+mod hypothesis_ranking;
 mod icp;
 mod kabsch;
 mod kd_tree;
@@ -120,6 +123,8 @@ pub use camera::{
 pub use error::{PerceptionError, Result};
 pub use feature_matching::match_features;
 pub use fpfh::{compute_fpfh, Fpfh, FpfhConfig};
+pub use free_space::FreeSpaceScore;
+pub use hypotheses::{Evidence, Hypothesis, HypothesisConfig, HypothesisScore, NoEvidence};
 pub use icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
 pub use kabsch::kabsch;
 pub use kd_tree::KdTree;

@@ -10,6 +10,7 @@ pub use crate::axis_sweep::AxisSweep;
 use crate::error::{check_positive, PerceptionError, Result};
 use crate::feature_matching::match_features;
 use crate::fpfh::{compute_fpfh, Fpfh, FpfhConfig};
+use crate::hypotheses::{is_ambiguous, Hypothesis, HypothesisConfig, HypothesisScore, NoEvidence};
 use crate::icp::{icp, IcpConfig, IcpMetric, IcpResult, IcpTarget};
 use crate::nearest_grid::{NearestGrid, NearestPoint};
 use crate::normals::{estimate_normals, NormalConfig, NormalOrientation};
@@ -42,6 +43,10 @@ pub struct RegistrationConfig {
     /// (default 0.2). Fitness cannot tell a pose turned about a symmetry axis from the true
     /// one: give `axis_sweep` for a symmetric object.
     pub min_fitness: f64,
+    /// The distinct hypotheses an estimate keeps and ranks (default
+    /// [`HypothesisConfig::default`]); `None` keeps only the pose the stages above arrive
+    /// at, never [`EstimateStatus::Ambiguous`].
+    pub hypotheses: Option<HypothesisConfig>,
 }
 
 impl RegistrationConfig {
@@ -72,6 +77,7 @@ impl Default for RegistrationConfig {
             alpha: 0.01,
             axis_sweep: None,
             min_fitness: 0.2,
+            hypotheses: Some(HypothesisConfig::default()),
         }
     }
 }
@@ -93,12 +99,15 @@ pub struct StageTimes {
     pub icp_fine_ms: f64,
     /// Symmetry-axis hypotheses.
     pub axis_sweep_ms: f64,
+    /// Refining and ranking the distinct hypotheses.
+    pub hypotheses_ms: f64,
     /// Everything.
     pub total_ms: f64,
 }
 
 /// How an estimate ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum EstimateStatus {
     /// ICP converged from a trusted start.
     Ok,
@@ -109,6 +118,24 @@ pub enum EstimateStatus {
     /// ICP converged, but fewer scan points than [`RegistrationConfig::min_fitness`] lie near
     /// the model: the pose is likely wrong (a wrong model, flipped normals, a bad start).
     PoorFit,
+    /// ICP converged on the best hypothesis, but another pose, distinct from it (more than
+    /// [`HypothesisConfig::distinct_angle`] apart, no symmetry turn relating them), scores
+    /// within [`HypothesisConfig::margin`]: the scan cannot tell them apart (a near-symmetric
+    /// object whose distinguishing feature is hidden). [`Estimate::hypotheses`] holds them,
+    /// so a caller with other knowledge can choose.
+    Ambiguous,
+}
+
+impl std::fmt::Display for EstimateStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Ok => "ok",
+            Self::GlobalRegistrationFailed => "global registration failed",
+            Self::NotConverged => "not converged",
+            Self::PoorFit => "poor fit",
+            Self::Ambiguous => "ambiguous",
+        })
+    }
 }
 
 impl EstimateStatus {
@@ -119,7 +146,7 @@ impl EstimateStatus {
 }
 
 /// A pose estimate with its diagnostics.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
     /// The object's pose.
     pub world_from_object: Isometry3<f64>,
@@ -133,6 +160,9 @@ pub struct Estimate {
     pub ransac_inliers: usize,
     /// How it ended.
     pub status: EstimateStatus,
+    /// The distinct hypotheses, ranked best first (the estimate's pose is the first); one
+    /// without [`RegistrationConfig::hypotheses`].
+    pub hypotheses: Vec<Hypothesis>,
     /// Timings.
     pub stage_ms: StageTimes,
 }
@@ -142,6 +172,18 @@ pub trait PoseEstimator {
     /// The pose of the object seen in `scan` (world frame, with its sensor origin), from
     /// `prior` if given (the previous estimate when tracking; never ground truth).
     fn estimate(&self, scan: &PointCloud, prior: Option<Isometry3<f64>>) -> Result<Estimate>;
+
+    /// As [`PoseEstimator::estimate`], with the caller's `evidence` among the scores that
+    /// rank the hypotheses (by default it is ignored: an estimator without hypotheses).
+    fn estimate_with(
+        &self,
+        scan: &PointCloud,
+        prior: Option<Isometry3<f64>>,
+        evidence: &dyn HypothesisScore,
+    ) -> Result<Estimate> {
+        let _ = evidence;
+        self.estimate(scan, prior)
+    }
 }
 
 /// A model cloud prepared once: downsampled, outward normals, FPFH, k-d tree.
@@ -151,6 +193,8 @@ pub(crate) struct PreparedModel {
     pub(crate) normals: Vec<Vector3<f64>>,
     pub(crate) features: Vec<Fpfh>,
     pub(crate) tree: NearestGrid,
+    /// The model at the fine voxel of [`RegistrationConfig::hypotheses`], for their residual.
+    pub(crate) fine: Option<NearestGrid>,
 }
 
 /// FPFH + RANSAC, then point-to-point and point-to-plane ICP; the scan is registered onto the
@@ -174,6 +218,9 @@ impl RegistrationPipeline {
                 reason: "must be in [0, 1]",
             });
         }
+        if let Some(h) = &config.hypotheses {
+            h.validate(config.voxel)?;
+        }
         if model.len() < config.ransac.ransac_n.max(3) {
             return Err(PerceptionError::TooFewPoints {
                 what: "model",
@@ -181,6 +228,17 @@ impl RegistrationPipeline {
                 needed: config.ransac.ransac_n.max(3),
             });
         }
+        let fine = match &config.hypotheses {
+            Some(h) => {
+                let points = voxel_downsample(model, h.fine_voxel)?.points;
+                Some(NearestGrid::new(
+                    &points,
+                    h.fine_voxel,
+                    h.fine_truncation.max(h.fine_voxel),
+                )?)
+            }
+            None => None,
+        };
         let mut down = voxel_downsample(model, config.voxel)?;
         if down.normals.is_none() {
             let c = down.centroid()?;
@@ -201,6 +259,7 @@ impl RegistrationPipeline {
                 normals,
                 features,
                 tree,
+                fine,
             },
         })
     }
@@ -320,8 +379,13 @@ impl RegistrationPipeline {
     }
 
     /// Without a prior: a short point-to-point run from RANSAC's best and from each
-    /// runner-up, one per core, scored by the truncated fit; the first lowest wins.
-    fn best_hypothesis(&self, down: &PointCloud, start: &GlobalStart) -> Result<Isometry3<f64>> {
+    /// runner-up, one per core, scored by the truncated fit; best first (the first lowest
+    /// wins a tie).
+    fn best_hypotheses(
+        &self,
+        down: &PointCloud,
+        start: &GlobalStart,
+    ) -> Result<Vec<Isometry3<f64>>> {
         let cfg = &self.config;
         let short = IcpConfig {
             max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
@@ -331,7 +395,7 @@ impl RegistrationPipeline {
         let hypotheses: Vec<&Isometry3<f64>> = std::iter::once(&start.init)
             .chain(&start.alternatives)
             .collect();
-        let runs: Vec<(f64, Isometry3<f64>)> = hypotheses
+        let mut runs: Vec<(f64, Isometry3<f64>)> = hypotheses
             .par_iter()
             .map(|hypothesis| {
                 let run = icp(
@@ -345,23 +409,19 @@ impl RegistrationPipeline {
                 Ok((s, run.transform))
             })
             .collect::<Result<_>>()?;
-        let (mut best, mut pose) = (f64::INFINITY, start.init);
-        for (s, t) in runs {
-            if s < best {
-                (best, pose) = (s, t);
-            }
-        }
-        Ok(pose)
+        // A stable sort: the first of equal scores stays first.
+        runs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(runs.into_iter().map(|(_, t)| t).collect())
     }
 
     /// Point-to-point then point-to-plane ICP from `start_pose` (Eq. 10), then the axis sweep
-    /// if configured.
+    /// if configured; with the sweep's other candidates, best first.
     fn refine(
         &self,
         down: &PointCloud,
         start_pose: &Isometry3<f64>,
         times: &mut StageTimes,
-    ) -> Result<IcpResult> {
+    ) -> Result<(IcpResult, Vec<Isometry3<f64>>)> {
         let cfg = &self.config;
         let target = self.target();
         // With a sweep to follow (it reruns the full coarse stage) a short run is enough here.
@@ -390,9 +450,17 @@ impl RegistrationPipeline {
             &cfg.fine,
         )?;
         times.icp_fine_ms = ms(t);
+        let mut others = Vec::new();
         if let Some(sweep) = &cfg.axis_sweep {
             let t = Instant::now();
-            let best = self.sweep(sweep, &down.points, &fine.transform)?;
+            let candidates = self.sweep(sweep, &down.points, &fine.transform)?;
+            let best = match candidates.split_first() {
+                Some((best, rest)) => {
+                    others = rest.to_vec();
+                    *best
+                }
+                None => fine.transform,
+            };
             // The coarse gate again, so the few points that fix the rotation about the axis
             // (the nub) pull it in, then the fine stage.
             let again = icp(
@@ -411,42 +479,73 @@ impl RegistrationPipeline {
             )?;
             times.axis_sweep_ms = ms(t);
         }
-        Ok(fine)
+        Ok((fine, others))
     }
 }
 
 impl PoseEstimator for RegistrationPipeline {
     fn estimate(&self, scan: &PointCloud, prior: Option<Isometry3<f64>>) -> Result<Estimate> {
+        self.estimate_with(scan, prior, &NoEvidence)
+    }
+
+    fn estimate_with(
+        &self,
+        scan: &PointCloud,
+        prior: Option<Isometry3<f64>>,
+        evidence: &dyn HypothesisScore,
+    ) -> Result<Estimate> {
         let start = Instant::now();
         let mut times = StageTimes::default();
         let down = self.prepare_scan(scan, &mut times)?;
         let prior_model_from_scan = prior.map(|p| p.inverse());
         let global = self.global_start(&down, prior_model_from_scan, &mut times)?;
         let t = Instant::now();
-        let start_pose = if prior_model_from_scan.is_none() && !global.alternatives.is_empty() {
-            self.best_hypothesis(&down, &global)?
+        let starts = if prior_model_from_scan.is_none() && !global.alternatives.is_empty() {
+            self.best_hypotheses(&down, &global)?
         } else {
-            global.init
+            vec![global.init]
         };
         times.icp_coarse_ms = ms(t);
-        let fine = self.refine(&down, &start_pose, &mut times)?;
+        let start_pose = starts.first().copied().unwrap_or(global.init);
+        let (fine, swept) = self.refine(&down, &start_pose, &mut times)?;
+        // The sweep's candidates, then the prior. Global registration's runners-up already lost
+        // to the start on the truncated fit of their short runs; ranked again at the fine scale,
+        // a runner-up of a model with inward normals passed as Ok 8 mm off.
+        let candidates: Vec<Isometry3<f64>> =
+            swept.into_iter().chain(prior_model_from_scan).collect();
+        let t = Instant::now();
+        let hypotheses = self.ranked_hypotheses(scan, &down, fine, &candidates, evidence)?;
+        times.hypotheses_ms = ms(t);
         times.total_ms = ms(start);
+        let best = hypotheses
+            .first()
+            .copied()
+            .ok_or(PerceptionError::InvalidInput(
+                "registration kept no hypothesis".into(),
+            ))?;
+        let margin = self
+            .config
+            .hypotheses
+            .map_or(f64::NEG_INFINITY, |h| h.margin);
         let status = if global.failed {
             EstimateStatus::GlobalRegistrationFailed
-        } else if !fine.converged {
-            EstimateStatus::NotConverged
-        } else if fine.fitness.is_nan() || fine.fitness < self.config.min_fitness {
+        } else if best.fitness.is_nan() || best.fitness < self.config.min_fitness {
             EstimateStatus::PoorFit
+        } else if is_ambiguous(&hypotheses, margin) {
+            EstimateStatus::Ambiguous
+        } else if !best.converged {
+            EstimateStatus::NotConverged
         } else {
             EstimateStatus::Ok
         };
         Ok(Estimate {
-            world_from_object: fine.transform.inverse(),
-            model_from_scan: fine.transform,
-            fitness: fine.fitness,
-            inlier_rmse: fine.inlier_rmse,
+            world_from_object: best.world_from_object,
+            model_from_scan: best.model_from_scan,
+            fitness: best.fitness,
+            inlier_rmse: best.inlier_rmse,
             ransac_inliers: global.ransac_inliers,
             status,
+            hypotheses,
             stage_ms: times,
         })
     }

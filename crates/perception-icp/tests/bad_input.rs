@@ -264,3 +264,75 @@ fn bad_ply_files_are_errors_naming_the_file() {
     }
     assert!(read_ply("/nonexistent/x.ply").is_err());
 }
+
+#[test]
+fn bad_hypothesis_settings_are_errors_naming_the_setting() {
+    use perception_icp::{DepthImage, FreeSpaceScore, HypothesisConfig, Intrinsics};
+    let cases = [
+        (
+            HypothesisConfig {
+                count: 0,
+                ..Default::default()
+            },
+            "hypotheses.count",
+        ),
+        (
+            HypothesisConfig {
+                margin: f64::NAN,
+                ..Default::default()
+            },
+            "hypotheses.margin",
+        ),
+        (
+            HypothesisConfig {
+                margin: -0.1,
+                ..Default::default()
+            },
+            "hypotheses.margin",
+        ),
+        (
+            HypothesisConfig {
+                fine_voxel: 0.01,
+                ..Default::default()
+            },
+            "hypotheses.fine_voxel",
+        ),
+        (
+            HypothesisConfig {
+                fine_truncation: 0.0,
+                ..Default::default()
+            },
+            "hypotheses.fine_truncation",
+        ),
+    ];
+    for (hypotheses, name) in cases {
+        let err = RegistrationPipeline::new(
+            &common::model(),
+            RegistrationConfig {
+                hypotheses: Some(hypotheses),
+                ..Default::default()
+            },
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains(name), "{name}: {err}");
+    }
+    let depth = DepthImage {
+        width: 2,
+        height: 2,
+        depth: vec![1.0; 3],
+    };
+    let k = Intrinsics::new(100.0, 100.0, 1.0, 1.0).unwrap();
+    let model = common::model();
+    let err =
+        FreeSpaceScore::new(&depth, k, &Isometry3::identity(), &model, 0.01, 1.0).unwrap_err();
+    assert!(err.to_string().contains("3 pixels for 2x2"), "{err}");
+    let depth = DepthImage {
+        depth: vec![1.0; 4],
+        ..depth
+    };
+    let bare = PointCloud::new(model.points.clone()).unwrap();
+    let err = FreeSpaceScore::new(&depth, k, &Isometry3::identity(), &bare, 0.01, 1.0).unwrap_err();
+    assert!(err.to_string().contains("normals"), "{err}");
+    let err = FreeSpaceScore::new(&depth, k, &Isometry3::identity(), &model, 0.0, 1.0).unwrap_err();
+    assert!(err.to_string().contains("tolerance"), "{err}");
+}

@@ -73,6 +73,8 @@ fn sweep_keep_margin_decides_between_the_prior_and_the_nub() {
                     keep_margin,
                     ..sweep
                 }),
+                // The sweep's own choice: with hypotheses, their ranking has the last word.
+                hypotheses: None,
                 ..Default::default()
             },
         )

@@ -69,7 +69,20 @@ pub struct PoseErrors {
     pub yaw_deg: f64,
     /// 95th percentile of |yaw error|.
     pub yaw_p95_deg: f64,
+    /// Share of the steps whose |yaw error| exceeds [`WRONG_BRANCH_DEG`].
+    pub yaw_over_share: f64,
+    /// Episodes counted (perception methods).
+    pub episodes: usize,
+    /// Episodes whose first frame's |yaw error| exceeds [`WRONG_BRANCH_DEG`].
+    pub first_frames_over: usize,
+    /// Distinct first frames (trials: every method of a trial sees the same first frame)
+    /// whose |yaw error| exceeds [`WRONG_BRANCH_DEG`], and the trials counted.
+    pub trials_first_frame_over: (usize, usize),
 }
+
+/// The |yaw error| (deg) beyond which an estimate is on a wrong branch of the handle's
+/// near symmetry (10 deg: the nub bar is 10 mm thick at 20-50 mm from the axis).
+pub const WRONG_BRANCH_DEG: f64 = 10.0;
 
 /// An episode that failed with an error instead of running.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -256,7 +269,34 @@ fn pose_errors(trials: &[TrialRecord]) -> PoseErrors {
     let deg = |v: Vec<f64>| mean(&v).to_degrees();
     let yaw: Vec<f64> = steps.iter().map(|s| s.yaw_error.abs()).collect();
     let p95 = percentile_95(&yaw);
+    let over = |e: f64| e.abs().to_degrees() > WRONG_BRANCH_DEG;
+    let first_over = |t: &TrialRecord| {
+        t.episodes
+            .iter()
+            .filter(|e| !reads_ground_truth(&e.method))
+            .filter(|e| e.steps.first().is_some_and(|s| over(s.yaw_error)))
+            .count()
+    };
+    let perceiving: Vec<&TrialRecord> = trials
+        .iter()
+        .filter(|t| t.episodes.iter().any(|e| !reads_ground_truth(&e.method)))
+        .collect();
     PoseErrors {
+        yaw_over_share: yaw.iter().filter(|e| over(**e)).count() as f64 / yaw.len().max(1) as f64,
+        episodes: perceiving
+            .iter()
+            .map(|t| {
+                t.episodes
+                    .iter()
+                    .filter(|e| !reads_ground_truth(&e.method))
+                    .count()
+            })
+            .sum(),
+        first_frames_over: perceiving.iter().map(|t| first_over(t)).sum(),
+        trials_first_frame_over: (
+            perceiving.iter().filter(|t| first_over(t) > 0).count(),
+            perceiving.len(),
+        ),
         steps: steps.len(),
         roll_deg: deg(steps
             .iter()
@@ -315,8 +355,10 @@ impl Summary {
         }
         let p = &self.pose;
         s.push_str(&format!(
-            "\nPose estimation over {} steps (perception methods): mean |roll error| {} deg, |pitch error| {} deg, |yaw error| (modulo the half turn) {} deg, 95th percentile {} deg.\n",
-            p.steps, num(p.roll_deg, 3), num(p.pitch_deg, 3), num(p.yaw_deg, 2), num(p.yaw_p95_deg, 2)
+            "\nPose estimation over {} steps (perception methods): mean |roll error| {} deg, |pitch error| {} deg, |yaw error| (modulo the half turn) {} deg, 95th percentile {} deg; {}% of steps over {WRONG_BRANCH_DEG} deg. First frames over {WRONG_BRANCH_DEG} deg: {} of {} trials ({} of {} episodes).\n",
+            p.steps, num(p.roll_deg, 3), num(p.pitch_deg, 3), num(p.yaw_deg, 2), num(p.yaw_p95_deg, 2),
+            num(100.0 * p.yaw_over_share, 2), p.trials_first_frame_over.0, p.trials_first_frame_over.1,
+            p.first_frames_over, p.episodes
         ));
         if !self.failures.is_empty() {
             s.push_str("\nFailed episodes:\n\n");

@@ -63,10 +63,13 @@ pub fn model_cloud(composite: &Composite, count: usize, seed: u64) -> Result<Poi
 
 /// The symmetry sweep about the screwdriver's axis (object z through the tip), without the
 /// upside-down hypotheses: the screwdriver stands on its tip, so a flipped pose is physically
-/// impossible (with them, 6 of 120 first frames of the campaign came out upside down).
+/// impossible (with them, 6 of 120 first frames of the campaign came out upside down). The
+/// nub bar runs through the axis, so a half turn leaves the screwdriver as it was
+/// (symmetry order 2).
 pub fn axis_sweep() -> AxisSweep {
     AxisSweep {
         flips: false,
+        symmetry_order: 2,
         ..AxisSweep::new(Point3::origin(), Unit::new_unchecked(Vector3::z()))
     }
 }

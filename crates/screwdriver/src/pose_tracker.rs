@@ -7,9 +7,9 @@ use std::time::Instant;
 use hand_sim::{segment, CameraConfig, DepthCamera, Simulator};
 use nalgebra::{Isometry3, Point3, Rotation3};
 use perception_icp::{
-    depth_to_cloud, AxisSweep, DepthImage, DepthMask, Estimate, EstimateStatus, Intrinsics,
-    PointCloud, PoseEstimator, RegistrationConfig, RegistrationPipeline, SegmentationImage,
-    StageTimes,
+    depth_to_cloud, AxisSweep, DepthImage, DepthMask, Estimate, EstimateStatus, FreeSpaceScore,
+    Hypothesis, HypothesisConfig, HypothesisScore, Intrinsics, PointCloud, PoseEstimator,
+    RegistrationConfig, RegistrationPipeline, SegmentationImage, StageTimes,
 };
 use sdf_contact::Composite;
 
@@ -74,6 +74,16 @@ impl Observation {
                 inlier_rmse: 0.0,
                 ransac_inliers: 0,
                 status: EstimateStatus::Ok,
+                hypotheses: vec![Hypothesis {
+                    world_from_object,
+                    model_from_scan: world_from_object.inverse(),
+                    fitness: 1.0,
+                    inlier_rmse: 0.0,
+                    converged: true,
+                    fine_residual: 0.0,
+                    penalty: 0.0,
+                    score: 0.0,
+                }],
                 stage_ms: StageTimes::default(),
             },
             rpy,
@@ -112,13 +122,25 @@ pub struct TrackerRegistration {
     initial: RegistrationPipeline,
     /// ICP from the previous estimate (alpha = 0) with the sweep (later estimates).
     tracking: RegistrationPipeline,
+    /// The model cloud both were prepared from (object frame, outward normals): the
+    /// free-space evidence projects it into the depth image.
+    model: PointCloud,
 }
 
 impl TrackerRegistration {
     /// Both pipelines over a model cloud sampled from `composite`.
     pub fn new(composite: &Composite) -> Result<Self> {
         let model = model_cloud(composite, MODEL_CLOUD_POINTS, 7)?;
-        let initial = RegistrationPipeline::new(&model, RegistrationConfig::tuned(axis_sweep()))?;
+        let initial = RegistrationPipeline::new(
+            &model,
+            RegistrationConfig {
+                hypotheses: Some(HypothesisConfig {
+                    count: FIRST_FRAME_HYPOTHESES,
+                    ..HypothesisConfig::default()
+                }),
+                ..RegistrationConfig::tuned(axis_sweep())
+            },
+        )?;
         let tracking = RegistrationPipeline::new(
             &model,
             RegistrationConfig {
@@ -130,7 +152,11 @@ impl TrackerRegistration {
                 ..RegistrationConfig::tuned(axis_sweep())
             },
         )?;
-        Ok(Self { initial, tracking })
+        Ok(Self {
+            initial,
+            tracking,
+            model,
+        })
     }
 }
 
@@ -138,12 +164,6 @@ impl TrackerRegistration {
 /// stands on its tip and drops beyond about 0.1 rad, so a global registration tilted more
 /// than this is a wrong (upside-down) hypothesis.
 pub const MAX_TILT: f64 = 0.5;
-
-/// Smallest fitness (the share of the observed points with a model point within the fine
-/// ICP distance) a first global estimate may have before the upright prior is tried too; the
-/// better-fitting of the two is kept (default 0.3, between the failed and the good first
-/// frames of the validation trials; docs/notes/2026-12-17-earlier-models.md).
-pub const MIN_FITNESS: f64 = 0.3;
 
 /// The angle between the object's axis and the world's vertical (rad).
 pub fn tilt(world_from_object: &Isometry3<f64>) -> f64 {
@@ -158,8 +178,7 @@ impl PoseTracker {
     /// `composite`. The first estimate runs global registration with the symmetry sweep; later
     /// ones start ICP from the previous estimate (alpha = 0) and sweep again. `upright` is the
     /// screwdriver standing on its tip at yaw 0 (the task's fixed setup, not the state): the
-    /// prior of a first estimate whose global registration came out tilted beyond
-    /// [`MAX_TILT`] or fits worse than [`MIN_FITNESS`].
+    /// prior of the first estimate's second registration (see [`PoseTracker::register`]).
     pub fn new(
         composite: &Composite,
         camera: CameraConfig,
@@ -203,7 +222,16 @@ impl PoseTracker {
         let t = Instant::now();
         let cloud = self.segmented_cloud(&depth, &seg)?;
         let cloud_centroid = cloud.centroid()?;
-        let (estimate, rpy) = self.register(&cloud)?;
+        let depth = perception_depth(&depth);
+        let free_space = FreeSpaceScore::new(
+            &depth,
+            self.intrinsics,
+            self.camera.world_from_camera(),
+            &self.registration.model,
+            FREE_SPACE_TOLERANCE,
+            FREE_SPACE_WEIGHT,
+        )?;
+        let (estimate, rpy) = self.register_with(&cloud, &free_space)?;
         Ok(Observation {
             estimate,
             rpy,
@@ -221,11 +249,7 @@ impl PoseTracker {
         depth: &hand_sim::DepthImage,
         seg: &hand_sim::SegmentationImage,
     ) -> Result<PointCloud> {
-        let depth = DepthImage {
-            width: depth.width,
-            height: depth.height,
-            depth: depth.depth_m.clone(),
-        };
+        let depth = perception_depth(depth);
         let seg = SegmentationImage {
             width: seg.width,
             height: seg.height,
@@ -244,29 +268,45 @@ impl PoseTracker {
         )?)
     }
 
-    /// Registers a segmented cloud with the previous estimate as the prior (the first: global
-    /// registration; the upright prior instead if that came out tilted beyond [`MAX_TILT`],
-    /// or if it fits better when the global estimate's fitness is below [`MIN_FITNESS`]).
+    /// Registers a segmented cloud with the previous estimate as the prior. The first: global
+    /// registration and ICP from the upright prior, the better-scoring of the two kept (the
+    /// upright one if global registration came out tilted beyond [`MAX_TILT`]). Every
+    /// estimate's pose is its best-ranked hypothesis.
     pub fn register(&mut self, cloud: &PointCloud) -> Result<(Estimate, [f64; 3])> {
+        self.register_with(cloud, &perception_icp::NoEvidence)
+    }
+
+    /// [`PoseTracker::register`] with `evidence` among the scores that rank the
+    /// registration's hypotheses (the free space the camera saw, say).
+    pub fn register_with(
+        &mut self,
+        cloud: &PointCloud,
+        evidence: &dyn HypothesisScore,
+    ) -> Result<(Estimate, [f64; 3])> {
         let estimate = match self.previous {
             None => {
-                let global = self.registration.initial.estimate(cloud, None)?;
+                let global = self
+                    .registration
+                    .initial
+                    .estimate_with(cloud, None, evidence)?;
                 let tilted = tilt(&global.world_from_object) > MAX_TILT;
-                if tilted || global.fitness < MIN_FITNESS {
-                    let upright = self
-                        .registration
-                        .tracking
-                        .estimate(cloud, Some(self.upright))?;
-                    if tilted || upright.fitness > global.fitness {
-                        upright
-                    } else {
-                        global
-                    }
+                let upright = self.registration.tracking.estimate_with(
+                    cloud,
+                    Some(self.upright),
+                    evidence,
+                )?;
+                let score = |e: &Estimate| e.hypotheses.first().map_or(f64::INFINITY, |h| h.score);
+                if tilted || score(&upright) < score(&global) {
+                    upright
                 } else {
                     global
                 }
             }
-            Some((prior, _)) => self.registration.tracking.estimate(cloud, Some(prior))?,
+            Some((prior, _)) => {
+                self.registration
+                    .tracking
+                    .estimate_with(cloud, Some(prior), evidence)?
+            }
         };
         let (roll, pitch, yaw) = roll_pitch_yaw(&estimate.world_from_object);
         let reference = self.previous.map_or(0.0, |(_, y)| y);
@@ -275,3 +315,25 @@ impl PoseTracker {
         Ok((estimate, [roll, pitch, yaw]))
     }
 }
+
+/// The simulator's depth image as perception's.
+fn perception_depth(depth: &hand_sim::DepthImage) -> DepthImage {
+    DepthImage {
+        width: depth.width,
+        height: depth.height,
+        depth: depth.depth_m.clone(),
+    }
+}
+
+/// How much farther than a model point the camera must see at its pixel for the point to
+/// count as seen through (m; default 0.01: ten times the depth noise).
+pub const FREE_SPACE_TOLERANCE: f64 = 0.01;
+
+/// The weight of the free-space evidence in the ranking of pose hypotheses (a share of the
+/// model's visible points, as the fine residual is a share of the scan's; default 3, chosen
+/// on the first frames of validation seeds: docs/notes/2026-12-22-never-the-wrong-branch.md).
+pub const FREE_SPACE_WEIGHT: f64 = 3.0;
+
+/// Hypotheses the first frame keeps (default 6: of the sweep's candidates and global
+/// registration's; 4 missed the true branch on validation first frames).
+pub const FIRST_FRAME_HYPOTHESES: usize = 6;

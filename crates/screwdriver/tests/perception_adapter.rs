@@ -67,7 +67,8 @@ fn segmented_cloud_lies_on_the_true_surface_and_the_first_estimate_is_close() {
 /// 7-67 deg off, in the campaign of commit 73c3804): the upright prior is tried and kept.
 #[test]
 fn a_first_estimate_that_fits_badly_is_redone_from_the_upright_prior() {
-    use screwdriver::MIN_FITNESS;
+    // The fitness of the good first frames of the validation trials (0.3 and up).
+    const MIN_FITNESS: f64 = 0.3;
     let assets = TaskAssets::load(&TaskAssets::default_dir()).unwrap();
     let mut world = assets.world().unwrap();
     for seed in [27, 31, 60, 114] {

@@ -39,6 +39,23 @@ fn bench(c: &mut Criterion) {
             })
         },
     );
+    let before = RegistrationPipeline::new(
+        &common::model(),
+        RegistrationConfig {
+            hypotheses: None,
+            ..config.clone()
+        },
+    )
+    .unwrap();
+    c.bench_function(
+        "pipeline, no prior (FPFH + RANSAC + ICP + axis sweep), before hypotheses",
+        |b| {
+            b.iter(|| {
+                k = (k + 1) % cases.len();
+                before.estimate(&cases[k].1, None).unwrap()
+            })
+        },
+    );
     let tuned = RegistrationPipeline::new(
         &common::model(),
         RegistrationConfig::tuned(AxisSweep::new(Point3::origin(), Vector3::z_axis())),
@@ -71,6 +88,55 @@ fn bench(c: &mut Criterion) {
             tracking.estimate(&cases[k].1, Some(cases[k].0)).unwrap()
         })
     });
+    // The screwdriver task's tracking step: the previous pose as prior, the sweep about the
+    // axis with its keep margin and the nub bar's half-turn symmetry, with the ranked
+    // hypotheses (now) and without (before them), in the same run.
+    let in_loop = |hypotheses: Option<HypothesisConfig>| {
+        RegistrationPipeline::new(
+            &common::model(),
+            RegistrationConfig {
+                alpha: 0.0,
+                hypotheses,
+                ..RegistrationConfig::tuned(AxisSweep {
+                    flips: false,
+                    keep_margin: 0.1,
+                    symmetry_order: 2,
+                    ..AxisSweep::new(Point3::origin(), Vector3::z_axis())
+                })
+            },
+        )
+        .unwrap()
+    };
+    for (name, hypotheses) in [
+        ("in-loop tracking step, before hypotheses", None),
+        (
+            "in-loop tracking step, hypotheses (default)",
+            Some(HypothesisConfig::default()),
+        ),
+        (
+            "in-loop tracking step, 2 hypotheses",
+            Some(HypothesisConfig {
+                count: 2,
+                ..HypothesisConfig::default()
+            }),
+        ),
+        (
+            "in-loop tracking step, 4 hypotheses, alternatives refined by 15 point-to-plane iterations",
+            Some(HypothesisConfig {
+                refine_coarse_iterations: 0,
+                refine_fine_iterations: 15,
+                ..HypothesisConfig::default()
+            }),
+        ),
+    ] {
+        let pipeline = in_loop(hypotheses);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                k = (k + 1) % cases.len();
+                pipeline.estimate(&cases[k].1, Some(cases[k].0)).unwrap()
+            })
+        });
+    }
     c.bench_function("voxel downsample of one scan (5 mm)", |b| {
         b.iter(|| voxel_downsample(&cases[0].1, 0.005).unwrap())
     });

@@ -22,11 +22,18 @@ pub struct HypothesisConfig {
     /// [`crate::EstimateStatus::Ambiguous`] (score units: a share of the scan's points;
     /// default 0.01; finite and >= 0).
     pub margin: f64,
-    /// Voxel of the fine residual (m; default 0.002; at most the pipeline's voxel).
+    /// Voxel of the model the fine residual measures the scan against (m; default 0.002; at
+    /// most the pipeline's voxel, at which the scan is downsampled).
     pub fine_voxel: f64,
     /// Truncation of the fine residual: a scan point farther than this from the model costs
     /// as much as a missing one (m; default 0.002).
     pub fine_truncation: f64,
+    /// Point-to-point iterations that bring an alternative hypothesis in (default 15; the
+    /// estimate's own pose keeps the full stages it ran).
+    pub refine_coarse_iterations: usize,
+    /// Point-to-plane iterations of an alternative hypothesis after them (default 50; at
+    /// least 1 runs).
+    pub refine_fine_iterations: usize,
 }
 
 impl Default for HypothesisConfig {
@@ -38,6 +45,8 @@ impl Default for HypothesisConfig {
             margin: 0.01,
             fine_voxel: 0.002,
             fine_truncation: 0.002,
+            refine_coarse_iterations: 15,
+            refine_fine_iterations: 50,
         }
     }
 }
@@ -106,8 +115,8 @@ pub struct Hypothesis {
     pub inlier_rmse: f64,
     /// Whether its fine ICP converged.
     pub converged: bool,
-    /// The fine residual: the mean over the finely downsampled scan of min(d, tau)^2 / tau^2,
-    /// d the distance to the fine model (0 a perfect fit, 1 nothing near).
+    /// The fine residual: the mean over the downsampled scan of min(d, tau)^2 / tau^2, d the
+    /// distance to the model at the fine voxel (0 a perfect fit, 1 nothing near).
     pub fine_residual: f64,
     /// The caller's evidence against it ([`HypothesisScore::penalty`]; 0 without one).
     pub penalty: f64,

@@ -4,26 +4,18 @@ use nalgebra::Isometry3;
 use rayon::prelude::*;
 
 use crate::error::Result;
-use crate::hypotheses::{distinct, fine_residual, Hypothesis, HypothesisScore};
+use crate::hypotheses::{distinct, fine_residual, Hypothesis, HypothesisConfig, HypothesisScore};
 use crate::icp::{icp, IcpConfig, IcpMetric, IcpResult};
 use crate::pipeline::RegistrationPipeline;
 use crate::point_cloud::PointCloud;
-use crate::voxel::voxel_downsample;
-
-/// Point-to-point iterations that bring an alternative hypothesis in before its fine stage.
-const ALTERNATIVE_COARSE: usize = 15;
-/// Point-to-plane iterations of an alternative hypothesis (enough to score it; the best keeps
-/// the full stage it already ran).
-const ALTERNATIVE_FINE: usize = 50;
 
 impl RegistrationPipeline {
     /// `best` (the stages' result) and the distinct `candidates` after it (model_from_scan,
     /// best first) up to the configured count, each refined, scored by the fine residual of
-    /// `scan` plus `evidence`, deduplicated and ranked best first. Without
+    /// the downsampled scan `down` plus `evidence`, deduplicated and ranked best first. Without
     /// [`crate::RegistrationConfig::hypotheses`], `best` alone, unscored.
     pub(crate) fn ranked_hypotheses(
         &self,
-        scan: &PointCloud,
         down: &PointCloud,
         best: IcpResult,
         candidates: &[Isometry3<f64>],
@@ -47,9 +39,8 @@ impl RegistrationPipeline {
         }
         let refined: Vec<IcpResult> = starts
             .par_iter()
-            .map(|start| self.refine_alternative(down, start))
+            .map(|start| self.refine_alternative(config, down, start))
             .collect::<Result<_>>()?;
-        let fine_scan = voxel_downsample(scan, config.fine_voxel)?.points;
         let mut ranked: Vec<Hypothesis> = std::iter::once(best)
             .chain(refined)
             .collect::<Vec<_>>()
@@ -57,7 +48,7 @@ impl RegistrationPipeline {
             .map(|run| {
                 let residual = fine_residual(
                     fine_model,
-                    &fine_scan,
+                    &down.points,
                     &run.transform,
                     config.fine_truncation,
                 );
@@ -79,32 +70,36 @@ impl RegistrationPipeline {
         Ok(kept)
     }
 
-    /// A short point-to-point run, then a capped point-to-plane run, from `start`.
-    fn refine_alternative(&self, down: &PointCloud, start: &Isometry3<f64>) -> Result<IcpResult> {
+    /// `config`'s point-to-point iterations, then its point-to-plane iterations, from
+    /// `start` (the point-to-point run skipped at 0 iterations; at least 1 point-to-plane).
+    fn refine_alternative(
+        &self,
+        config: &HypothesisConfig,
+        down: &PointCloud,
+        start: &Isometry3<f64>,
+    ) -> Result<IcpResult> {
         let cfg = &self.config;
         let target = self.target();
-        let coarse = IcpConfig {
-            max_iterations: ALTERNATIVE_COARSE.min(cfg.coarse.max_iterations),
-            ..cfg.coarse
-        };
+        let mut pose = *start;
+        if config.refine_coarse_iterations > 0 {
+            let coarse = IcpConfig {
+                max_iterations: config.refine_coarse_iterations,
+                ..cfg.coarse
+            };
+            pose = icp(
+                &down.points,
+                &target,
+                &pose,
+                IcpMetric::PointToPoint,
+                &coarse,
+            )?
+            .transform;
+        }
         let fine = IcpConfig {
-            max_iterations: ALTERNATIVE_FINE.min(cfg.fine.max_iterations),
+            max_iterations: config.refine_fine_iterations.max(1),
             ..cfg.fine
         };
-        let c = icp(
-            &down.points,
-            &target,
-            start,
-            IcpMetric::PointToPoint,
-            &coarse,
-        )?;
-        icp(
-            &down.points,
-            &target,
-            &c.transform,
-            IcpMetric::PointToPlane,
-            &fine,
-        )
+        icp(&down.points, &target, &pose, IcpMetric::PointToPlane, &fine)
     }
 }
 

@@ -514,7 +514,7 @@ impl PoseEstimator for RegistrationPipeline {
         let candidates: Vec<Isometry3<f64>> =
             swept.into_iter().chain(prior_model_from_scan).collect();
         let t = Instant::now();
-        let hypotheses = self.ranked_hypotheses(scan, &down, fine, &candidates, evidence)?;
+        let hypotheses = self.ranked_hypotheses(&down, fine, &candidates, evidence)?;
         times.hypotheses_ms = ms(t);
         times.total_ms = ms(start);
         let best = hypotheses

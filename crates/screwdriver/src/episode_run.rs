@@ -280,7 +280,10 @@ impl<'l> EpisodeRun<'l> {
     /// This step's pose of the screwdriver: the tracker's estimate, or the truth.
     fn observe(&mut self, world: &dyn Simulator, truth: &SimState) -> Result<Observation> {
         match &mut self.tracker {
-            Some(tracker) => tracker.observe(world),
+            Some(tracker) => {
+                let tips = encoder_fingertips(self.parts.assets, truth)?;
+                tracker.observe_touching(world, Some(tips))
+            }
             None => Ok(Observation::of_truth(
                 world.object_pose(),
                 [
@@ -397,6 +400,20 @@ impl<'l> EpisodeRun<'l> {
         let kin = model.kinematics(&row.state)?;
         Ok(Some(model.fingertip_positions(&kin)))
     }
+}
+
+/// The fingertips' positions (world) from the joint encoders alone: the hand's forward
+/// kinematics, the object's joints left at 0 (they do not move a fingertip).
+fn encoder_fingertips(
+    assets: &crate::TaskAssets,
+    truth: &SimState,
+) -> Result<[nalgebra::Point3<f64>; 3]> {
+    let mut q = truth.q;
+    for i in [TaskLayout::ROLL, TaskLayout::PITCH, TaskLayout::YAW] {
+        q[i] = 0.0;
+    }
+    let kin = assets.model.kinematics(&q)?;
+    Ok(assets.model.fingertip_positions(&kin))
 }
 
 /// The pose tracker of an episode, its camera noise drawn from `seed`.

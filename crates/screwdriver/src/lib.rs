@@ -95,8 +95,9 @@ pub use plan::Plan;
 pub use plan_tracker::PlanTracker;
 pub use planner::{DiffusionPlanner, NoPlanner, Planner, PlannerConfig};
 pub use pose_tracker::{
-    nearest_branch, roll_pitch_yaw, rotation_from_rpy, tilt, Observation, PoseTracker,
-    TrackerRegistration, FIRST_FRAME_HYPOTHESES, FREE_SPACE_TOLERANCE, FREE_SPACE_WEIGHT, MAX_TILT,
+    fingertip_turn, nearest_branch, roll_pitch_yaw, rotation_from_rpy, tilt, Observation,
+    PoseTracker, TrackerRegistration, FIRST_FRAME_HYPOTHESES, FREE_SPACE_TOLERANCE,
+    FREE_SPACE_WEIGHT, MAX_FINGERTIP_TURN, MAX_TILT,
 };
 pub use projection_correction::ProjectionCorrector;
 pub use record::{median, EpisodeRecord, StageMs, StepRecord};

@@ -105,6 +105,8 @@ pub struct PoseTracker {
     registration: Arc<TrackerRegistration>,
     upright: Isometry3<f64>,
     previous: Option<(Isometry3<f64>, f64)>,
+    /// The fingertips (world) at the previous estimate, if the caller gave them.
+    previous_tips: Option<[Point3<f64>; 3]>,
 }
 
 /// [`AxisSweep::keep_margin`] of the tracking estimates (a share of the score; default 0.1): a
@@ -206,16 +208,38 @@ impl PoseTracker {
             registration,
             upright,
             previous: None,
+            previous_tips: None,
         })
     }
 
     /// Forgets the previous estimate (a new episode).
     pub fn reset(&mut self) {
         self.previous = None;
+        self.previous_tips = None;
     }
 
     /// Renders `world` and estimates the screwdriver's pose.
     pub fn observe(&mut self, world: &dyn Simulator) -> Result<Observation> {
+        self.observe_touching(world, None)
+    }
+
+    /// [`PoseTracker::observe`], told where the fingertips are (world, m; from the joint
+    /// encoders, never the object's state). Between two frames, the fingertips that hold
+    /// the handle turn with it, so the prior of the tracking estimate is the previous one
+    /// turned about its axis by their turn ([`fingertip_turn`]): the yaw follows the hand
+    /// while the nub is hidden, and the scan corrects it when the nub shows.
+    pub fn observe_touching(
+        &mut self,
+        world: &dyn Simulator,
+        fingertips: Option<[Point3<f64>; 3]>,
+    ) -> Result<Observation> {
+        if let (Some((pose, yaw)), Some(before), Some(now)) =
+            (self.previous, self.previous_tips, fingertips)
+        {
+            let turn = fingertip_turn(&pose, &before, &now);
+            self.previous = Some((turned_about_axis(&pose, turn), yaw + turn));
+        }
+        self.previous_tips = fingertips;
         let t = Instant::now();
         let (depth, seg) = self.camera.render(&world.render_primitives());
         let render_ms = t.elapsed().as_secs_f64() * 1e3;
@@ -337,3 +361,48 @@ pub const FREE_SPACE_WEIGHT: f64 = 3.0;
 /// Hypotheses the first frame keeps (default 6: of the sweep's candidates and global
 /// registration's; 4 missed the true branch on validation first frames).
 pub const FIRST_FRAME_HYPOTHESES: usize = 6;
+
+/// How far the handle turned about its axis between two frames, as the fingertips tell it
+/// (rad): each fingertip's angle about the axis of `pose` (object z through its origin), from
+/// `before` to `now`. If all three turned the same way, the smallest turn (a held finger
+/// turns with the handle; a lifted one moves freely, and in a regrasp the held ones stay);
+/// otherwise 0. Bounded by [`MAX_FINGERTIP_TURN`].
+pub fn fingertip_turn(
+    pose: &Isometry3<f64>,
+    before: &[Point3<f64>; 3],
+    now: &[Point3<f64>; 3],
+) -> f64 {
+    let axis = pose.rotation * nalgebra::Vector3::z();
+    let origin = pose.translation.vector;
+    let across = |p: &Point3<f64>| {
+        let v = p.coords - origin;
+        v - axis * axis.dot(&v)
+    };
+    let turns: Vec<f64> = before
+        .iter()
+        .zip(now)
+        .map(|(a, b)| {
+            let (a, b) = (across(a), across(b));
+            axis.dot(&a.cross(&b)).atan2(a.dot(&b))
+        })
+        .collect();
+    let same_way = turns.iter().all(|t| *t > 0.0) || turns.iter().all(|t| *t < 0.0);
+    if !same_way {
+        return 0.0;
+    }
+    let smallest = turns
+        .iter()
+        .copied()
+        .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+        .unwrap_or(0.0);
+    smallest.clamp(-MAX_FINGERTIP_TURN, MAX_FINGERTIP_TURN)
+}
+
+/// The largest turn between frames that [`fingertip_turn`] reports (rad; 0.2, more than a
+/// turn step's pi/24 twice over).
+pub const MAX_FINGERTIP_TURN: f64 = 0.2;
+
+/// `pose` turned by `angle` (rad) about its own axis (object z through its origin).
+fn turned_about_axis(pose: &Isometry3<f64>, angle: f64) -> Isometry3<f64> {
+    pose * Isometry3::rotation(nalgebra::Vector3::z() * angle)
+}

@@ -107,3 +107,47 @@ fn a_first_estimate_that_fits_badly_is_redone_from_the_upright_prior() {
         );
     }
 }
+
+/// The fingertips' turn about the handle's axis between frames: the smallest of three turns
+/// the same way (a held finger turns with the handle), 0 when they disagree (a finger lifted
+/// the other way), bounded by MAX_FINGERTIP_TURN; about the pose's own axis, wherever it is.
+#[test]
+fn the_fingertips_turn_is_the_smallest_common_turn_about_the_axis() {
+    use nalgebra::{Isometry3, Point3, Vector3};
+    use screwdriver::{fingertip_turn, MAX_FINGERTIP_TURN};
+    let pose = Isometry3::new(
+        Vector3::new(0.1, -0.05, 0.02),
+        Vector3::new(0.05, -0.03, 0.4),
+    );
+    let tip = |angle: f64, height: f64| {
+        pose * Point3::new(0.03 * angle.cos(), 0.03 * angle.sin(), height)
+    };
+    let before = [tip(0.0, 0.15), tip(2.0, 0.12), tip(4.0, 0.18)];
+    let turned = |d: [f64; 3]| {
+        [
+            tip(d[0], 0.15),
+            tip(2.0 + d[1], 0.12),
+            tip(4.0 + d[2], 0.18),
+        ]
+    };
+    let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+    assert!(close(
+        fingertip_turn(&pose, &before, &turned([0.1; 3])),
+        0.1
+    ));
+    assert!(close(
+        fingertip_turn(&pose, &before, &turned([-0.1, -0.3, -0.12])),
+        -0.1
+    ));
+    assert!(close(
+        fingertip_turn(&pose, &before, &turned([0.1, -0.5, 0.1])),
+        0.0
+    ));
+    assert!(close(
+        fingertip_turn(&pose, &before, &turned([0.5; 3])),
+        MAX_FINGERTIP_TURN
+    ));
+    // Moving along the axis or towards it is no turn.
+    let slid = [tip(0.0, 0.17), tip(2.0, 0.10), tip(4.0, 0.18)];
+    assert!(close(fingertip_turn(&pose, &before, &slid), 0.0));
+}

@@ -8,7 +8,7 @@ Needs `pip install open3d` (and `apt-get install libusb-1.0-0`). Open3D gets the
 parameters (voxel 5 mm, normals 10 mm / 30, FPFH 25 mm / 100, RANSAC 15 mm, 3 points, edge 0.9,
 distance checker, 50,000 iterations, 0.999; point-to-point ICP 10 mm / 200, point-to-plane 2.5 mm
 / 500), the scan registered onto the model, scan normals towards the camera. Our side runs the
-`register` example with the screwdriver's symmetry axis. Both sides are timed warm: Open3D runs
+`register` example with the screwdriver's symmetry axis (and its half-turn symmetry). Both sides are timed warm: Open3D runs
 every case in this one interpreter, and `register` (a fresh process per case) runs each estimate
 5 times and reports its median run, since a process's first estimate also pays for starting
 rayon's thread pool and first-touch page faults. Times are the medians over the cases of each
@@ -89,6 +89,7 @@ def main():
     model.normalize_normals()
     mf = o3d.pipelines.registration.compute_fpfh_feature(model, o3d.geometry.KDTreeSearchParamHybrid(radius=0.025, max_nn=100))
     rows = {"open3d": [], "ours": []}
+    statuses = {}
     for case in cases:
         x, y, z, qx, qy, qz, qw = case["world_from_object"]
         truth = np.eye(4)
@@ -98,10 +99,14 @@ def main():
         T, t = open3d_register(scan, (model, mf), np.array(case["viewpoint"]))
         rows["open3d"].append((errors(truth, T), t))
         out = subprocess.run([register, os.path.join(d, case["scan"]), os.path.join(d, "model.ply"),
-                              "--viewpoint", ",".join(map(str, case["viewpoint"])), "--axis", "0,0,0,0,0,1",
+                              "--viewpoint", ",".join(map(str, case["viewpoint"])), "--axis", "0,0,0,0,0,1", "--symmetry-order", "2",
                               "--repeat", "5"],
-                             capture_output=True, text=True, check=True)
+                             capture_output=True, text=True)
+        # Exit 1 is a status that is not Ok (Ambiguous, say): the pose is still printed.
+        if out.returncode not in (0, 1):
+            raise RuntimeError(f"register failed on {case['scan']}: {out.stderr}")
         j = json.loads(out.stdout)
+        statuses[j["status"]] = statuses.get(j["status"], 0) + 1
         ours_t = {k: v / 1e3 for k, v in j["stage_ms"].items()}
         rows["ours"].append((errors(truth, np.array(j["model_from_scan"])), ours_t))
     for name, data in rows.items():
@@ -112,6 +117,7 @@ def main():
         ok_about = int(np.sum(errs[:, 1] < 5.0))
         print(f"{name:7s} n={len(data)} axis<1deg&trans<2mm {ok_axis}  about-axis<5deg {ok_about}  "
               + " ".join(f"{k} {v:.2f}ms" for k, v in med.items()))
+    print("our statuses:", statuses)
 
 
 if __name__ == "__main__":

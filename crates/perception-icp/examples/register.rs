@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p perception-icp --example register -- SCAN.ply MODEL.ply
 //!  [--prior x,y,z,qx,qy,qz,qw] [--voxel M] [--viewpoint x,y,z] [--axis px,py,pz,ax,ay,az]
-//!  [--repeat N]`
+//!  [--symmetry-order N] [--repeat N]`
 //!
 //! `--prior` is world_from_object (translation, unit quaternion); `--viewpoint` the sensor
 //! position for orienting scan normals (default: outward from the scan's centre); `--axis` a
@@ -11,7 +11,8 @@
 //! `--repeat` runs the estimate N times (default 1) and reports the run of median total time
 //! (the first run of a process also pays for starting the thread pool and first-touch page
 //! faults; the estimates are identical). Prints `model_from_scan` (row-major 4 x 4),
-//! `fitness`, `inlier_rmse`, `status`, `stage_ms`.
+//! `fitness`, `inlier_rmse`, `status`, the ranked `hypotheses`, `stage_ms`. Exits 1 when the
+//! status is not Ok (Ambiguous: the scan cannot tell the hypotheses apart).
 //!
 //! Exit code 0 when the status is `Ok`; 1 when the estimate ran but its status is not `Ok`
 //! (the JSON is printed all the same); 2 on bad arguments or files.
@@ -43,6 +44,10 @@ struct Args {
     /// Symmetry axis of the model: px,py,pz,ax,ay,az (a point and a direction).
     #[arg(long, allow_hyphen_values = true)]
     axis: Option<String>,
+    /// The model's exact symmetry about `--axis`: poses a multiple of 360 / N deg apart about
+    /// it are one pose (2 for a bar through the axis; default 1, none).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    symmetry_order: u32,
     /// Runs of the estimate; the one of median total time is reported.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
     repeat: u32,
@@ -87,7 +92,10 @@ fn config(args: &Args) -> Result<RegistrationConfig, String> {
         let v = numbers(axis, 6, "--axis")?;
         let dir =
             Unit::try_new(Vector3::new(v[3], v[4], v[5]), 1e-12).ok_or("--axis: zero direction")?;
-        config.axis_sweep = Some(AxisSweep::new(Point3::new(v[0], v[1], v[2]), dir));
+        config.axis_sweep = Some(AxisSweep {
+            symmetry_order: args.symmetry_order,
+            ..AxisSweep::new(Point3::new(v[0], v[1], v[2]), dir)
+        });
     }
     Ok(config)
 }

@@ -30,8 +30,7 @@ pub struct AxisSweep {
     pub flips: bool,
     /// Axial offsets (m) of the flip's pivot from the scan's centre (default -30, 0, 30 mm).
     pub flip_shifts: [f64; 3],
-    /// Candidates (by their unrefined score) that are refined and rescored, of each way up
-    /// with `flips` (default 6).
+    /// Candidates (by their unrefined score) that are refined and rescored (default 6).
     pub refine_best: usize,
     /// A candidate replaces the sweep's start only if its score is below (1 - keep_margin)
     /// times the start's (default 0: the lowest score wins). For tracking, where the start
@@ -108,43 +107,35 @@ impl RegistrationPipeline {
             start_score * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),
             *start,
         );
-        // (pivot, rotation, upside down)
-        let mut candidates: Vec<(Vector3<f64>, UnitQuaternion<f64>, bool)> = Vec::new();
+        let mut candidates: Vec<(Vector3<f64>, UnitQuaternion<f64>)> = Vec::new();
         for k in 0..sweep.steps.max(1) {
             let turn = UnitQuaternion::from_axis_angle(
                 &sweep.axis,
                 std::f64::consts::TAU * k as f64 / sweep.steps as f64,
             );
             if k > 0 {
-                candidates.push((pivot_at(0.0), turn, false));
+                candidates.push((pivot_at(0.0), turn));
             }
             if sweep.flips {
                 let flip = UnitQuaternion::from_axis_angle(&across, std::f64::consts::PI) * turn;
-                candidates.extend(sweep.flip_shifts.iter().map(|s| (pivot_at(*s), flip, true)));
+                candidates.extend(sweep.flip_shifts.iter().map(|s| (pivot_at(*s), flip)));
             }
         }
         // Score every candidate as it is (cheap), then refine the most promising few.
         // Candidates are independent, so both passes run across the cores; the order of
         // the results, and so the choice, is the sequential one.
-        let mut scored: Vec<(f64, Isometry3<f64>, bool)> = candidates
+        let mut scored: Vec<(f64, Isometry3<f64>)> = candidates
             .into_par_iter()
-            .map(|(pivot, rotation, flipped)| {
+            .map(|(pivot, rotation)| {
                 let t = about(pivot, rotation) * start;
-                (score(&t), t, flipped)
+                (score(&t), t)
             })
             .collect();
         scored.sort_by(|a, b| a.0.total_cmp(&b.0));
-        // The most promising few of each way up: the scan alone may not tell the ends apart,
-        // so both stay hypotheses (with `flips`, up to twice `refine_best` are refined).
-        let keep = sweep.refine_best.max(1);
-        let mut chosen: Vec<(f64, Isometry3<f64>, bool)> = Vec::with_capacity(2 * keep);
-        for way_up in [false, true] {
-            chosen.extend(scored.iter().filter(|c| c.2 == way_up).take(keep).copied());
-        }
-        chosen.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let refined: Vec<(f64, Isometry3<f64>)> = chosen
+        scored.truncate(sweep.refine_best.max(1));
+        let refined: Vec<(f64, Isometry3<f64>)> = scored
             .into_par_iter()
-            .map(|(_, t, _)| {
+            .map(|(_, t)| {
                 let candidate =
                     icp(source, &target, &t, IcpMetric::PointToPoint, &refine)?.transform;
                 Ok((score(&candidate), candidate))

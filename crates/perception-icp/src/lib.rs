@@ -18,6 +18,11 @@
 //!   from a prior (tracking: the previous estimate, never ground truth) or without one
 //!   (global), with an optional [`AxisSweep`] for objects symmetric about an axis. Each
 //!   [`Estimate`] carries its fitness, RMSE, status and stage times.
+//! - Hypotheses ([`HypothesisConfig`], on by default): the distinct poses the sweep and the
+//!   prior leave, refined, ranked by a fine residual plus a caller's [`HypothesisScore`]
+//!   (such as [`FreeSpaceScore`], the surface a depth camera saw through) and kept in
+//!   [`Estimate::hypotheses`]. When the best two tie within a margin, the status is
+//!   [`EstimateStatus::Ambiguous`], never Ok: a near-symmetric object whose feature is hidden.
 //!
 //! First use: register two clouds without a prior. The model is an L-shaped block (a
 //! 60 x 40 x 20 mm box with a 20 x 20 x 30 mm block on one corner), the scan the same block

@@ -409,3 +409,37 @@ fn a_report_refuses_trials_that_campaign_json_does_not_describe() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// clap's conventions: `--version` prints the version and exits 0; a mistyped subcommand or
+/// flag gets a suggestion; an unknown method is a usage error (exit 2) listing the methods.
+#[test]
+fn version_typos_and_a_wrong_method_follow_claps_conventions() {
+    let out = Command::new(env!("CARGO_BIN_EXE_screwdriver"))
+        .arg("--version")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let version = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        version.trim(),
+        format!("screwdriver {}", env!("CARGO_PKG_VERSION"))
+    );
+    let (code, err) = screwdriver(&["experimnt"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("similar subcommand") && err.contains("'experiment'"),
+        "{err}"
+    );
+    let (code, err) = screwdriver(&["run", "--sed", "3"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("similar argument") && err.contains("'--seed'"),
+        "{err}"
+    );
+    let (code, err) = screwdriver(&["run", "--method", "lpds"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("invalid value 'lpds'") && err.contains("lp-ds"),
+        "{err}"
+    );
+}

@@ -29,6 +29,7 @@ use strum::VariantNames;
 #[derive(Parser, Debug)]
 #[command(
     name = "screwdriver",
+    version,
     about = "In-hand screwdriver turning: the paper's closed loop"
 )]
 struct Cli {

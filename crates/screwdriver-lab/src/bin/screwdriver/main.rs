@@ -220,7 +220,8 @@ pub struct RunArgs {
     /// Seed of the diffusion noise (default: the seed).
     #[arg(long)]
     pub noise_seed: Option<u64>,
-    /// The model directory (default: assets/model).
+    /// The model directory (default: the task's shipped model, assets/model or
+    /// assets/model-quarter-turn).
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Write the episode records (a JSON array) to this file.

@@ -443,3 +443,14 @@ fn primitive_areas() {
         }
     }
 }
+
+#[test]
+fn primitives_give_back_their_dimensions() {
+    let capsule = sdf_contact::Capsule::new(0.03, 0.01).unwrap();
+    assert_eq!((capsule.half_length(), capsule.radius()), (0.03, 0.01));
+    let cylinder = sdf_contact::Cylinder::new(0.05, 0.02).unwrap();
+    assert_eq!((cylinder.half_height(), cylinder.radius()), (0.05, 0.02));
+    let half = nalgebra::Vector3::new(0.01, 0.02, 0.03);
+    assert_eq!(sdf_contact::Cuboid::new(half).unwrap().half_extents(), half);
+    assert_eq!(sdf_contact::Sphere::new(0.04).unwrap().radius(), 0.04);
+}

@@ -25,6 +25,16 @@ impl Capsule {
         })
     }
 
+    /// Half the length of its segment along z, the hemispheres' centres at +-it (m).
+    pub fn half_length(&self) -> f64 {
+        self.half_length
+    }
+
+    /// The radius (m).
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
     /// Surface area (m^2): the side plus two hemispheres.
     pub fn area(&self) -> f64 {
         let tau = std::f64::consts::TAU;

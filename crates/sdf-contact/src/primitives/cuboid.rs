@@ -21,6 +21,11 @@ impl Cuboid {
         Ok(Self { half_extents })
     }
 
+    /// The half extents along x, y and z (m).
+    pub fn half_extents(&self) -> Vector3<f64> {
+        self.half_extents
+    }
+
     /// Face areas of the x, y and z face pairs (one face each, m^2).
     fn face_areas(&self) -> [f64; 3] {
         let h = self.half_extents;

@@ -63,6 +63,13 @@ impl AxisSweep {
     }
 }
 
+/// `rotation` about `pivot` (both in the frame the result acts in).
+pub(crate) fn about(pivot: Vector3<f64>, rotation: UnitQuaternion<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::identity())
+        * Isometry3::from_parts(Translation3::identity(), rotation)
+        * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
+}
+
 impl RegistrationPipeline {
     /// Tries rotations of the scan about the model's symmetry axis (and, with `flips`, upside
     /// down), refines each briefly and scores it by the truncated fit. The chosen pose first
@@ -97,11 +104,6 @@ impl RegistrationPipeline {
                 .try_normalize(1e-6)
                 .unwrap_or_else(|| sweep.axis.cross(&Vector3::y())),
         );
-        let about = |pivot: Vector3<f64>, rotation: UnitQuaternion<f64>| {
-            Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::identity())
-                * Isometry3::from_parts(Translation3::identity(), rotation)
-                * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
-        };
         let start_score = score(start);
         let mut best = (
             start_score * (1.0 - sweep.keep_margin.clamp(0.0, 1.0)),

@@ -20,8 +20,8 @@ pub struct FreeSpaceScore<'a> {
     depth: &'a DepthImage,
     intrinsics: Intrinsics,
     camera_from_world: Isometry3<f64>,
-    points: Vec<Point3<f64>>,
-    normals: Vec<Vector3<f64>>,
+    points: &'a [Point3<f64>],
+    normals: &'a [Vector3<f64>],
     tolerance: f64,
     weight: f64,
 }
@@ -37,7 +37,7 @@ impl<'a> FreeSpaceScore<'a> {
         depth: &'a DepthImage,
         intrinsics: Intrinsics,
         world_from_camera: &Isometry3<f64>,
-        model: &PointCloud,
+        model: &'a PointCloud,
         tolerance: f64,
         weight: f64,
     ) -> Result<Self> {
@@ -51,14 +51,17 @@ impl<'a> FreeSpaceScore<'a> {
                 depth.height
             )));
         }
-        let normals = model.normals.clone().ok_or(PerceptionError::InvalidInput(
-            "free-space score: the model cloud needs normals".into(),
-        ))?;
+        let normals = model
+            .normals
+            .as_deref()
+            .ok_or(PerceptionError::InvalidInput(
+                "free-space score: the model cloud needs normals".into(),
+            ))?;
         Ok(Self {
             depth,
             intrinsics,
             camera_from_world: world_from_camera.inverse(),
-            points: model.points.clone(),
+            points: &model.points,
             normals,
             tolerance,
             weight,
@@ -71,7 +74,7 @@ impl<'a> FreeSpaceScore<'a> {
         let camera_from_object = self.camera_from_world * world_from_object;
         let (w, h) = (self.depth.width as f64, self.depth.height as f64);
         let (mut facing, mut through) = (0, 0);
-        for (p, n) in self.points.iter().zip(&self.normals) {
+        for (p, n) in self.points.iter().zip(self.normals) {
             let pc = camera_from_object * p;
             if pc.z <= 0.0 || (camera_from_object.rotation * n).dot(&pc.coords) >= 0.0 {
                 continue;
@@ -89,9 +92,7 @@ impl<'a> FreeSpaceScore<'a> {
         }
         (facing, through)
     }
-}
 
-impl FreeSpaceScore<'_> {
     /// The nearest observed depth in the 3 x 3 pixels around (u, v): a point counts as seen
     /// through only if its neighbours saw past it too, so the rounding of a silhouette's
     /// pixels does not count against a pose. `None` if none of them has a return.

@@ -2,9 +2,9 @@
 //! and ranked by a fine-scale residual plus any caller's evidence (beyond the paper: a
 //! near-symmetric object's pose about its axis rests on a few points of a small feature).
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Point3, UnitQuaternion};
 
-use crate::axis_sweep::AxisSweep;
+use crate::axis_sweep::{about, AxisSweep};
 use crate::error::{PerceptionError, Result};
 use crate::nearest_grid::NearestPoint;
 
@@ -180,13 +180,10 @@ pub(crate) fn distinct(
 /// The k-th turn of the sweep's exact symmetry about its axis (model frame).
 fn symmetry_turn(sweep: &AxisSweep, k: u32) -> Isometry3<f64> {
     let angle = std::f64::consts::TAU * f64::from(k) / f64::from(sweep.symmetry_order.max(1));
-    let pivot = sweep.point.coords;
-    Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::identity())
-        * Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&sweep.axis, angle),
-        )
-        * Isometry3::from_parts(Translation3::from(-pivot), UnitQuaternion::identity())
+    about(
+        sweep.point.coords,
+        UnitQuaternion::from_axis_angle(&sweep.axis, angle),
+    )
 }
 
 /// The fine residual of `source` (scan frame) under `model_from_scan`: the mean of

@@ -379,13 +379,8 @@ impl RegistrationPipeline {
     }
 
     /// Without a prior: a short point-to-point run from RANSAC's best and from each
-    /// runner-up, one per core, scored by the truncated fit; best first (the first lowest
-    /// wins a tie).
-    fn best_hypotheses(
-        &self,
-        down: &PointCloud,
-        start: &GlobalStart,
-    ) -> Result<Vec<Isometry3<f64>>> {
+    /// runner-up, one per core, scored by the truncated fit; the first lowest wins.
+    fn best_hypothesis(&self, down: &PointCloud, start: &GlobalStart) -> Result<Isometry3<f64>> {
         let cfg = &self.config;
         let short = IcpConfig {
             max_iterations: SHORT_COARSE.min(cfg.coarse.max_iterations),
@@ -395,7 +390,7 @@ impl RegistrationPipeline {
         let hypotheses: Vec<&Isometry3<f64>> = std::iter::once(&start.init)
             .chain(&start.alternatives)
             .collect();
-        let mut runs: Vec<(f64, Isometry3<f64>)> = hypotheses
+        let runs: Vec<(f64, Isometry3<f64>)> = hypotheses
             .par_iter()
             .map(|hypothesis| {
                 let run = icp(
@@ -409,9 +404,13 @@ impl RegistrationPipeline {
                 Ok((s, run.transform))
             })
             .collect::<Result<_>>()?;
-        // A stable sort: the first of equal scores stays first.
-        runs.sort_by(|a, b| a.0.total_cmp(&b.0));
-        Ok(runs.into_iter().map(|(_, t)| t).collect())
+        let (mut best, mut pose) = (f64::INFINITY, start.init);
+        for (s, t) in runs {
+            if s < best {
+                (best, pose) = (s, t);
+            }
+        }
+        Ok(pose)
     }
 
     /// Point-to-point then point-to-plane ICP from `start_pose` (Eq. 10), then the axis sweep
@@ -500,17 +499,16 @@ impl PoseEstimator for RegistrationPipeline {
         let prior_model_from_scan = prior.map(|p| p.inverse());
         let global = self.global_start(&down, prior_model_from_scan, &mut times)?;
         let t = Instant::now();
-        let starts = if prior_model_from_scan.is_none() && !global.alternatives.is_empty() {
-            self.best_hypotheses(&down, &global)?
+        let start_pose = if prior_model_from_scan.is_none() && !global.alternatives.is_empty() {
+            self.best_hypothesis(&down, &global)?
         } else {
-            vec![global.init]
+            global.init
         };
         times.icp_coarse_ms = ms(t);
-        let start_pose = starts.first().copied().unwrap_or(global.init);
         let (fine, swept) = self.refine(&down, &start_pose, &mut times)?;
         // The sweep's candidates, then the prior. Global registration's runners-up already lost
-        // to the start on the truncated fit of their short runs; ranked again at the fine scale,
-        // a runner-up of a model with inward normals passed as Ok 8 mm off.
+        // to the start on the truncated fit of their short runs, and ranking them again found
+        // no first frame more on validation (docs/notes/2026-12-22-never-the-wrong-branch.md).
         let candidates: Vec<Isometry3<f64>> =
             swept.into_iter().chain(prior_model_from_scan).collect();
         let t = Instant::now();

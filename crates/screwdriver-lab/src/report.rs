@@ -270,32 +270,28 @@ fn pose_errors(trials: &[TrialRecord]) -> PoseErrors {
     let yaw: Vec<f64> = steps.iter().map(|s| s.yaw_error.abs()).collect();
     let p95 = percentile_95(&yaw);
     let over = |e: f64| e.abs().to_degrees() > WRONG_BRANCH_DEG;
-    let first_over = |t: &TrialRecord| {
-        t.episodes
-            .iter()
-            .filter(|e| !reads_ground_truth(&e.method))
-            .filter(|e| e.steps.first().is_some_and(|s| over(s.yaw_error)))
-            .count()
-    };
-    let perceiving: Vec<&TrialRecord> = trials
+    // Per trial with a perception method, its episodes whose first frame is over.
+    let first_over: Vec<(usize, usize)> = trials
         .iter()
-        .filter(|t| t.episodes.iter().any(|e| !reads_ground_truth(&e.method)))
+        .map(|t| {
+            let perceiving = t.episodes.iter().filter(|e| !reads_ground_truth(&e.method));
+            let first_over = |e: &&screwdriver::EpisodeRecord| {
+                e.steps.first().is_some_and(|s| over(s.yaw_error))
+            };
+            (
+                perceiving.clone().count(),
+                perceiving.filter(first_over).count(),
+            )
+        })
+        .filter(|(episodes, _)| *episodes > 0)
         .collect();
     PoseErrors {
         yaw_over_share: yaw.iter().filter(|e| over(**e)).count() as f64 / yaw.len().max(1) as f64,
-        episodes: perceiving
-            .iter()
-            .map(|t| {
-                t.episodes
-                    .iter()
-                    .filter(|e| !reads_ground_truth(&e.method))
-                    .count()
-            })
-            .sum(),
-        first_frames_over: perceiving.iter().map(|t| first_over(t)).sum(),
+        episodes: first_over.iter().map(|(episodes, _)| episodes).sum(),
+        first_frames_over: first_over.iter().map(|(_, over)| over).sum(),
         trials_first_frame_over: (
-            perceiving.iter().filter(|t| first_over(t) > 0).count(),
-            perceiving.len(),
+            first_over.iter().filter(|(_, over)| *over > 0).count(),
+            first_over.len(),
         ),
         steps: steps.len(),
         roll_deg: deg(steps

@@ -244,14 +244,16 @@ impl PoseTracker {
         let (depth, seg) = self.camera.render(&world.render_primitives());
         let render_ms = t.elapsed().as_secs_f64() * 1e3;
         let t = Instant::now();
-        let cloud = self.segmented_cloud(&depth, &seg)?;
-        let cloud_centroid = cloud.centroid()?;
         let depth = perception_depth(&depth);
+        let cloud = self.screwdriver_cloud(&depth, &seg)?;
+        let cloud_centroid = cloud.centroid()?;
+        // The model is borrowed through the shared registration, not copied each frame.
+        let registration = Arc::clone(&self.registration);
         let free_space = FreeSpaceScore::new(
             &depth,
             self.intrinsics,
             self.camera.world_from_camera(),
-            &self.registration.model,
+            &registration.model,
             FREE_SPACE_TOLERANCE,
             FREE_SPACE_WEIGHT,
         )?;
@@ -273,7 +275,15 @@ impl PoseTracker {
         depth: &hand_sim::DepthImage,
         seg: &hand_sim::SegmentationImage,
     ) -> Result<PointCloud> {
-        let depth = perception_depth(depth);
+        self.screwdriver_cloud(&perception_depth(depth), seg)
+    }
+
+    /// [`PoseTracker::segmented_cloud`] from a depth image already in perception's form.
+    fn screwdriver_cloud(
+        &self,
+        depth: &DepthImage,
+        seg: &hand_sim::SegmentationImage,
+    ) -> Result<PointCloud> {
         let seg = SegmentationImage {
             width: seg.width,
             height: seg.height,
@@ -284,7 +294,7 @@ impl PoseTracker {
             ..DepthMask::default()
         };
         Ok(depth_to_cloud(
-            &depth,
+            depth,
             Some(&seg),
             &self.intrinsics,
             self.camera.world_from_camera(),
@@ -358,8 +368,8 @@ pub const FREE_SPACE_TOLERANCE: f64 = 0.01;
 /// on the first frames of validation seeds: docs/notes/2026-12-22-never-the-wrong-branch.md).
 pub const FREE_SPACE_WEIGHT: f64 = 3.0;
 
-/// Hypotheses the first frame keeps (default 6: of the sweep's candidates and global
-/// registration's; 4 missed the true branch on validation first frames).
+/// Hypotheses the first frame keeps, its own and the sweep's candidates (default 6, chosen on
+/// the first frames of validation seeds: docs/notes/2026-12-22-never-the-wrong-branch.md).
 pub const FIRST_FRAME_HYPOTHESES: usize = 6;
 
 /// How far the handle turned about its axis between two frames, as the fingertips tell it

@@ -8,8 +8,9 @@
 //!   q in R^16 = index, middle, thumb joints (Allegro 0-3, 4-7, 12-15), then the screwdriver's
 //!   roll, pitch, yaw and cap ([`TaskLayout`]); fingertip positions and 3 x 16 Jacobians.
 //!
-//! First use: load the hand and the screwdriver from their URDFs (the repository's `assets/`
-//! folder; see [`HandScrewdriverModel::default_assets_dir`]) and ask where the fingertips are.
+//! First use: load the hand and the screwdriver from their URDFs (this package's `assets/`,
+//! or the directory in `HAND_SIM_ASSETS`; see [`HandScrewdriverModel::default_assets_dir`];
+//! [`HandScrewdriverModel::reference`] needs no file) and ask where the fingertips are.
 //!
 //! ```
 //! use hand_sim::{HandScrewdriverModel, Finger};
@@ -85,7 +86,7 @@ pub use error::{HandSimError, Result};
 pub use model::forward_kinematics::LinkPoses;
 pub use model::hand_screwdriver::{
     Finger, HandScrewdriverModel, Mounting, SceneKinematics, TaskJacobian, TaskLayout,
-    HAND_TASK_DOF, TASK_DOF,
+    ALLEGRO_RIGHT_URDF, ASSETS_ENV, HAND_TASK_DOF, SCREWDRIVER_URDF, TASK_DOF,
 };
 pub use model::inverse_kinematics::{IkConfig, IkResult};
 pub use model::robot_model::{

@@ -150,3 +150,29 @@ fn clamping_reports_what_it_clamped() {
     assert_eq!(q[9], -0.105);
     assert_eq!(q[TaskLayout::YAW], 100.0);
 }
+
+#[test]
+fn the_embedded_reference_is_the_packaged_urdfs() {
+    let packaged = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets");
+    let from_files = HandScrewdriverModel::load(&packaged).expect("the package's assets load");
+    let embedded = HandScrewdriverModel::reference().expect("the embedded URDFs load");
+    let q = HandScrewdriverModel::default_task_q();
+    let (a, b) = (
+        from_files.kinematics(&q).unwrap(),
+        embedded.kinematics(&q).unwrap(),
+    );
+    for (tip_a, tip_b) in from_files
+        .fingertip_positions(&a)
+        .iter()
+        .zip(embedded.fingertip_positions(&b))
+    {
+        assert_eq!(
+            tip_a, &tip_b,
+            "the same fingertip from the file and the embedded text"
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(packaged.join("allegro_right.urdf")).unwrap(),
+        hand_sim::ALLEGRO_RIGHT_URDF
+    );
+}

@@ -116,8 +116,7 @@ proptest! {
 
     #[test]
     fn a_mutated_hand_never_panics(edits in proptest::collection::vec((any::<usize>(), any::<u8>(), 0..3u8), 1..8)) {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/allegro_right.urdf");
-        let mut bytes = std::fs::read(path).unwrap();
+        let mut bytes = hand_sim::ALLEGRO_RIGHT_URDF.as_bytes().to_vec();
         for (at, byte, kind) in edits {
             let at = at % (bytes.len() + 1);
             match kind {

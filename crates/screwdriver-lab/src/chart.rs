@@ -9,7 +9,7 @@ use screwdriver::{write_atomically, Result, TaskError};
 
 /// The figures' font, DejaVu Sans (assets/fonts/, its licence beside it), embedded so that no
 /// system font library is needed.
-const FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 /// The family name the figures ask plotters for.
 pub(crate) const FAMILY: &str = "sans-serif";
 

@@ -87,6 +87,17 @@ fn an_unknown_engine_is_refused_naming_the_engines() {
     }
 }
 
+#[test]
+fn an_assets_directory_without_the_urdfs_is_refused_naming_the_file() {
+    let empty = temp_dir("no-urdfs");
+    std::fs::create_dir_all(&empty).unwrap();
+    for command in ["run", "compare", "demos"] {
+        let (code, err) = screwdriver(&[command, "--assets", empty.to_str().unwrap()]);
+        assert_ne!(code, Some(0), "{command}");
+        assert!(err.contains("allegro_right.urdf") && err.contains("missing"), "{command}: {err}");
+    }
+}
+
 /// In a build without the `mujoco` feature, `--engine mujoco` says how to build with it.
 #[cfg(not(feature = "mujoco"))]
 #[test]

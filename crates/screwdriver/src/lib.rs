@@ -116,9 +116,23 @@ pub use task_world::{canonical_state, half_turn_shift, TaskAssets};
 pub use training::{dataset, task_model_config, train_model};
 pub use turn_goal::TurnGoal;
 
-/// The shipped model's directory for `task`: `assets/model` (the paper's turn, no context)
-/// or `assets/model-quarter-turn` (conditioned on the stage, for both quarter-turn
-/// schedules) under [`TaskAssets::default_dir`].
+/// The environment variable that overrides [`models_dir`]: `SCREWDRIVER_MODELS`.
+pub const MODELS_ENV: &str = "SCREWDRIVER_MODELS";
+
+/// The directory of the shipped models (`model/`, `model-quarter-turn/` and, in a checkout
+/// of the repository, `model-mujoco/`): the directory in [`MODELS_ENV`] if it is set and not
+/// empty, else this package's own `assets/` (packaged with the crate). A program's `--model`
+/// flag comes before both.
+pub fn models_dir() -> std::path::PathBuf {
+    match std::env::var_os(MODELS_ENV) {
+        Some(dir) if !dir.is_empty() => std::path::PathBuf::from(dir),
+        _ => std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"),
+    }
+}
+
+/// The shipped model's directory for `task`: `model` (the paper's turn, no context) or
+/// `model-quarter-turn` (conditioned on the stage, for both quarter-turn schedules) under
+/// [`models_dir`].
 pub fn task_model_dir(task: Task) -> std::path::PathBuf {
-    TaskAssets::default_dir().join(task.spec().model_dir)
+    models_dir().join(task.spec().model_dir)
 }

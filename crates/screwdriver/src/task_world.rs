@@ -1,4 +1,4 @@
-//! Everything one episode needs, loaded once from `assets/`: the hand + screwdriver model, its
+//! Everything one episode needs, loaded once from hand-sim's assets: the hand + screwdriver model, its
 //! SDF composite (from the same URDF), and the simulator's configuration.
 
 use std::path::{Path, PathBuf};
@@ -37,7 +37,9 @@ pub struct TaskAssets {
 }
 
 impl TaskAssets {
-    /// The workspace's `assets/` directory.
+    /// Where the URDFs are read from by default: hand-sim's
+    /// [`HandScrewdriverModel::default_assets_dir`] (the directory in `HAND_SIM_ASSETS`, else
+    /// hand-sim's packaged `assets/`).
     pub fn default_dir() -> PathBuf {
         HandScrewdriverModel::default_assets_dir()
     }

@@ -13,6 +13,17 @@ pub const TASK_DOF: usize = 16;
 /// Number of actuated hand joints in q (index, middle, thumb).
 pub const HAND_TASK_DOF: usize = 12;
 
+/// The environment variable that overrides [`HandScrewdriverModel::default_assets_dir`].
+pub const ASSETS_ENV: &str = "HAND_SIM_ASSETS";
+
+/// The reference Allegro hand's URDF (right hand, 16 joints), embedded from this package's
+/// `assets/allegro_right.urdf` (written by `assets/tools/generate_urdfs.py`).
+pub const ALLEGRO_RIGHT_URDF: &str = include_str!("../../assets/allegro_right.urdf");
+
+/// The reference screwdriver's URDF (roll, pitch and yaw about its tip, and the cap),
+/// embedded from this package's `assets/screwdriver.urdf`.
+pub const SCREWDRIVER_URDF: &str = include_str!("../../assets/screwdriver.urdf");
+
 /// A 3 x 16 Jacobian in the task's q.
 pub type TaskJacobian = SMatrix<f64, 3, TASK_DOF>;
 
@@ -151,13 +162,24 @@ impl HandScrewdriverModel {
         Self::new(hand, screwdriver, Mounting::default())
     }
 
-    /// The workspace's `assets/` directory (for tests, examples and the default program):
-    /// `allegro_right.urdf` and `screwdriver.urdf`. The URDFs do not travel with the crate: a
-    /// hand-sim from crates.io resolves this path inside its own unpacked source, where there is
-    /// no `assets/`, so pass [`HandScrewdriverModel::load`] the folder of a checkout of the
-    /// repository's `assets/` (or of your own URDFs with the same joint and link names).
+    /// The reference hand and screwdriver from the URDFs embedded in this crate
+    /// ([`ALLEGRO_RIGHT_URDF`], [`SCREWDRIVER_URDF`]), reference mounting. Needs no file.
+    pub fn reference() -> Result<Self> {
+        let hand = RobotModel::from_urdf_str("embedded allegro_right.urdf", ALLEGRO_RIGHT_URDF)?;
+        let screwdriver = RobotModel::from_urdf_str("embedded screwdriver.urdf", SCREWDRIVER_URDF)?;
+        Self::new(hand, screwdriver, Mounting::default())
+    }
+
+    /// Where [`HandScrewdriverModel::load`] finds `allegro_right.urdf` and
+    /// `screwdriver.urdf` by default: the directory named by the environment variable
+    /// [`ASSETS_ENV`] (`HAND_SIM_ASSETS`) if it is set and not empty, else this package's own
+    /// `assets/` (which is packaged with the crate, so a copy from crates.io has it too).
+    /// A program's flag, where it has one, comes before both.
     pub fn default_assets_dir() -> std::path::PathBuf {
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
+        match std::env::var_os(ASSETS_ENV) {
+            Some(dir) if !dir.is_empty() => std::path::PathBuf::from(dir),
+            _ => Path::new(env!("CARGO_MANIFEST_DIR")).join("assets"),
+        }
     }
 
     /// Combines two loaded models; fails if a joint or link the task needs is missing.

@@ -43,7 +43,7 @@ pub fn compare(args: &CompareArgs) -> anyhow::Result<()> {
     if args.lp_gravity {
         loop_config.lp_ds.gravity = Some(GravityModel::default());
     }
-    let setup = Setup::load(None, planner, loop_config, args.engine.engine)?;
+    let setup = Setup::load(None, planner, loop_config, &args.engine)?;
     let start = Instant::now();
     let indices: Vec<usize> = (0..args.trials).collect();
     let jobs = rayon::current_num_threads();
@@ -103,7 +103,7 @@ pub fn experiment(args: &ExperimentArgs) -> anyhow::Result<()> {
         args.model.as_deref(),
         args.execution.planner(PlannerConfig::default()),
         experiment_loop(args)?,
-        args.engine.engine,
+        &args.engine,
     )?;
     let closed_loop = setup.closed_loop();
     let (trials, out) = (config.trials, config.out.clone());

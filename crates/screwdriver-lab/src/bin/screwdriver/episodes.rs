@@ -23,7 +23,7 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
         args.model.as_deref(),
         args.execution.planner(PlannerConfig::default()),
         loop_config,
-        args.engine.engine,
+        &args.engine,
     )?;
     let closed_loop = setup.closed_loop();
     // What is refused is refused before anything is written: a build without rerun, a

@@ -199,13 +199,28 @@ impl TurnGoalFlag {
     }
 }
 
-/// `--engine`, shared by the commands that run episodes.
-#[derive(clap::Args, Debug, Clone, Copy)]
+/// `--engine` and `--assets`, the world of the commands that run episodes.
+#[derive(clap::Args, Debug, Clone)]
 pub struct EngineFlag {
     /// The physics engine: rapier, or mujoco (a build with `--features mujoco`, after
     /// `eval "$(crates/hand-sim/tools/fetch_mujoco.sh)"`).
     #[arg(long, default_value = "rapier", value_parser = named::<Engine>())]
     pub engine: Engine,
+    /// The directory of allegro_right.urdf and screwdriver.urdf (default: $HAND_SIM_ASSETS,
+    /// else hand-sim's own assets/).
+    #[arg(long, value_name = "DIR")]
+    pub assets: Option<PathBuf>,
+}
+
+impl EngineFlag {
+    /// The task's assets from `--assets` (or hand-sim's default search), on `--engine`.
+    pub fn load_assets(&self) -> anyhow::Result<screwdriver::TaskAssets> {
+        let dir = self
+            .assets
+            .clone()
+            .unwrap_or_else(screwdriver::TaskAssets::default_dir);
+        Ok(screwdriver::TaskAssets::load(&dir)?.with_engine(self.engine)?)
+    }
 }
 
 /// `screwdriver run`.
@@ -220,8 +235,9 @@ pub struct RunArgs {
     /// Seed of the diffusion noise (default: the seed).
     #[arg(long)]
     pub noise_seed: Option<u64>,
-    /// The model directory (default: the task's shipped model, assets/model or
-    /// assets/model-quarter-turn).
+    /// The model directory (default: the task's shipped model, model/ or
+    /// model-quarter-turn/ under $SCREWDRIVER_MODELS, else under the screwdriver crate's
+    /// assets/).
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Write the episode records (a JSON array) to this file.
@@ -312,8 +328,9 @@ pub struct ExperimentArgs {
     /// The same for the upright method alone (mm; default: --press-depth-mm).
     #[arg(long)]
     pub upright_press_depth_mm: Option<f64>,
-    /// The model directory (default: the task's shipped model, assets/model or
-    /// assets/model-quarter-turn).
+    /// The model directory (default: the task's shipped model, model/ or
+    /// model-quarter-turn/ under $SCREWDRIVER_MODELS, else under the screwdriver crate's
+    /// assets/).
     #[arg(long)]
     pub model: Option<PathBuf>,
     #[command(flatten)]
@@ -368,7 +385,8 @@ pub struct TrainArgs {
     pub demos: Vec<PathBuf>,
     #[command(flatten)]
     pub task: TaskFlag,
-    /// Output directory (default: the task's, assets/model or assets/model-quarter-turn).
+    /// Output directory (default: the task's shipped model's, model/ or model-quarter-turn/
+    /// under $SCREWDRIVER_MODELS, else under the screwdriver crate's assets/).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Optimiser steps (default 8000).

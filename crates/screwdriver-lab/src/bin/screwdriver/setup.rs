@@ -5,8 +5,10 @@ use std::path::Path;
 
 use anyhow::Context;
 use screwdriver::{
-    task_model_dir, ClosedLoop, DiffusionPlanner, Engine, LoopConfig, PlannerConfig, TaskAssets,
+    task_model_dir, ClosedLoop, DiffusionPlanner, LoopConfig, PlannerConfig, TaskAssets,
 };
+
+use crate::EngineFlag;
 
 /// The assets, the planner and the loop's settings.
 pub struct Setup {
@@ -19,16 +21,16 @@ pub struct Setup {
 }
 
 impl Setup {
-    /// Loads the assets with worlds on `engine` and the model in `model_dir` (None: the
+    /// Loads the assets of `world` (`--assets`, `--engine`) and the model in `model_dir` (None: the
     /// loop's task's shipped model, [`task_model_dir`]); errors name the file, a model whose
     /// context width is not the task's is refused, and so is an engine this build lacks.
     pub fn load(
         model_dir: Option<&Path>,
         planner: PlannerConfig,
         loop_config: LoopConfig,
-        engine: Engine,
+        world: &EngineFlag,
     ) -> anyhow::Result<Self> {
-        let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(engine)?;
+        let assets = world.load_assets()?;
         let task = loop_config.task;
         let model_dir = model_dir.map_or_else(|| task_model_dir(task), Path::to_path_buf);
         let planner = DiffusionPlanner::load_for(&model_dir, planner, task)

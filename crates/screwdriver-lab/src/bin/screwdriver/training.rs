@@ -8,7 +8,6 @@ use anyhow::{bail, Context};
 use diffusion_traj::TrainConfig;
 use screwdriver::{
     collect_demos, median, task_model_config, task_model_dir, train_model, DemoFile, LoopConfig,
-    TaskAssets,
 };
 
 use crate::{mean, DemosArgs, TrainArgs};
@@ -18,7 +17,7 @@ pub fn demos(args: &DemosArgs) -> anyhow::Result<()> {
     let (episodes, seed, out) = (args.episodes, args.seed, &args.out);
     screwdriver::demo_seeds(episodes, seed)?;
     screwdriver::check_writable(out).with_context(|| format!("--out {}", out.display()))?;
-    let assets = TaskAssets::load(&TaskAssets::default_dir())?.with_engine(args.engine.engine)?;
+    let assets = args.engine.load_assets()?;
     let config = args.turn_goal.apply(LoopConfig {
         ..LoopConfig::for_task(args.task.task)
     });

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Writes assets/allegro_right.urdf and assets/screwdriver.urdf from the published
-dimensions gathered in shared/REFERENCE.md. Run from the repository root:
-    python3 assets/tools/generate_urdfs.py
+"""Writes hand-sim's assets/allegro_right.urdf and assets/screwdriver.urdf from the
+published dimensions gathered in shared/REFERENCE.md. Run from the repository root:
+    python3 crates/hand-sim/assets/tools/generate_urdfs.py
 The URDFs are committed; this script documents where every number comes from."""
 import math
 import os

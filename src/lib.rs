@@ -18,6 +18,10 @@
 //! The repository's top-level `examples/` show how the libraries fit together
 //! (`cargo run --release --example closed_loop`).
 
+/// The nalgebra every library's API is written in (points, vectors, poses), whichever
+/// features are on.
+pub use nalgebra;
+
 #[cfg(feature = "diffusion")]
 pub use diffusion_traj as diffusion;
 #[cfg(feature = "ds")]

@@ -33,8 +33,44 @@ pub struct TrajectoryDataset {
     pub samples: Vec<TrajectorySample>,
 }
 
+/// The shape of a [`TrajectoryDataset`]'s samples, each count named.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrajectoryShape {
+    /// Steps per trajectory (at least 1).
+    pub horizon: usize,
+    /// Values per step (at least 1).
+    pub dim: usize,
+    /// Leading values of step 0 given at sampling time (at most `dim`; 0 for none).
+    pub condition_dim: usize,
+    /// Length of the context vectors (0 for none).
+    pub context_dim: usize,
+}
+
 impl TrajectoryDataset {
-    /// `Err` on an empty set, mixed shapes, non-finite values or condition_dim > dim.
+    /// [`TrajectoryDataset::new`] with the counts named in `shape`.
+    pub fn from_shape(shape: TrajectoryShape, samples: Vec<TrajectorySample>) -> Result<Self> {
+        let TrajectoryShape {
+            horizon,
+            dim,
+            condition_dim,
+            context_dim,
+        } = shape;
+        Self::new(horizon, dim, condition_dim, context_dim, samples)
+    }
+
+    /// The shape of this dataset's samples.
+    pub fn shape(&self) -> TrajectoryShape {
+        TrajectoryShape {
+            horizon: self.horizon,
+            dim: self.dim,
+            condition_dim: self.condition_dim,
+            context_dim: self.context_dim,
+        }
+    }
+
+    /// `Err` on an empty set, mixed shapes, non-finite values or condition_dim > dim. The
+    /// counts in order: horizon, dim, condition_dim, context_dim
+    /// ([`TrajectoryDataset::from_shape`] names them).
     pub fn new(
         horizon: usize,
         dim: usize,

@@ -64,7 +64,7 @@ mod training;
 mod unet;
 
 pub use config::{Metadata, ModelConfig, Sampler, TrainConfig, TrainSummary, FORMAT_VERSION};
-pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample, MIN_STD};
+pub use dataset::{Normalizer, TrajectoryDataset, TrajectorySample, TrajectoryShape, MIN_STD};
 pub use denoiser::{Denoiser, MlpConfig, MlpDenoiser};
 pub use error::{DiffusionError, Result};
 pub use model::DiffusionModel;
@@ -72,3 +72,8 @@ pub use sampling::{SampleRequest, WarmStart};
 pub use schedule::{NoiseSchedule, ScheduleKind, MAX_DIFFUSION_STEPS};
 pub use training::TrainProgress;
 pub use unet::{UNetConfig, UNetDenoiser};
+
+/// The README's examples, compiled and run as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -37,3 +37,11 @@ pub use error::{DsError, Result};
 pub use integrator::{integrate, step, Scheme};
 pub use joint_step::{dls_joint_velocity, joint_limit_weights, weighted_dls_joint_velocity};
 pub use passive_ds::{joint_torque, pd_compliance, FingertipDs, PassiveDsConfig};
+
+/// The nalgebra this crate's API is written in (points, vectors, matrices).
+pub use nalgebra;
+
+/// The README's examples, compiled and run as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

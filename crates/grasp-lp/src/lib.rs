@@ -53,3 +53,11 @@ pub use grasp_matrix::{contact_block, grasp_matrix, wrench_rows};
 pub use margin_solver::MarginSolver;
 pub use quality::{GraspQuality, Quality};
 pub use solution::{GraspSolution, GraspStatus};
+
+/// The nalgebra this crate's API is written in (points, vectors, the grasp matrix).
+pub use nalgebra;
+
+/// The README's examples, compiled and run as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -102,3 +102,11 @@ pub use sim::simulator::{
     segment, EngineWarning, FingertipContact, InitialState, SimState, Simulator, StepReport,
     TargetReport, WorldStatus,
 };
+
+/// The nalgebra this crate's API is written in (points, poses, Jacobians).
+pub use nalgebra;
+
+/// The README's examples, compiled and run as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -146,3 +146,11 @@ pub use pose_blend::blend_poses;
 pub use radius_grid::{radius_neighbourhoods, Neighbourhoods};
 pub use ransac::{ransac, RansacConfig, RansacResult, RansacStatus};
 pub use voxel::voxel_downsample;
+
+/// The nalgebra this crate's API is written in (points, poses).
+pub use nalgebra;
+
+/// The README's examples, compiled and run as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

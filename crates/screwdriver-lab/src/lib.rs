@@ -38,3 +38,8 @@ pub use slip::{fingertip_slip, FingertipSlip};
 pub use trial_log::read_trials;
 pub use trial_record::TrialRecord;
 pub use video::EpisodeVideo;
+
+/// The README's examples, compiled as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -94,7 +94,10 @@ fn an_assets_directory_without_the_urdfs_is_refused_naming_the_file() {
     for command in ["run", "compare", "demos"] {
         let (code, err) = screwdriver(&[command, "--assets", empty.to_str().unwrap()]);
         assert_ne!(code, Some(0), "{command}");
-        assert!(err.contains("allegro_right.urdf") && err.contains("missing"), "{command}: {err}");
+        assert!(
+            err.contains("allegro_right.urdf") && err.contains("missing"),
+            "{command}: {err}"
+        );
     }
 }
 

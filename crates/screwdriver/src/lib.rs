@@ -136,3 +136,8 @@ pub fn models_dir() -> std::path::PathBuf {
 pub fn task_model_dir(task: Task) -> std::path::PathBuf {
     models_dir().join(task.spec().model_dir)
 }
+
+/// The README's examples, compiled as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

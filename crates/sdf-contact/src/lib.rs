@@ -98,10 +98,17 @@ pub use contact_projector::ContactProjector;
 pub use error::{Result, SdfError};
 pub use grid_sdf::GridSdf;
 pub use mesh_sdf::MeshSdf;
+/// The nalgebra this crate's API is written in (points, vectors, matrices).
+pub use nalgebra;
 pub use primitives::{Capsule, Cuboid, Cylinder, Primitive, Sphere};
 pub use projection::{Projection, ProjectionStatus};
 pub use projector_config::{ProjectionMethod, ProjectorConfig};
 pub use sampling::{sample_surface, SurfacePoint};
-pub use sdf::{Sdf, SdfFn, WorldSdf};
+pub use sdf::{Sdf, SdfFn, WorldSdf, PROJECT_POINT_ITERATIONS, PROJECT_POINT_TOLERANCE};
 pub use transformed::Transformed;
 pub use union::Union;
+
+/// The README's examples, compiled and run as doc-tests.
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;

@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
-use crate::error::{check_finite, Result};
+use crate::error::{check_finite, Result, SdfError};
 
 /// A signed distance field in its object's frame: metres, negative inside.
 ///
@@ -42,7 +42,40 @@ pub trait Sdf {
         check_finite("point", p.coords.as_slice())?;
         Ok(self.distance_and_gradient(p))
     }
+
+    /// The point of the surface nearest `p` (object frame, m): `p - d * grad d`, repeated
+    /// while the distance there exceeds [`PROJECT_POINT_TOLERANCE`] (1 um), at most
+    /// [`PROJECT_POINT_ITERATIONS`] (8) times. One step is exact for the primitives; fields
+    /// whose distance is only a bound (grids, unions near a crease) take the further steps.
+    /// `Err` if `p` is not finite or the gradient vanishes (`p` on the medial axis).
+    fn project_point(&self, p: &Point3<f64>) -> Result<Point3<f64>> {
+        check_finite("point", p.coords.as_slice())?;
+        let mut at = *p;
+        for _ in 0..PROJECT_POINT_ITERATIONS {
+            let (d, gradient) = self.distance_and_gradient(&at);
+            if d.abs() <= PROJECT_POINT_TOLERANCE {
+                break;
+            }
+            let squared = gradient.norm_squared();
+            if !(squared > f64::EPSILON) {
+                return Err(SdfError::InvalidParameter {
+                    name: "point's distance gradient norm",
+                    value: squared.sqrt(),
+                    reason:
+                        "the gradient vanishes there (the medial axis): no nearest surface point",
+                });
+            }
+            at -= gradient * (d / squared);
+        }
+        Ok(at)
+    }
 }
+
+/// The distance (m) under which [`Sdf::project_point`] stops: 1e-6.
+pub const PROJECT_POINT_TOLERANCE: f64 = 1e-6;
+
+/// The most steps [`Sdf::project_point`] takes: 8.
+pub const PROJECT_POINT_ITERATIONS: usize = 8;
 
 impl<S: Sdf + ?Sized> Sdf for Box<S> {
     fn distance(&self, p: &Point3<f64>) -> f64 {

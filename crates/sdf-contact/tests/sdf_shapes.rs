@@ -454,3 +454,39 @@ fn primitives_give_back_their_dimensions() {
     assert_eq!(sdf_contact::Cuboid::new(half).unwrap().half_extents(), half);
     assert_eq!(sdf_contact::Sphere::new(0.04).unwrap().radius(), 0.04);
 }
+
+#[test]
+fn project_point_lands_on_the_surface_and_refuses_the_medial_axis() {
+    let cylinder = Cylinder::new(0.05, 0.02).unwrap();
+    let on = cylinder
+        .project_point(&Point3::new(0.03, 0.0, 0.01))
+        .unwrap();
+    approx::assert_relative_eq!(on, Point3::new(0.02, 0.0, 0.01), epsilon = 1e-12);
+    let inside = cylinder
+        .project_point(&Point3::new(0.0, 0.015, -0.01))
+        .unwrap();
+    approx::assert_relative_eq!(inside, Point3::new(0.0, 0.02, -0.01), epsilon = 1e-12);
+    // A turned cuboid in the world: the projection is on its surface there.
+    let placed = WorldSdf::new(
+        Cuboid::new(Vector3::new(0.03, 0.02, 0.01)).unwrap(),
+        Isometry3::new(Vector3::new(0.1, 0.0, 0.05), Vector3::new(0.0, 0.0, 0.7)),
+    );
+    for p in [Point3::new(0.16, 0.02, 0.05), Point3::new(0.1, 0.0, 0.09)] {
+        let q = placed.project_point(&p).unwrap();
+        assert!(
+            placed.distance(&q).abs() <= sdf_contact::PROJECT_POINT_TOLERANCE,
+            "{p} -> {q}"
+        );
+    }
+    // A field whose gradient vanishes has no nearest surface point there; NaN is refused.
+    let flat = SdfFn(|_: &Point3<f64>| (0.01, Vector3::zeros()));
+    let err = flat
+        .project_point(&Point3::origin())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("gradient vanishes"), "{err}");
+    let sphere = Sphere::new(0.02).unwrap();
+    assert!(sphere
+        .project_point(&Point3::new(f64::NAN, 0.0, 0.0))
+        .is_err());
+}

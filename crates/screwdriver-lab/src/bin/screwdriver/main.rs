@@ -72,13 +72,13 @@ pub struct ExecutionFlag {
     /// plan, in (0, 1] (0.5: DDIM-16 runs its last 8 steps).
     #[arg(long, default_value_t = PlannerConfig::default().warm_strength, value_parser = warm_strength)]
     pub warm_strength: f64,
-    /// LP + DS's joint-target rate inside a step, in 1..=500 Hz (default 50; 500: the DS and
+    /// LP + DS's joint-target rate inside a step, in 1..=500 Hz (500: the DS and
     /// its joint step at the physics rate, one target per physics step). The DS is integrated
     /// at least 200 times a second whatever the rate.
     #[arg(long, default_value_t = LoopConfig::default().lp_ds.rate_hz, value_parser = ds_rate_hz)]
     pub ds_rate_hz: f64,
-    /// The plan cost's weights over every row, RAMP,TILT,SMOOTHNESS (each >= 0; 0,0,0, the
-    /// default: the paper's cost on the last row alone): the mean deviation from a steady yaw
+    /// The plan cost's weights over every row, RAMP,TILT,SMOOTHNESS (each >= 0; 0,0,0: the
+    /// paper's cost on the last row alone): the mean deviation from a steady yaw
     /// ramp to the goal, the mean tilt, the mean joint second difference.
     #[arg(long, default_value = "0,0,0", value_parser = row_weights)]
     pub plan_row_weights: RowCost,
@@ -302,13 +302,13 @@ pub struct ExperimentArgs {
     /// Comma-separated methods (the first being the reference), or all.
     #[arg(long, default_value = "baseline,projection,lp-ds", value_delimiter = ',', value_parser = method_name())]
     pub methods: Vec<String>,
-    /// Trials (default 120).
+    /// Trials.
     #[arg(long, default_value_t = 120)]
     pub trials: usize,
     /// Seed of trial 0 (trial i: seed + i).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Worker threads (default 2).
+    /// Worker threads.
     #[arg(long, default_value_t = 2)]
     pub jobs: usize,
     /// Output directory.
@@ -322,7 +322,7 @@ pub struct ExperimentArgs {
     #[arg(long)]
     pub shard: Option<Shard>,
     /// How far inside the screwdriver's surface the projection puts the fingertips (mm;
-    /// default 4, `PRESS_DEPTH`).
+    /// the task crate's `PRESS_DEPTH`).
     #[arg(long, default_value_t = 1e3 * screwdriver::PRESS_DEPTH)]
     pub press_depth_mm: f64,
     /// The same for the upright method alone (mm; default: --press-depth-mm).
@@ -358,14 +358,14 @@ pub struct ReportArgs {
 /// `screwdriver demos`.
 #[derive(clap::Args, Debug)]
 pub struct DemosArgs {
-    /// Episodes (default 1700: about 1,100 are kept, the expert stalls on the nub in a
-    /// third of the initial yaws).
+    /// Episodes (of the default's 1700 on the turn, about 1,100 are kept: the expert stalls
+    /// on the nub in a third of the initial yaws).
     #[arg(long, default_value_t = 1700)]
     pub episodes: usize,
     /// Seed of the first episode (episodes use seed, seed + 1, ...).
     #[arg(long, default_value_t = 1_000_000)]
     pub seed: u64,
-    /// Output file (default out/demos.json).
+    /// Output file.
     #[arg(long, default_value = "out/demos.json")]
     pub out: PathBuf,
     #[command(flatten)]
@@ -379,8 +379,7 @@ pub struct DemosArgs {
 /// `screwdriver train`.
 #[derive(clap::Args, Debug)]
 pub struct TrainArgs {
-    /// Demonstration files, comma-separated (default out/demos.json); their episodes are
-    /// trained on together.
+    /// Demonstration files, comma-separated; their episodes are trained on together.
     #[arg(long, default_value = "out/demos.json", value_delimiter = ',')]
     pub demos: Vec<PathBuf>,
     #[command(flatten)]
@@ -389,7 +388,7 @@ pub struct TrainArgs {
     /// under $SCREWDRIVER_MODELS, else under the screwdriver crate's assets/).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Optimiser steps (default 8000).
+    /// Optimiser steps.
     #[arg(long, default_value_t = 8000)]
     pub steps: usize,
     /// Seed of batches and noise.

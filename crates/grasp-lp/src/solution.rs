@@ -20,6 +20,19 @@ pub enum GraspStatus {
     NumericalError,
 }
 
+impl std::fmt::Display for GraspStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Solved => f.write_str("solved"),
+            Self::AlmostSolved => f.write_str("solved to reduced accuracy"),
+            Self::Infeasible => f.write_str("infeasible: no forces balance the wrench"),
+            Self::Unbounded => f.write_str("unbounded margin"),
+            Self::MaxIterations => f.write_str("stopped at the iteration or time limit"),
+            Self::NumericalError => f.write_str("numerical error"),
+        }
+    }
+}
+
 impl GraspStatus {
     pub(crate) fn from_clarabel(status: SolverStatus) -> Self {
         match status {

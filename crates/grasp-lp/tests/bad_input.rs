@@ -234,3 +234,9 @@ fn out_of_range_facets_friction_and_forces_are_refused_before_solving() {
         .unwrap();
     assert!(solution.status.is_solved(), "{:?}", solution.status);
 }
+
+#[test]
+fn statuses_say_how_the_solver_ended_in_words() {
+    assert_eq!(grasp_lp::GraspStatus::Solved.to_string(), "solved");
+    assert!(grasp_lp::GraspStatus::Infeasible.to_string().starts_with("infeasible"));
+}

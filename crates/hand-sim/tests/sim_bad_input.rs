@@ -142,3 +142,11 @@ fn nan_initial_state_is_an_error() {
     start.yaw = f64::NAN;
     assert!(w.reset(&start).is_err());
 }
+
+#[test]
+fn world_statuses_read_as_words() {
+    use hand_sim::{EngineWarning, WorldStatus};
+    assert_eq!(WorldStatus::Dropped.to_string(), "dropped");
+    let warned = WorldStatus::Warned(EngineWarning::ContactBufferFull).to_string();
+    assert!(warned.contains("engine warning") && warned.contains("contact buffer"), "{warned}");
+}

@@ -59,6 +59,15 @@ pub enum RansacStatus {
     TooFewInliers,
 }
 
+impl std::fmt::Display for RansacStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Success => f.write_str("success"),
+            Self::TooFewInliers => f.write_str("too few inliers"),
+        }
+    }
+}
+
 /// The best hypothesis, refined on its inliers.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RansacResult {

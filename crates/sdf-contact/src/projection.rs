@@ -15,6 +15,16 @@ pub enum ProjectionStatus {
     Stalled,
 }
 
+impl std::fmt::Display for ProjectionStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Converged => f.write_str("converged"),
+            Self::MaxIterations => f.write_str("stopped at the iteration cap"),
+            Self::Stalled => f.write_str("stalled: no step decreased the objective"),
+        }
+    }
+}
+
 /// The outcome of [`crate::ContactProjector::project`]: not converging is data, not an error.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Projection {

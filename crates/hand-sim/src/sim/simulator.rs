@@ -97,6 +97,18 @@ pub enum WorldStatus {
     Warned(EngineWarning),
 }
 
+impl std::fmt::Display for WorldStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Ok => f.write_str("ok"),
+            Self::Dropped => f.write_str("dropped"),
+            Self::LeftWorkspace => f.write_str("a body left the workspace"),
+            Self::Diverged => f.write_str("diverged (non-finite state)"),
+            Self::Warned(warning) => write!(f, "engine warning: {warning}"),
+        }
+    }
+}
+
 /// A warning raised by the physics engine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EngineWarning {
@@ -109,6 +121,19 @@ pub enum EngineWarning {
     ConstraintBufferFull,
     /// Any other engine warning (bad inertia, bad control).
     Other,
+}
+
+impl std::fmt::Display for EngineWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Unstable => f.write_str("unstable (MuJoCo reset its state)"),
+            Self::ContactBufferFull => f.write_str("contact buffer full (contacts dropped)"),
+            Self::ConstraintBufferFull => {
+                f.write_str("constraint buffer full (constraints dropped)")
+            }
+            Self::Other => f.write_str("other engine warning"),
+        }
+    }
 }
 
 impl WorldStatus {

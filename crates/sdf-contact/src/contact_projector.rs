@@ -74,9 +74,10 @@ impl ContactProjector {
         }
         if self.config.method == ProjectionMethod::GradientDescent
             && self.config.rates.len() != model.n_contacts()
+            && self.config.rates.len() != 1
         {
             return Err(SdfError::WrongShape {
-                what: "rates (one alpha_f per contact)",
+                what: "rates (one alpha_f per contact, or one for all)",
                 expected: (model.n_contacts(), 1),
                 got: (self.config.rates.len(), 1),
             });
@@ -94,7 +95,7 @@ impl ContactProjector {
         objective: &Objective<'_>,
     ) -> Result<Projection> {
         let cfg = &self.config;
-        let rates = DVector::from_column_slice(&cfg.rates);
+        let rates = DVector::from_fn(model.n_contacts(), |f, _| cfg.rate_of(f));
         let mut iteration = 0;
         loop {
             let eval = checked_evaluate(model, &q)?;

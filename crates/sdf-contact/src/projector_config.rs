@@ -23,8 +23,10 @@ pub struct ProjectorConfig {
     pub epsilon: f64,
     /// Iteration cap (default 200).
     pub max_iterations: usize,
-    /// Per-contact rate scales alpha_f of Eq. 14, one per contact (default [0.01, 0.05, 0.01]:
-    /// index, middle, thumb, the paper's). Gradient descent only.
+    /// Rate scales alpha_f of Eq. 14: one per contact, or a single one for every contact
+    /// (default [0.01, 0.05, 0.01]: index, middle, thumb, the paper's three fingers; for
+    /// another contact count give one per contact, or use [`ProjectorConfig::uniform_rate`]).
+    /// Gradient descent only.
     pub rates: Vec<f64>,
     /// Base step eta of Eq. 11 (rad^2 / m^2; default 1000): the step is
     /// -eta * sum_f alpha_f SDF_f grad_q SDF_f, followed by the proximal step of the object
@@ -62,6 +64,22 @@ impl Default for ProjectorConfig {
 }
 
 impl ProjectorConfig {
+    /// The default with one rate scale alpha for every contact, whatever their count.
+    pub fn uniform_rate(alpha: f64) -> Self {
+        Self {
+            rates: vec![alpha],
+            ..Self::default()
+        }
+    }
+
+    /// The rate scale of contact `f`: its own, or the single one shared by all.
+    pub(crate) fn rate_of(&self, f: usize) -> f64 {
+        match self.rates.as_slice() {
+            [alpha] => *alpha,
+            rates => rates.get(f).copied().unwrap_or(f64::NAN),
+        }
+    }
+
     /// The default with Levenberg-Marquardt.
     pub fn levenberg_marquardt() -> Self {
         Self {

@@ -193,3 +193,22 @@ fn not_converging_is_a_status_with_residuals() {
         assert!(p.residuals[1] > 0.05, "{p:?}");
     }
 }
+
+#[test]
+fn one_rate_serves_every_contact() {
+    let model = ThreeFingers::new();
+    let shared = ContactProjector::new(ProjectorConfig::uniform_rate(0.02)).unwrap();
+    let spelled = ContactProjector::new(ProjectorConfig {
+        rates: vec![0.02; 3],
+        ..ProjectorConfig::default()
+    })
+    .unwrap();
+    for q in model.random_starts(4, 11) {
+        let (a, b) = (
+            shared.project(&model, &q, None).unwrap(),
+            spelled.project(&model, &q, None).unwrap(),
+        );
+        assert_eq!(a.q, b.q, "one shared rate is that rate for each contact");
+        assert_eq!(a.status, b.status);
+    }
+}

@@ -238,5 +238,7 @@ fn out_of_range_facets_friction_and_forces_are_refused_before_solving() {
 #[test]
 fn statuses_say_how_the_solver_ended_in_words() {
     assert_eq!(grasp_lp::GraspStatus::Solved.to_string(), "solved");
-    assert!(grasp_lp::GraspStatus::Infeasible.to_string().starts_with("infeasible"));
+    assert!(grasp_lp::GraspStatus::Infeasible
+        .to_string()
+        .starts_with("infeasible"));
 }

@@ -148,5 +148,8 @@ fn world_statuses_read_as_words() {
     use hand_sim::{EngineWarning, WorldStatus};
     assert_eq!(WorldStatus::Dropped.to_string(), "dropped");
     let warned = WorldStatus::Warned(EngineWarning::ContactBufferFull).to_string();
-    assert!(warned.contains("engine warning") && warned.contains("contact buffer"), "{warned}");
+    assert!(
+        warned.contains("engine warning") && warned.contains("contact buffer"),
+        "{warned}"
+    );
 }

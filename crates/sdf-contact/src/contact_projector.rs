@@ -50,6 +50,9 @@ impl ContactProjector {
         match self.config.method {
             ProjectionMethod::GradientDescent => self.gradient_descent(model, q, &objective),
             ProjectionMethod::LevenbergMarquardt => self.levenberg_marquardt(model, q, &objective),
+            ProjectionMethod::BacktrackingGradientDescent => {
+                self.backtracking_descent(model, q, &objective)
+            }
         }
     }
 
@@ -72,7 +75,7 @@ impl ContactProjector {
             }
             check_finite(what, q.as_slice())?;
         }
-        if self.config.method == ProjectionMethod::GradientDescent
+        if self.config.method != ProjectionMethod::LevenbergMarquardt
             && self.config.rates.len() != model.n_contacts()
             && self.config.rates.len() != 1
         {
@@ -211,7 +214,7 @@ impl ContactProjector {
     }
 }
 
-fn finish(
+pub(crate) fn finish(
     q: DVector<f64>,
     residuals: DVector<f64>,
     iterations: usize,

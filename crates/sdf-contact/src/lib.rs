@@ -77,6 +77,7 @@
 //! # Ok(()) }
 //! ```
 
+mod backtracking_descent;
 mod coaxial;
 mod composite;
 mod contact_model;

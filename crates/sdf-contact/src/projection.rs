@@ -89,7 +89,12 @@ impl<'a> Objective<'a> {
     }
 
     pub fn cost(&self, q: &DVector<f64>, eval: &ContactEval) -> f64 {
-        let mut c = eval.distances.norm_squared() + self.lambda * self.object_drift(q).powi(2);
+        0.5 * eval.distances.norm_squared() + self.regulariser_cost(q)
+    }
+
+    /// The regularisers' part of the cost: lambda/2 drift^2 + mu/2 |q - q_prev|^2.
+    pub fn regulariser_cost(&self, q: &DVector<f64>) -> f64 {
+        let mut c = self.lambda * self.object_drift(q).powi(2);
         if let Some(prev) = self.q_prev {
             c += self.mu * (q - prev).norm_squared();
         }

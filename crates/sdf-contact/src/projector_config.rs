@@ -11,6 +11,11 @@ pub enum ProjectionMethod {
     GradientDescent,
     /// Damped Gauss-Newton on the same residuals (beyond the paper).
     LevenbergMarquardt,
+    /// Algorithm 1's direction with a backtracking step (beyond the paper): the step
+    /// halves until the rate-weighted objective decreases, so a `step_size` too large for
+    /// the problem does not oscillate. Uses `rates`, `step_size` and the regularisers as
+    /// gradient descent does.
+    BacktrackingGradientDescent,
 }
 
 /// Parameters of the contact projection. `Default` is the paper's setting (Section II-B).
@@ -26,11 +31,12 @@ pub struct ProjectorConfig {
     /// Rate scales alpha_f of Eq. 14: one per contact, or a single one for every contact
     /// (default [0.01, 0.05, 0.01]: index, middle, thumb, the paper's three fingers; for
     /// another contact count give one per contact, or use [`ProjectorConfig::uniform_rate`]).
-    /// Gradient descent only.
+    /// Gradient descent (both kinds) only.
     pub rates: Vec<f64>,
     /// Base step eta of Eq. 11 (rad^2 / m^2; default 1000): the step is
     /// -eta * sum_f alpha_f SDF_f grad_q SDF_f, followed by the proximal step of the object
-    /// and smoothness terms with the same eta. Gradient descent only.
+    /// and smoothness terms with the same eta (the backtracking descent's first try; it
+    /// halves from there). Gradient descent (both kinds) only.
     pub step_size: f64,
     /// lambda of Eq. 13: weight of the object's displacement |q_object - q_object,0|^2
     /// (m^2 of squared distance per rad^2; default 0.01, so 1 mm of residual weighs as much as
@@ -77,6 +83,14 @@ impl ProjectorConfig {
         match self.rates.as_slice() {
             [alpha] => *alpha,
             rates => rates.get(f).copied().unwrap_or(f64::NAN),
+        }
+    }
+
+    /// The default with the backtracking gradient descent.
+    pub fn backtracking() -> Self {
+        Self {
+            method: ProjectionMethod::BacktrackingGradientDescent,
+            ..Self::default()
         }
     }
 

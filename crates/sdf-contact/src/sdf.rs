@@ -57,7 +57,7 @@ pub trait Sdf {
                 break;
             }
             let squared = gradient.norm_squared();
-            if !(squared > f64::EPSILON) {
+            if squared.is_nan() || squared <= f64::EPSILON {
                 return Err(SdfError::InvalidParameter {
                     name: "point's distance gradient norm",
                     value: squared.sqrt(),

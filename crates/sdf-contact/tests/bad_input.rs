@@ -246,6 +246,11 @@ fn a_model_with_a_wrong_jacobian_or_nan_is_an_error() {
 
 #[test]
 fn projection_statuses_read_as_words() {
-    assert_eq!(sdf_contact::ProjectionStatus::Converged.to_string(), "converged");
-    assert!(sdf_contact::ProjectionStatus::Stalled.to_string().starts_with("stalled"));
+    assert_eq!(
+        sdf_contact::ProjectionStatus::Converged.to_string(),
+        "converged"
+    );
+    assert!(sdf_contact::ProjectionStatus::Stalled
+        .to_string()
+        .starts_with("stalled"));
 }

@@ -6,7 +6,9 @@ use common::ThreeFingers;
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha12Rng;
-use sdf_contact::{ContactModel, ContactProjector, ProjectionStatus, ProjectorConfig};
+use sdf_contact::{
+    ContactModel, ContactProjector, ProjectionMethod, ProjectionStatus, ProjectorConfig,
+};
 
 /// Bound on the object's drift (rad, l2 over roll, pitch, yaw, cap) stated for these starts.
 const DRIFT_BOUND: f64 = 0.01;
@@ -210,5 +212,88 @@ fn one_rate_serves_every_contact() {
         );
         assert_eq!(a.q, b.q, "one shared rate is that rate for each contact");
         assert_eq!(a.status, b.status);
+    }
+}
+
+/// One planar finger of two 40 mm links touching a cylinder that may slide along x (q[2]).
+struct PlanarFinger {
+    object: sdf_contact::Cylinder,
+    limits: Vec<(f64, f64)>,
+}
+
+impl ContactModel for PlanarFinger {
+    fn dim(&self) -> usize {
+        3
+    }
+    fn n_contacts(&self) -> usize {
+        1
+    }
+    fn object_dofs(&self) -> &[usize] {
+        &[2]
+    }
+    fn limits(&self) -> &[(f64, f64)] {
+        &self.limits
+    }
+    fn evaluate(&self, q: &DVector<f64>) -> sdf_contact::Result<sdf_contact::ContactEval> {
+        use nalgebra::{DMatrix, Point3, Vector3};
+        use sdf_contact::Sdf;
+        let (a, b) = (q[0], q[0] + q[1]);
+        let knuckle = Point3::new(0.04 * a.cos(), 0.04 * a.sin(), 0.0);
+        let tip = knuckle + Vector3::new(0.04 * b.cos(), 0.04 * b.sin(), 0.0);
+        let (d, n) = self
+            .object
+            .distance_and_gradient(&(tip - Vector3::new(q[2], 0.0, 0.0)));
+        let z = Vector3::z();
+        let row = [
+            n.dot(&z.cross(&tip.coords)),
+            n.dot(&z.cross(&(tip - knuckle))),
+            -n.x,
+        ];
+        let jacobian = DMatrix::from_row_slice(1, 3, &row);
+        Ok(sdf_contact::ContactEval {
+            distances: DVector::from_element(1, d),
+            jacobian,
+        })
+    }
+}
+
+#[test]
+fn backtracking_converges_where_a_fixed_step_too_large_oscillates() {
+    let finger = PlanarFinger {
+        object: sdf_contact::Cylinder::new(0.05, 0.02).unwrap(),
+        limits: vec![(-1.5, 1.5), (-1.5, 1.5), (f64::NEG_INFINITY, f64::INFINITY)],
+    };
+    let q0 = DVector::from_vec(vec![0.4, 0.3, 0.07]);
+    // A tolerance of 10 um and a hand-picked rate: the fixed step overshoots the surface.
+    for (rate, step_size) in [(1.0, 1e2), (1.0, 1e3), (10.0, 1e3)] {
+        let config = |method| ProjectorConfig {
+            method,
+            rates: vec![rate],
+            step_size,
+            epsilon: 1e-5,
+            ..ProjectorConfig::default()
+        };
+        let fixed = ContactProjector::new(config(ProjectionMethod::GradientDescent)).unwrap();
+        let fixed = fixed.project(&finger, &q0, None).unwrap();
+        assert_eq!(
+            fixed.status,
+            ProjectionStatus::MaxIterations,
+            "rate {rate}, step {step_size}"
+        );
+        let method = ProjectionMethod::BacktrackingGradientDescent;
+        let backtracking = ContactProjector::new(config(method)).unwrap();
+        let result = backtracking.project(&finger, &q0, None).unwrap();
+        assert!(
+            result.converged(),
+            "rate {rate}, step {step_size}: {}",
+            result.status
+        );
+        assert!(result.max_residual < 1e-5 && result.iterations < 100);
+    }
+    // On the paper's three fingers at the paper's settings it converges as Algorithm 1 does.
+    let model = ThreeFingers::new();
+    let paper = ContactProjector::new(ProjectorConfig::backtracking()).unwrap();
+    for q in model.random_starts(6, 6) {
+        assert!(paper.project(&model, &q, None).unwrap().converged());
     }
 }

@@ -118,6 +118,14 @@ impl DiffusionModel {
             secs: start.elapsed().as_secs_f64(),
             stopped_early: stopped,
         };
+        log::debug!(
+            "trained {} steps in {:.1} s: final loss {:.4}, best validation loss {:?}{}",
+            summary.steps,
+            summary.secs,
+            summary.final_loss,
+            summary.best_validation_loss,
+            if stopped { ", stopped early" } else { "" }
+        );
         self.meta.training = Some(summary.clone());
         Ok(summary)
     }

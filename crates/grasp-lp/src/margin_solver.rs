@@ -82,11 +82,15 @@ impl MarginSolver {
             .as_mut()
             .ok_or_else(|| GraspError::Solver("no solver".into()))?;
         pattern.solver.solve();
-        Ok(extract(
-            &pattern.solver,
-            grasp,
-            start.elapsed().as_secs_f64(),
-        ))
+        let solution = extract(&pattern.solver, grasp, start.elapsed().as_secs_f64());
+        if !solution.status.is_solved() {
+            log::debug!(
+                "grasp-margin LP over {} contacts: {}",
+                grasp.contacts.len(),
+                solution.status
+            );
+        }
+        Ok(solution)
     }
 
     fn settings(&self) -> Result<DefaultSettings<f64>> {

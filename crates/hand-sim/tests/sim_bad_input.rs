@@ -147,9 +147,7 @@ fn nan_initial_state_is_an_error() {
 fn world_statuses_read_as_words() {
     use hand_sim::{EngineWarning, WorldStatus};
     assert_eq!(WorldStatus::Dropped.to_string(), "dropped");
-    let warned = WorldStatus::Warned(EngineWarning::ContactBufferFull).to_string();
-    assert!(
-        warned.contains("engine warning") && warned.contains("contact buffer"),
-        "{warned}"
-    );
+    let warned = WorldStatus::Warned(EngineWarning::ContactBufferFull);
+    assert_eq!(warned.to_string(), "contact buffer full");
+    assert_eq!(EngineWarning::ContactBufferFull.to_string(), warned.name());
 }

@@ -536,6 +536,14 @@ impl PoseEstimator for RegistrationPipeline {
         } else {
             EstimateStatus::Ok
         };
+        if status != EstimateStatus::Ok {
+            log::debug!(
+                "registration {status}: fitness {:.3}, {} hypotheses, {:.1} ms",
+                best.fitness,
+                hypotheses.len(),
+                times.total_ms
+            );
+        }
         Ok(Estimate {
             world_from_object: best.world_from_object,
             model_from_scan: best.model_from_scan,

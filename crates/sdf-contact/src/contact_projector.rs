@@ -222,6 +222,12 @@ pub(crate) fn finish(
     objective: &Objective<'_>,
     status: ProjectionStatus,
 ) -> Projection {
+    if status != ProjectionStatus::Converged {
+        log::debug!(
+            "contact projection {status} after {iterations} iterations: max |SDF| {:.2e} m",
+            max_abs(&residuals)
+        );
+    }
     Projection {
         object_drift: objective.object_drift(&q),
         max_residual: max_abs(&residuals),

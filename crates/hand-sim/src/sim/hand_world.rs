@@ -223,6 +223,12 @@ impl Simulator for HandWorld {
             self.physics_step();
         }
         self.status = self.health();
+        if self.status != WorldStatus::Ok {
+            log::debug!(
+                "rapier world after a {duration_secs} s step: {}",
+                self.status
+            );
+        }
         Ok(StepReport {
             status: self.status,
             physics_steps: steps,

@@ -98,14 +98,9 @@ pub enum WorldStatus {
 }
 
 impl std::fmt::Display for WorldStatus {
+    /// [`WorldStatus::name`].
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Ok => f.write_str("ok"),
-            Self::Dropped => f.write_str("dropped"),
-            Self::LeftWorkspace => f.write_str("a body left the workspace"),
-            Self::Diverged => f.write_str("diverged (non-finite state)"),
-            Self::Warned(warning) => write!(f, "engine warning: {warning}"),
-        }
+        f.write_str(self.name())
     }
 }
 
@@ -124,15 +119,9 @@ pub enum EngineWarning {
 }
 
 impl std::fmt::Display for EngineWarning {
+    /// The warning's [`WorldStatus::name`].
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Self::Unstable => f.write_str("unstable (MuJoCo reset its state)"),
-            Self::ContactBufferFull => f.write_str("contact buffer full (contacts dropped)"),
-            Self::ConstraintBufferFull => {
-                f.write_str("constraint buffer full (constraints dropped)")
-            }
-            Self::Other => f.write_str("other engine warning"),
-        }
+        f.write_str(WorldStatus::Warned(*self).name())
     }
 }
 

@@ -41,15 +41,16 @@ pub(crate) fn reads_ground_truth(method: &str) -> bool {
     screwdriver::methods::built_in_named(method).is_ok_and(|m| m.reads_ground_truth())
 }
 
-/// The true pose's line in the pose figure (blue).
-pub(crate) const TRUE_COLOUR: RGBColor = RGBColor(31, 119, 180);
+/// The true pose's line in the pose figure (blue; the figures use Okabe and Ito's
+/// colour-blind-safe palette).
+pub(crate) const TRUE_COLOUR: RGBColor = RGBColor(0, 114, 178);
 /// The estimated pose's line in the pose figure (orange).
-pub(crate) const ESTIMATE_COLOUR: RGBColor = RGBColor(255, 127, 14);
+pub(crate) const ESTIMATE_COLOUR: RGBColor = RGBColor(230, 159, 0);
 
-/// Bars above zero (more turned than the baseline).
-pub(crate) const MORE: RGBColor = RGBColor(44, 160, 44);
-/// Bars below zero.
-pub(crate) const LESS: RGBColor = RGBColor(214, 39, 40);
+/// Bars above zero (more turned than the baseline; bluish green).
+pub(crate) const MORE: RGBColor = RGBColor(0, 158, 115);
+/// Bars below zero (vermillion).
+pub(crate) const LESS: RGBColor = RGBColor(213, 94, 0);
 
 /// The mean of `values` and the half-width of its 95% interval (normal approximation,
 /// 1.96 standard errors; 0 for a single value). `None` for no values.

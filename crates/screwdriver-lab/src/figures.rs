@@ -163,6 +163,14 @@ fn method_lines(
         .collect()
 }
 
+/// What a line panel may draw beside its lines: a goal as a dashed horizontal line, and
+/// marks (x, y, colour) drawn as crosses (the quarter turn's drops).
+#[derive(Default)]
+struct Extras {
+    goal: Option<f64>,
+    marks: Vec<(f64, f64, RGBColor)>,
+}
+
 /// A panel of lines over `x` (steps), the steps in `shaded` drawn as grey columns beneath.
 fn line_panel(
     area: &Area<'_>,
@@ -173,10 +181,25 @@ fn line_panel(
     shaded: &[f64],
     legend: SeriesLabelPosition,
 ) -> DrawResult {
+    let extras = Extras::default();
+    line_panel_with(area, (title, axes, x), lines, shaded, legend, &extras)
+}
+
+/// [`line_panel`] with a goal line and marks.
+fn line_panel_with(
+    area: &Area<'_>,
+    (title, axes, x): (&str, &Axes<'_>, (f64, f64)),
+    lines: &[Line],
+    shaded: &[f64],
+    legend: SeriesLabelPosition,
+    extras: &Extras,
+) -> DrawResult {
     let y = y_range(
         lines
             .iter()
-            .flat_map(|l| l.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2])),
+            .flat_map(|l| l.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]))
+            .chain(extras.goal)
+            .chain(extras.marks.iter().map(|m| m.1)),
         false,
     );
     let mut chart = titled_chart(area, title, axes, x, y)?;
@@ -187,6 +210,20 @@ fn line_panel(
                 .map(|&s| Rectangle::new([(s - 0.5, y.0), (s + 0.5, y.1)], GREY_BAND.filled())),
         ),
     )?;
+    if let Some(goal) = extras.goal {
+        let dashes = (0..)
+            .map(|i| x.0 + f64::from(i) * 0.6)
+            .take_while(|&a| a < x.1)
+            .map(|a| {
+                PathElement::new(
+                    vec![(a, goal), ((a + 0.35).min(x.1), goal)],
+                    BLACK.stroke_width(2),
+                )
+            });
+        drawn(chart.draw_series(dashes))?
+            .label(format!("goal ({goal:.3} rad)"))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], BLACK.stroke_width(2)));
+    }
     for line in lines {
         let colour = line.colour;
         if line.band && line.points.len() > 1 {
@@ -212,6 +249,14 @@ fn line_panel(
             ),
         )?;
     }
+    drawn(
+        chart.draw_series(
+            extras
+                .marks
+                .iter()
+                .map(|&(x, y, c)| Cross::new((x, y), 5, c.stroke_width(2))),
+        ),
+    )?;
     draw_legend(&mut chart, legend)
 }
 
@@ -427,7 +472,19 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
         return Ok(false);
     };
     let steps = longest.steps.len();
-    let lines = method_lines(trials, methods, steps, cumulative_turn);
+    let mut lines = method_lines(trials, methods, steps, cumulative_turn);
+    let mut marks = Vec::new();
+    for (line, m) in lines.iter_mut().zip(methods) {
+        let episodes: Vec<&EpisodeRecord> = trials.iter().filter_map(|t| episode(t, m)).collect();
+        let dropped: Vec<&&EpisodeRecord> = episodes.iter().filter(|e| e.dropped).collect();
+        for e in &dropped {
+            let turned = -e.steps.iter().map(|s| s.yaw_change).sum::<f64>();
+            marks.push((e.steps.len().saturating_sub(1) as f64, turned, line.colour));
+        }
+        line.label = format!("{m} ({} of {} dropped)", dropped.len(), episodes.len());
+    }
+    // Both tasks aim for a quarter turn.
+    let goal = Some(screwdriver::QUARTER_TURN.abs());
     let shaded: Vec<f64> = longest
         .steps
         .iter()
@@ -437,19 +494,13 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
     write_png(path, (WIDTH, PANEL_HEIGHT + 120), |root| {
         let axes = Axes {
             x: "step (grey: regrasp steps)",
-            y: "turned so far (rad)",
+            y: "turned so far (rad; the mean over the episodes still held)",
         };
-        let title = "The quarter turn: mean turned so far, with its 95% interval";
+        let title = "The quarter turn: mean turned so far (95% interval); x: a drop";
         let legend = SeriesLabelPosition::UpperLeft;
-        line_panel(
-            root,
-            title,
-            &axes,
-            step_range(steps),
-            &lines,
-            &shaded,
-            legend,
-        )
+        let extras = Extras { goal, marks };
+        let frame = (title, &axes, step_range(steps));
+        line_panel_with(root, frame, &lines, &shaded, legend, &extras)
     })?;
     Ok(true)
 }

@@ -21,46 +21,47 @@ const LP_DS_PAPER: Option<PaperResult> = Some(PaperResult {
     figure: "fig11_12_lp_ds.png",
 });
 
-/// The built-in methods, in report order (colours: the tableau palette).
+/// The built-in methods, in report order (colours: Okabe and Ito's colour-blind-safe palette:
+/// black, orange, bluish green, blue, sky blue, vermillion, reddish purple).
 const BUILT_IN: [Entry; 7] = [
     (
-        ("baseline", [31, 119, 180]),
+        ("baseline", [0, 0, 0]),
         baseline::build,
         Role::Reference,
         None,
     ),
     (
-        ("projection", [255, 127, 14]),
+        ("projection", [230, 159, 0]),
         projection::build,
         Role::Method,
         PROJECTION_PAPER,
     ),
     (
-        ("lp-ds", [44, 160, 44]),
+        ("lp-ds", [0, 158, 115]),
         lp_ds::build,
         Role::Method,
         LP_DS_PAPER,
     ),
     (
-        ("both", [214, 39, 40]),
+        ("both", [0, 114, 178]),
         lp_ds::build_both,
         Role::Method,
         None,
     ),
     (
-        ("upright", [140, 86, 75]),
+        ("upright", [86, 180, 233]),
         projection::build_upright,
         Role::Method,
         None,
     ),
     (
-        ("tracking", [127, 127, 127]),
+        ("tracking", [213, 94, 0]),
         tracking::build,
         Role::Method,
         None,
     ),
     (
-        ("expert", [148, 103, 189]),
+        ("expert", [204, 121, 167]),
         expert::build,
         Role::GroundTruth,
         None,

@@ -3,7 +3,7 @@
 use hand_sim::CameraConfig;
 use screwdriver::{
     write_atomically, EpisodeRecord, LoopConfig, ObserverList, PlannerConfig, RunOptions, Seeds,
-    Task, QUARTER_TURN,
+    Task, QUARTER_TURN, SUCCESS_TOLERANCE,
 };
 use screwdriver_lab::EpisodeVideo;
 
@@ -108,37 +108,54 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// One line per episode: turned, dropped, contacts, compute, pose errors.
+/// One row per episode: turned, success, dropped, contacts, compute, pose errors; the goal,
+/// the success rule and the sign convention first, each column's meaning after.
 fn print_summary(records: &[EpisodeRecord], seed: u64, noise_seed: u64) {
-    println!("\nseed {seed}, noise seed {noise_seed}: summary (goal -1.571 rad)");
+    let goal = QUARTER_TURN.abs();
+    println!("\nSummary of seed {seed} (noise seed {noise_seed}).");
     println!(
-        "{:<11} {:>10} {:>8} {:>8} {:>9} {:>12} {:>12} {:>10}",
-        "method",
-        "yaw (rad)",
-        "dropped",
-        "success",
-        "contacts",
-        "compute ms",
-        "roll/pitch°",
-        "yaw err°"
+        "Goal: turn the screwdriver {goal:.3} rad, a quarter turn (its yaw changes by -{goal:.3})."
     );
+    println!("Success: turned within {SUCCESS_TOLERANCE} rad of {goal:.3} without a drop.");
+    let mut table = comfy_table::Table::new();
+    table.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    table.set_header([
+        "method",
+        "turned (rad)",
+        "success",
+        "dropped",
+        "in contact",
+        "compute (ms)",
+        "roll/pitch error (deg)",
+        "yaw error (deg)",
+    ]);
     for r in records {
         let tilt = mean(r.steps.iter().map(|s| {
             0.5 * ((s.estimate_rpy[0] - s.truth_rpy[0]).abs()
                 + (s.estimate_rpy[1] - s.truth_rpy[1]).abs())
         }));
         let yaw_err = mean(r.steps.iter().map(|s| s.yaw_error.abs()));
-        println!(
-            "{:<11} {:>10.3} {:>8} {:>8} {:>8.0}% {:>12.2} {:>12.2} {:>10.2}",
-            r.method,
-            r.final_yaw_change,
-            r.dropped,
-            r.success(QUARTER_TURN),
-            100.0 * r.contact_share(),
-            r.median_compute_ms(),
-            tilt.to_degrees(),
-            yaw_err.to_degrees()
-        );
+        let yes = |b: bool| if b { "yes" } else { "no" };
+        table.add_row([
+            r.method.clone(),
+            format!("{:.3}", -r.final_yaw_change),
+            yes(r.success(QUARTER_TURN)).to_string(),
+            yes(r.dropped).to_string(),
+            format!("{:.0}%", 100.0 * r.contact_share()),
+            format!("{:.2}", r.median_compute_ms()),
+            format!("{:.2}", tilt.to_degrees()),
+            format!("{:.2}", yaw_err.to_degrees()),
+        ]);
+    }
+    println!("{table}");
+    for line in [
+        "turned: minus the final yaw change (positive is towards the goal).",
+        "in contact: the share of the steps' fingertips touching the handle.",
+        "compute: the median per step of perception, plan and correction (wall clock).",
+        "roll/pitch and yaw error: perception's mean |estimate - truth| over the steps (the",
+        "expert reads the truth).",
+    ] {
+        println!("{line}");
     }
 }
 

@@ -505,6 +505,71 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
     Ok(true)
 }
 
+/// One seed's episodes (`run --plot`): each method's turned so far (rad) against the step,
+/// the goal as a dashed line, the regrasp steps shaded and each drop marked. `Err` if there
+/// is no episode or the file cannot be written.
+pub fn episode_figure(records: &[EpisodeRecord], path: &Path) -> Result<()> {
+    // The first method's episode among the longest: its regrasps are the schedule's (the
+    // expert's recoveries also lift a fingertip, so its episode would shade those too).
+    let Some(longest) = records.iter().rev().max_by_key(|e| e.steps.len()) else {
+        return Err(screwdriver::TaskError::Invalid {
+            name: "episode figure",
+            reason: "no episode to plot".into(),
+        });
+    };
+    let steps = longest.steps.len();
+    let turned = |e: &EpisodeRecord| -> Vec<(f64, f64, f64)> {
+        let mut sum = 0.0;
+        let steps = e.steps.iter().map(|s| {
+            sum -= s.yaw_change;
+            (s.step as f64, sum, 0.0)
+        });
+        steps.collect()
+    };
+    let lines: Vec<Line> = records
+        .iter()
+        .map(|e| Line {
+            label: format!("{}{}", e.method, if e.dropped { " (dropped)" } else { "" }),
+            colour: colour(&e.method),
+            points: turned(e),
+            band: false,
+        })
+        .collect();
+    let marks = records
+        .iter()
+        .zip(&lines)
+        .filter(|(e, _)| e.dropped)
+        .filter_map(|(_, l)| l.points.last().map(|p| (p.0, p.1, l.colour)))
+        .collect();
+    let shaded: Vec<f64> = longest
+        .steps
+        .iter()
+        .filter(|s| s.mode.lifts_any())
+        .map(|s| s.step as f64)
+        .collect();
+    let seed = longest.seed;
+    write_png(path, (WIDTH, PANEL_HEIGHT + 120), |root| {
+        let axes = Axes {
+            x: "step (grey: regrasp steps)",
+            y: "turned so far (rad)",
+        };
+        let title = format!("Seed {seed}: turned so far by each method; x: a drop");
+        let extras = Extras {
+            goal: Some(screwdriver::QUARTER_TURN.abs()),
+            marks,
+        };
+        let frame = (title.as_str(), &axes, step_range(steps));
+        line_panel_with(
+            root,
+            frame,
+            &lines,
+            &shaded,
+            SeriesLabelPosition::UpperLeft,
+            &extras,
+        )
+    })
+}
+
 /// Writes every figure that the methods present allow into `dir`; returns the files written.
 pub fn write_figures(
     trials: &[TrialRecord],

@@ -27,7 +27,9 @@ pub use campaign_config::{trial_seeds, trials_path, CampaignConfig, NOISE_SEED_O
 pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
 pub use chart::colour;
-pub use figures::{contacts_figure, paired_figure, pose_figure, stages_figure, write_figures};
+pub use figures::{
+    contacts_figure, episode_figure, paired_figure, pose_figure, stages_figure, write_figures,
+};
 pub use report::{
     bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary, WRONG_BRANCH_DEG,
 };

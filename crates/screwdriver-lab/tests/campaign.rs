@@ -341,6 +341,12 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
             f.display()
         );
     }
+    // One trial's episodes as `run --plot` draws them; no episode is an error.
+    let plot = dir.join("episode.png");
+    screwdriver_lab::episode_figure(&all[0].episodes, &plot).unwrap();
+    assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    let err = screwdriver_lab::episode_figure(&[], &plot).unwrap_err();
+    assert!(err.to_string().contains("no episode"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

@@ -340,7 +340,7 @@ fn output_paths_of_run_are_checked_before_any_episode() {
     let dir = temp_dir("run-out");
     std::fs::create_dir_all(&dir).unwrap();
     let d = dir.to_str().unwrap();
-    for flag in ["--json", "--video"] {
+    for flag in ["--json", "--video", "--plot"] {
         let err = refused_quickly(&["run", "--method", "baseline", flag, d], 20.0);
         assert!(
             err.contains(flag) && err.contains("is a directory"),

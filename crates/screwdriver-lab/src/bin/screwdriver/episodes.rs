@@ -42,7 +42,11 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
             args.method.join(",")
         );
     }
-    for (flag, path) in [("--json", &args.json), ("--video", &args.video)] {
+    for (flag, path) in [
+        ("--json", &args.json),
+        ("--video", &args.video),
+        ("--plot", &args.plot),
+    ] {
         if let Some(path) = path {
             screwdriver::check_writable(path)
                 .with_context(|| format!("{flag} {}", path.display()))?;
@@ -103,6 +107,10 @@ pub fn run(args: &RunArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.json {
         write_atomically(path, serde_json::to_string_pretty(&records)?.as_bytes())?;
+        println!("wrote {}", path.display());
+    }
+    if let Some(path) = &args.plot {
+        screwdriver_lab::episode_figure(&records, path)?;
         println!("wrote {}", path.display());
     }
     Ok(())

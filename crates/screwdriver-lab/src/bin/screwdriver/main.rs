@@ -243,6 +243,10 @@ pub struct RunArgs {
     /// Write the episode records (a JSON array) to this file.
     #[arg(long)]
     pub json: Option<PathBuf>,
+    /// Write a PNG of every method's turned so far against the step to this file, with the
+    /// goal line, the regrasp steps shaded and any drop marked.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     /// Print only the summaries.
     #[arg(long)]
     pub quiet: bool,

@@ -570,6 +570,131 @@ pub fn episode_figure(records: &[EpisodeRecord], path: &Path) -> Result<()> {
     })
 }
 
+/// Where the quarter turn's episodes fail (`failures.png`): on top, each method's drops as
+/// shares of its episodes, stacked by the stage they happened in (turn, index regrasp,
+/// thumb-middle regrasp, any other: the expert's recoveries); below, the share of episodes
+/// still held against the step. False (nothing written) for a task of one stage.
+pub fn failures_figure(trials: &[TrialRecord], methods: &[String], path: &Path) -> Result<bool> {
+    let steps = max_steps(trials);
+    let staged = trials
+        .iter()
+        .flat_map(|t| &t.episodes)
+        .any(|e| e.steps.iter().any(|s| s.stage > 0));
+    if !staged || methods.is_empty() {
+        return Ok(false);
+    }
+    let kinds = ["turn", "index-regrasp", "thumb-middle-regrasp"];
+    let drops: Vec<[f64; 4]> = methods
+        .iter()
+        .map(|m| {
+            let episodes: Vec<&EpisodeRecord> =
+                trials.iter().filter_map(|t| episode(t, m)).collect();
+            let n = episodes.len().max(1) as f64;
+            let mut by_kind = [0.0; 4];
+            for e in episodes.iter().filter(|e| e.dropped) {
+                let mode = e.steps.last().map(|s| s.mode.name());
+                let k = kinds.iter().position(|k| Some(*k) == mode).unwrap_or(3);
+                by_kind[k] += 100.0 / n;
+            }
+            by_kind
+        })
+        .collect();
+    let held = |m: &str| -> Vec<(f64, f64, f64)> {
+        let episodes: Vec<&EpisodeRecord> = trials.iter().filter_map(|t| episode(t, m)).collect();
+        let n = episodes.len().max(1) as f64;
+        (0..steps)
+            .map(|k| {
+                let kept = episodes
+                    .iter()
+                    .filter(|e| !e.dropped || k + 1 < e.steps.len());
+                (k as f64, 100.0 * kept.count() as f64 / n, 0.0)
+            })
+            .collect()
+    };
+    let lines: Vec<Line> = methods
+        .iter()
+        .map(|m| Line {
+            label: m.clone(),
+            colour: colour(m),
+            points: held(m),
+            band: false,
+        })
+        .collect();
+    write_png(path, (WIDTH, 2 * PANEL_HEIGHT + 80), |root| {
+        let (top, bottom) = root.split_vertically(PANEL_HEIGHT + 40);
+        drop_bars(&top, methods, &drops)?;
+        let axes = Axes {
+            x: "step",
+            y: "episodes still held (%)",
+        };
+        let title = "Episodes not yet dropped, against the step";
+        let frame = (title, &axes, step_range(steps));
+        let legend = SeriesLabelPosition::LowerLeft;
+        line_panel_with(&bottom, frame, &lines, &[], legend, &Extras::default())
+    })?;
+    Ok(true)
+}
+
+/// The stacked bars of [`failures_figure`]: one per method, its drops (% of its episodes) by
+/// the kind of stage they happened in.
+fn drop_bars(area: &Area<'_>, methods: &[String], drops: &[[f64; 4]]) -> DrawResult {
+    const KINDS: [(&str, RGBColor); 4] = [
+        ("in a turn", RGBColor(0, 114, 178)),
+        ("in an index regrasp", RGBColor(230, 159, 0)),
+        ("in a thumb-middle regrasp", RGBColor(213, 94, 0)),
+        ("in another stage (a recovery)", RGBColor(150, 150, 150)),
+    ];
+    let top = drops
+        .iter()
+        .map(|d| d.iter().sum::<f64>())
+        .fold(1.0_f64, f64::max)
+        * 1.25;
+    let n = methods.len() as f64;
+    let mut chart = drawn(
+        ChartBuilder::on(area)
+            .caption(
+                "Drops by method and stage (% of each method's episodes)",
+                (FAMILY, 20),
+            )
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
+            .build_cartesian_2d(-0.5..n - 0.5, 0.0..top),
+    )?;
+    let name = |x: &f64| {
+        let i = x.round();
+        let on_bar = (x - i).abs() < 1e-6 && i >= 0.0;
+        on_bar
+            .then(|| methods.get(i as usize).cloned())
+            .flatten()
+            .unwrap_or_default()
+    };
+    drawn(
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(methods.len() * 2 + 1)
+            .x_label_formatter(&name)
+            .y_desc("dropped (%)")
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 15))
+            .light_line_style(RGBColor(242, 242, 242))
+            .bold_line_style(RGBColor(218, 218, 218))
+            .draw(),
+    )?;
+    for (k, (label, colour)) in KINDS.iter().enumerate() {
+        let bars = drops.iter().enumerate().map(|(i, d)| {
+            let below: f64 = d[..k].iter().sum();
+            let x = i as f64;
+            Rectangle::new([(x - 0.3, below), (x + 0.3, below + d[k])], colour.filled())
+        });
+        drawn(chart.draw_series(bars))?
+            .label(*label)
+            .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
+    }
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+}
+
 /// Writes every figure that the methods present allow into `dir`; returns the files written.
 pub fn write_figures(
     trials: &[TrialRecord],
@@ -602,6 +727,10 @@ pub fn write_figures(
     }
     let p = dir.join("quarter_turn_stages.png");
     if stages_figure(trials, methods, &p)? {
+        out.push(p);
+    }
+    let p = dir.join("failures.png");
+    if failures_figure(trials, methods, &p)? {
         out.push(p);
     }
     Ok(out)

@@ -28,7 +28,8 @@ pub use campaign_merge::{read_campaign, Campaign};
 pub use campaign_settings::{settings_path, CampaignSettings, CAMPAIGN_FORMAT_VERSION};
 pub use chart::colour;
 pub use figures::{
-    contacts_figure, episode_figure, paired_figure, pose_figure, stages_figure, write_figures,
+    contacts_figure, episode_figure, failures_figure, paired_figure, pose_figure, stages_figure,
+    write_figures,
 };
 pub use report::{
     bootstrap_ci95, jerk, summarise, MethodSummary, PoseErrors, Summary, WRONG_BRANCH_DEG,

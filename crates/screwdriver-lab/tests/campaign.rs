@@ -345,6 +345,10 @@ fn a_campaign_appends_each_trial_resumes_without_redoing_and_reports() {
     let plot = dir.join("episode.png");
     screwdriver_lab::episode_figure(&all[0].episodes, &plot).unwrap();
     assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
+    // The failure figure is the staged tasks': nothing is written for the one-stage turn.
+    let failures = dir.join("failures.png");
+    assert!(!screwdriver_lab::failures_figure(&all, &methods, &failures).unwrap());
+    assert!(!failures.exists());
     let err = screwdriver_lab::episode_figure(&[], &plot).unwrap_err();
     assert!(err.to_string().contains("no episode"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);

@@ -111,6 +111,7 @@ pub struct TrainSummary {
 
 /// Sampling method.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[non_exhaustive]
 pub enum Sampler {
     /// Ancestral DDPM over every step.
     Ddpm,

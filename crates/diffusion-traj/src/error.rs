@@ -2,6 +2,7 @@
 
 /// What went wrong.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum DiffusionError {
     /// A dataset that cannot be trained on (empty, mixed shapes).
     #[error("dataset: {0}")]

@@ -6,6 +6,7 @@ use crate::error::{DiffusionError, Result};
 
 /// The shape of beta_t over the diffusion steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[non_exhaustive]
 pub enum ScheduleKind {
     /// Nichol and Dhariwal's cosine schedule (s = 0.008, betas clipped at 0.999): the
     /// reference's.

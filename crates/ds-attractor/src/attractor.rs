@@ -34,6 +34,7 @@ impl Default for ContactStiffness {
 
 /// How a contact force becomes a fingertip displacement.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[non_exhaustive]
 pub enum ForceMap {
     /// G_i = R_i^T (world to contact frame), result back in the world: dx in metres. The default.
     #[default]

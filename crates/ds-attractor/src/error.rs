@@ -2,6 +2,7 @@
 
 /// What was wrong with the input.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum DsError {
     /// A value that must be finite was NaN or infinite.
     #[error("{what} is not finite")]

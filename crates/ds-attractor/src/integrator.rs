@@ -7,6 +7,7 @@ use crate::error::{check_finite, check_positive, Result};
 
 /// The integration scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum Scheme {
     /// x += dt f(x): what a controller running at the rate does.
     Euler,

@@ -5,6 +5,7 @@ use crate::error::{check_positive, GraspError, Result};
 /// Which wrench components must balance.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum WrenchSpace {
     /// The paper's 3 x 3n grasp matrix: fx, fy and the torque about z.
     #[default]
@@ -16,6 +17,7 @@ pub enum WrenchSpace {
 /// How the friction cone is modelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum Formulation {
     /// Polyhedral cone of `facets` facets plus the normal row (Eq. 15-18): a linear program.
     #[default]
@@ -27,6 +29,7 @@ pub enum Formulation {
 /// Which friction coefficient the cone rows carry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum ConeModel {
     /// |f_t| <= mu f_n: facet rows mu f_n - d_j . f_t >= eta. The default, and what the
     /// experiments use.

@@ -3,6 +3,7 @@
 
 /// What was wrong with the input.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum GraspError {
     /// A grasp needs at least one hand contact.
     #[error("no contacts: a grasp needs at least one")]

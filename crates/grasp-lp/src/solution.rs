@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 /// How the solver ended. Not an error: an infeasible grasp is an answer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum GraspStatus {
     /// Solved to full accuracy.
     Solved,

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// Everything that can be wrong with what a caller hands to this crate.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum HandSimError {
     /// A URDF file could not be read or parsed.
     #[error("URDF {source_name}: {message}")]

@@ -2,6 +2,7 @@
 
 /// What was wrong with the input.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum PerceptionError {
     /// A cloud with no points where some are needed.
     #[error("empty cloud: {0}")]

@@ -93,6 +93,7 @@ impl std::fmt::Debug for IcpTarget<'_> {
 
 /// Which error ICP minimises.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum IcpMetric {
     /// sum |T p - q|^2, solved by Kabsch per iteration.
     PointToPoint,

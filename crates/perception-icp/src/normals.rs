@@ -9,6 +9,7 @@ use crate::point_cloud::PointCloud;
 
 /// How to choose each normal's sign.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum NormalOrientation {
     /// Towards the cloud's sensor origin (a scan); falls back to outward without one.
     TowardsSensor,

@@ -11,6 +11,7 @@ use crate::point_cloud::PointCloud;
 
 /// The encoding to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum PlyFormat {
     /// Text.
     Ascii,

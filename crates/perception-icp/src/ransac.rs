@@ -52,6 +52,7 @@ impl Default for RansacConfig {
 
 /// How RANSAC ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum RansacStatus {
     /// A hypothesis with at least `min_inliers` inliers.
     Success,

@@ -46,6 +46,12 @@ fn primitive(g: &Geometry) -> Result<Primitive> {
         Geometry::Sphere { radius } => Sphere::new(radius)?.into(),
         Geometry::Cylinder { radius, length } => Cylinder::new(0.5 * length, radius)?.into(),
         Geometry::Capsule { radius, length } => Capsule::new(0.5 * length, radius)?.into(),
+        ref other => {
+            return Err(TaskError::Invalid {
+                name: "screwdriver collision geometry",
+                reason: format!("{other:?} has no SDF primitive"),
+            })
+        }
     })
 }
 

@@ -6,6 +6,7 @@ use crate::contact_model::{ContactEval, ContactModel};
 
 /// How a projection ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ProjectionStatus {
     /// Every |SDF_f| < epsilon.
     Converged,

@@ -5,6 +5,7 @@ use crate::error::{check_non_negative, check_positive, Result, SdfError};
 /// Which algorithm [`crate::ContactProjector::project`] runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[non_exhaustive]
 pub enum ProjectionMethod {
     /// The paper's Algorithm 1: fixed-rate gradient steps with per-contact rates (Eq. 11-14).
     #[default]

@@ -71,6 +71,7 @@ pub fn worst_violation(grasp: &Grasp, config: &MarginConfig, s: &GraspSolution) 
     let (a, b) = match config.cone {
         ConeModel::Standard => (config.mu, 1.0),
         ConeModel::Paper => (1.0, config.mu),
+        other => panic!("the residual check has no reference for the cone model {other:?}"),
     };
     for (c, f) in grasp.contacts.iter().zip(&s.forces) {
         let local = contact_frame(&c.normal).transpose() * f; // (t1, t2, n) components
@@ -91,6 +92,7 @@ pub fn worst_violation(grasp: &Grasp, config: &MarginConfig, s: &GraspSolution) 
                 let tangential = (local.x * local.x + local.y * local.y).sqrt();
                 worst = worst.max(b * tangential - (a * fn_ - s.eta));
             }
+            other => panic!("the residual check has no reference for {other:?}"),
         }
     }
     worst.max(-s.eta)

@@ -6,6 +6,7 @@ use crate::error::{HandSimError, Result};
 
 /// How a joint moves its child link relative to its parent.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum JointKind {
     /// Rotation about `axis`, within limits.
     Revolute,
@@ -66,6 +67,7 @@ pub struct Inertial {
 
 /// A collision primitive. Cylinders and capsules run along the z axis of their frame, as in URDF.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Geometry {
     /// A box of the given half extents (m).
     Cuboid {

@@ -84,6 +84,7 @@ impl FingertipContact {
 
 /// Health of the world after a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum WorldStatus {
     /// Nothing is wrong.
     Ok,
@@ -106,6 +107,7 @@ impl std::fmt::Display for WorldStatus {
 
 /// A warning raised by the physics engine.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum EngineWarning {
     /// A non-finite or huge position, velocity or acceleration: MuJoCo resets its state when
     /// it sees one, so the episode cannot go on.

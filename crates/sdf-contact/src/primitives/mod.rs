@@ -25,6 +25,7 @@ pub trait SignedSquare {
 
 /// One of the primitive shapes, so a composite of them is a flat, monomorphic list.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub enum Primitive {
     /// See [`Sphere`].
     Sphere(Sphere),

@@ -485,12 +485,7 @@ pub fn stages_figure(trials: &[TrialRecord], methods: &[String], path: &Path) ->
     }
     // Both tasks aim for a quarter turn.
     let goal = Some(screwdriver::QUARTER_TURN.abs());
-    let shaded: Vec<f64> = longest
-        .steps
-        .iter()
-        .filter(|s| s.mode.lifts_any())
-        .map(|s| s.step as f64)
-        .collect();
+    let shaded = regrasp_steps(longest);
     write_png(path, (WIDTH, PANEL_HEIGHT + 120), |root| {
         let axes = Axes {
             x: "step (grey: regrasp steps)",
@@ -541,12 +536,7 @@ pub fn episode_figure(records: &[EpisodeRecord], path: &Path) -> Result<()> {
         .filter(|(e, _)| e.dropped)
         .filter_map(|(_, l)| l.points.last().map(|p| (p.0, p.1, l.colour)))
         .collect();
-    let shaded: Vec<f64> = longest
-        .steps
-        .iter()
-        .filter(|s| s.mode.lifts_any())
-        .map(|s| s.step as f64)
-        .collect();
+    let shaded = regrasp_steps(longest);
     let seed = longest.seed;
     write_png(path, (WIDTH, PANEL_HEIGHT + 120), |root| {
         let axes = Axes {
@@ -693,6 +683,12 @@ fn drop_bars(area: &Area<'_>, methods: &[String], drops: &[[f64; 4]]) -> DrawRes
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
     }
     draw_legend(&mut chart, SeriesLabelPosition::UpperRight)
+}
+
+/// The steps of `e` whose mode lifts a fingertip (the regrasps, shaded in the figures).
+fn regrasp_steps(e: &EpisodeRecord) -> Vec<f64> {
+    let lifts = e.steps.iter().filter(|s| s.mode.lifts_any());
+    lifts.map(|s| s.step as f64).collect()
 }
 
 /// Writes every figure that the methods present allow into `dir`; returns the files written.

@@ -25,7 +25,7 @@ impl ContactProjector {
         objective: &Objective<'_>,
     ) -> Result<Projection> {
         let cfg = self.config();
-        let rates = DVector::from_fn(model.n_contacts(), |f, _| cfg.rate_of(f));
+        let rates = cfg.rates_for(model.n_contacts());
         let weighted_cost = |q: &DVector<f64>, eval: &ContactEval| {
             let contact = eval.distances.component_mul(&eval.distances).dot(&rates);
             0.5 * contact + objective.regulariser_cost(q)

@@ -98,7 +98,7 @@ impl ContactProjector {
         objective: &Objective<'_>,
     ) -> Result<Projection> {
         let cfg = &self.config;
-        let rates = DVector::from_fn(model.n_contacts(), |f, _| cfg.rate_of(f));
+        let rates = cfg.rates_for(model.n_contacts());
         let mut iteration = 0;
         loop {
             let eval = checked_evaluate(model, &q)?;

@@ -79,12 +79,12 @@ impl ProjectorConfig {
         }
     }
 
-    /// The rate scale of contact `f`: its own, or the single one shared by all.
-    pub(crate) fn rate_of(&self, f: usize) -> f64 {
-        match self.rates.as_slice() {
+    /// The rate scales of `n` contacts: each its own, or the single one shared by all.
+    pub(crate) fn rates_for(&self, n: usize) -> nalgebra::DVector<f64> {
+        nalgebra::DVector::from_fn(n, |f, _| match self.rates.as_slice() {
             [alpha] => *alpha,
             rates => rates.get(f).copied().unwrap_or(f64::NAN),
-        }
+        })
     }
 
     /// The default with the backtracking gradient descent.
